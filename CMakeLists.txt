@@ -1,0 +1,46 @@
+# tandem — hard real-time controller for holonomic mobile manipulators.
+# Top level: options, warnings, one add_subdirectory per folder of the layout
+# (docs/ARCHITECTURE.md). Each folder is one library target; its links follow
+# the dependency table of DESIGN.md, and tests/deps checks the #include lines.
+cmake_minimum_required(VERSION 3.25)
+project(tandem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TANDEM_WERROR "Treat warnings as errors" ON)
+option(TANDEM_NATIVE "Build with -march=native (off: the onboard PC is not the build machine)" OFF)
+option(TANDEM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(TANDEM_TSAN "Build with ThreadSanitizer (for the lock-free code)" OFF)
+option(TANDEM_PURE_ONLY "Build only the pure libraries (dynamics, control, rt, drivers), e.g. for a cross build" OFF)
+option(TANDEM_BUILD_TESTS "Build the tests" ON)
+option(TANDEM_BUILD_BENCH "Build the benchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchain)
+include(TandemFlags)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# The four pure libraries: no OS dependency beyond libc/pthread, cross-compile.
+add_subdirectory(rt)
+add_subdirectory(drivers)
+add_subdirectory(dynamics)
+add_subdirectory(control)
+
+if(NOT TANDEM_PURE_ONLY)
+  include(TandemDeps)
+  add_subdirectory(msgs)
+  add_subdirectory(sim)
+  add_subdirectory(apps)
+  if(TANDEM_BUILD_TESTS)
+    enable_testing()
+    include(TandemTesting)
+    add_subdirectory(tests)
+  endif()
+  if(TANDEM_BUILD_BENCH)
+    add_subdirectory(bench)
+  endif()
+endif()

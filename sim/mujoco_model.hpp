@@ -1,0 +1,37 @@
+#pragma once
+// Owning handles for MuJoCo models and data, loaded with a precise error.
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+struct mjModel_;
+struct mjData_;
+
+namespace tandem::sim {
+
+/// Thrown when a scene or model file cannot be loaded; the message names the
+/// file and MuJoCo's own reason.
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ModelDeleter {
+  void operator()(mjModel_* m) const noexcept;
+};
+struct DataDeleter {
+  void operator()(mjData_* d) const noexcept;
+};
+using ModelPtr = std::unique_ptr<mjModel_, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData_, DataDeleter>;
+
+/// Loads an MJCF or URDF file. @throws SceneError with file and reason.
+[[nodiscard]] ModelPtr load_model(const std::string& path);
+
+/// Allocates the data for a model. @throws SceneError on failure.
+[[nodiscard]] DataPtr make_data(const mjModel_* model);
+
+/// MuJoCo's version, e.g. "2.2.2".
+[[nodiscard]] std::string mujoco_version();
+
+}  // namespace tandem::sim

@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""Checks that every #include follows the dependency direction of DESIGN.md.
+
+usage: check_deps.py ROOT            check a source tree, exit 1 on violations
+       check_deps.py --self-test     prove the checker catches a bad include
+
+A project include is "folder/..." where folder is one of the layout's folders;
+a file in folder F may include only headers of F and of the folders F may
+depend on. Third-party headers are restricted the same way (dynamics: Eigen
+and the standard library only; rt: libc/POSIX only; ...). The folder
+CMakeLists.txt files are checked too: a library may link only tandem:: targets
+it may depend on.
+"""
+import pathlib
+import re
+import sys
+import tempfile
+
+# folder -> project folders it may include (itself implied). From DESIGN.md.
+ALLOWED = {
+    "dynamics": set(),
+    "control": {"dynamics"},
+    "rt": set(),
+    "drivers": {"rt"},
+    "sim": {"drivers", "rt", "dynamics"},
+    "apps": {"dynamics", "control", "rt", "drivers", "sim", "msgs", "apps"},
+    "tests": None,  # anything
+    "bench": None,
+}
+PROJECT_FOLDERS = {"dynamics", "control", "rt", "drivers", "sim", "msgs", "apps", "config", "tests", "bench"}
+
+# Third-party include prefixes a folder must not use ("<prefix").
+# dynamics/urdf/ is the one place urdfdom may be used: building a Model from a
+# URDF happens before the RT thread, and the algorithms never see it.
+FORBIDDEN_EXTERNAL = {
+    "dynamics": ["lcm", "mujoco", "toml", "urdf", "kdl", "linux/", "sys/", "pthread", "nlohmann", "CLI", "sodium"],
+    "control": ["lcm", "mujoco", "toml", "urdf", "kdl", "linux/", "sys/", "pthread", "nlohmann", "CLI", "sodium"],
+    "rt": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium", "linux/can"],
+    "drivers": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium"],
+    "sim": ["lcm", "kdl", "sodium"],
+}
+EXTERNAL_EXCEPTIONS = {("dynamics/urdf", "urdf")}
+
+INCLUDE_RE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
+LINK_RE = re.compile(r"tandem::(\w+)")
+SOURCE_SUFFIXES = {".hpp", ".cpp", ".h", ".c", ".hxx", ".inl"}
+
+
+def folder_of(rel: pathlib.PurePosixPath) -> str:
+    return rel.parts[0] if rel.parts else ""
+
+
+def check_tree(root: pathlib.Path) -> list[str]:
+    problems = []
+    for path in sorted(root.rglob("*")):
+        rel = pathlib.PurePosixPath(path.relative_to(root).as_posix())
+        if not path.is_file() or rel.parts[0] in ("build", ".git", "out"):
+            continue
+        src = folder_of(rel)
+        if src not in ALLOWED:
+            continue
+        if path.suffix in SOURCE_SUFFIXES:
+            text = path.read_text(errors="replace")
+            for m in INCLUDE_RE.finditer(text):
+                line = text.count("\n", 0, m.start()) + 1
+                target = m.group(2)
+                dst = target.split("/")[0]
+                if m.group(1) == '"' and "/" in target and dst in PROJECT_FOLDERS:
+                    allowed = ALLOWED[src]
+                    if allowed is not None and dst != src and dst not in allowed:
+                        problems.append(f"{rel}:{line}: {src}/ may not include {target} "
+                                        f"({src} may depend on: {', '.join(sorted(allowed)) or 'nothing'})")
+                    continue
+                for bad in FORBIDDEN_EXTERNAL.get(src, []):
+                    if target.startswith(bad):
+                        if any(str(rel).startswith(p) and bad == b for p, b in EXTERNAL_EXCEPTIONS):
+                            continue
+                        problems.append(f"{rel}:{line}: {src}/ may not use the third-party header <{target}>")
+        elif path.name == "CMakeLists.txt" and ALLOWED.get(src) is not None and src != "apps":
+            text = path.read_text(errors="replace")
+            for m in LINK_RE.finditer(text):
+                dst = m.group(1)
+                if dst == "flags" or dst == src or dst.startswith(src + "_"):
+                    continue
+                base = dst.split("_")[0]
+                if base not in ALLOWED[src]:
+                    line = text.count("\n", 0, m.start()) + 1
+                    problems.append(f"{rel}:{line}: {src}/ links tandem::{dst}, which it may not depend on")
+    return problems
+
+
+def self_test() -> int:
+    """A dynamics file including a drivers header (and a forbidden library
+    header, and a bad link) must be reported; a clean tree must pass."""
+    with tempfile.TemporaryDirectory() as tmp:
+        root = pathlib.Path(tmp)
+        (root / "dynamics").mkdir()
+        (root / "drivers" / "can").mkdir(parents=True)
+        (root / "rt").mkdir()
+        (root / "dynamics" / "rnea.cpp").write_text('#include "dynamics/model.hpp"\n#include <Eigen/Core>\n')
+        (root / "drivers" / "can" / "bus.cpp").write_text('#include "rt/clock.hpp"\n')
+        if check_tree(root):
+            print("self-test FAILED: a clean tree was reported:", check_tree(root))
+            return 1
+        (root / "dynamics" / "rnea.cpp").write_text('#include "dynamics/model.hpp"\n#include "drivers/can/bus.hpp"\n')
+        (root / "rt" / "clock.cpp").write_text("#include <Eigen/Core>\n")
+        (root / "dynamics" / "CMakeLists.txt").write_text("tandem_library(dynamics DEPS tandem::rt)\n")
+        found = check_tree(root)
+        expected = ["dynamics/rnea.cpp:2: dynamics/ may not include drivers/can/bus.hpp",
+                    "rt/clock.cpp:1: rt/ may not use the third-party header <Eigen/Core>",
+                    "dynamics/CMakeLists.txt:1: dynamics/ links tandem::rt"]
+        for e in expected:
+            if not any(p.startswith(e) for p in found):
+                print(f"self-test FAILED: violation not reported: {e}\n  got: {found}")
+                return 1
+    print("self-test passed: clean tree accepted, 3 planted violations reported")
+    return 0
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) == 2 and argv[1] == "--self-test":
+        return self_test()
+    if len(argv) != 2:
+        print(__doc__)
+        return 2
+    problems = check_tree(pathlib.Path(argv[1]))
+    for p in problems:
+        print(p)
+    print(f"dependency check: {len(problems)} violation(s)")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,1 @@
+tandem_gtest(drivers_test SOURCES frame_test.cpp LIBS tandem::drivers)

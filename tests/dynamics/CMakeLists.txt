@@ -1,0 +1,1 @@
+tandem_gtest(dynamics_test SOURCES skew_test.cpp LIBS tandem::dynamics)

@@ -1,0 +1,1 @@
+tandem_gtest(msgs_test SOURCES lcm_roundtrip_test.cpp LIBS tandem::msgs)

@@ -1,0 +1,1 @@
+tandem_gtest(rt_test SOURCES timespec_test.cpp LIBS tandem::rt)
