@@ -1,6 +1,6 @@
 # apps/: the executables; the only folder that composes the others.
 tandem_library(apps_common
-  SOURCES common/parse.cpp
+  SOURCES common/parse.cpp common/config_error.cpp
   DEPS)
 
 add_executable(tandem-version tandem-version/main.cpp)
