@@ -3,8 +3,20 @@
 #include <vector>
 
 #include "tandem/lcmt_fault.hpp"
+#include "tandem/lcmt_gains.hpp"
+#include "tandem/lcmt_gains_ack.hpp"
+#include "tandem/lcmt_state.hpp"
+#include "tandem/lcmt_team_task.hpp"
+#include "tandem/lcmt_timing.hpp"
 
 namespace {
+
+template <class Msg>
+std::vector<char> encode(const Msg& m) {
+  std::vector<char> buf(static_cast<size_t>(m.getEncodedSize()));
+  EXPECT_EQ(m.encode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
+  return buf;
+}
 
 TEST(LcmMessages, FaultRoundTrip) {
   tandem::lcmt_fault out;
@@ -26,6 +38,84 @@ TEST(LcmMessages, FaultRoundTrip) {
 
   // A truncated buffer must be refused, not read past its end.
   EXPECT_LT(in.decode(buf.data(), 0, static_cast<int>(buf.size()) - 1), 0);
+}
+
+TEST(LcmMessages, StateHasFixedSizeAndRoundTrips) {
+  tandem::lcmt_state out{};
+  out.cycle = 42;
+  out.vehicle = "juliet";
+  out.q_rad[8] = -1.25;
+  out.wrench_sensor_N_Nm[5] = 9.81;
+  out.gains_version = 7;
+  const auto buf = encode(out);
+  // Fixed-size arrays: the encoded size does not depend on the values, so
+  // 1 kHz publishing never reallocates (8 hash + 4+7 name + 102 doubles + 10 int64).
+  EXPECT_EQ(buf.size(), 8u + 4u + 7u + 8u * (3 + 4 * 9 + 3 + 4 + 3 + 4 + 6 + 1 + 6));
+  tandem::lcmt_state in{};
+  ASSERT_EQ(in.decode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
+  EXPECT_EQ(in.cycle, 42);
+  EXPECT_EQ(in.q_rad[8], -1.25);
+  EXPECT_EQ(in.wrench_sensor_N_Nm[5], 9.81);
+  EXPECT_EQ(in.gains_version, 7);
+}
+
+TEST(LcmMessages, GainsRequestAndAckRoundTrip) {
+  tandem::lcmt_gains out{};
+  out.seq = 99;
+  out.vehicle = "romeo";
+  out.op = 1;
+  out.num_gains = 2;
+  out.name = {"task_kp_lin_1_s2", "task_kv_lin_1_s"};
+  out.value = {300.0, 35.0};
+  out.mac_len = 32;
+  out.mac.assign(32, 0x5a);
+  const auto buf = encode(out);
+  tandem::lcmt_gains in{};
+  ASSERT_EQ(in.decode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
+  EXPECT_EQ(in.name, out.name);
+  EXPECT_EQ(in.value, out.value);
+  EXPECT_EQ(in.mac, out.mac);
+  // A state message is not a gains request: the type hash differs.
+  const auto state = encode(tandem::lcmt_state{});
+  EXPECT_LT(in.decode(state.data(), 0, static_cast<int>(state.size())), 0);
+
+  tandem::lcmt_gains_ack ack{};
+  ack.seq = 99;
+  ack.reason = "ok";
+  ack.cycle_applied = 1234;
+  ack.num_gains = 1;
+  ack.name = {"task_kp_lin_1_s2"};
+  ack.value = {300.0};
+  const auto abuf = encode(ack);
+  tandem::lcmt_gains_ack ain{};
+  ASSERT_EQ(ain.decode(abuf.data(), 0, static_cast<int>(abuf.size())), static_cast<int>(abuf.size()));
+  EXPECT_EQ(ain.cycle_applied, 1234);
+  EXPECT_EQ(ain.value, ack.value);
+}
+
+TEST(LcmMessages, TimingAndTeamTaskRoundTrip) {
+  tandem::lcmt_timing t{};
+  t.num_phases = 2;
+  t.phase = {"wakeup", "dynamics"};
+  t.p50_us = {3.5F, 20.0F};
+  t.p99_us = {30.0F, 25.0F};
+  t.p999_us = {60.0F, 40.0F};
+  t.max_us = {200.0F, 80.0F};
+  const auto buf = encode(t);
+  tandem::lcmt_timing tin{};
+  ASSERT_EQ(tin.decode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
+  EXPECT_EQ(tin.phase, t.phase);
+  EXPECT_EQ(tin.max_us, t.max_us);
+
+  tandem::lcmt_team_task task{};
+  task.source = "operator";
+  task.p_world_obj_d_m[2] = 0.8;
+  task.hold = true;
+  const auto tbuf = encode(task);
+  tandem::lcmt_team_task tt{};
+  ASSERT_EQ(tt.decode(tbuf.data(), 0, static_cast<int>(tbuf.size())), static_cast<int>(tbuf.size()));
+  EXPECT_EQ(tt.p_world_obj_d_m[2], 0.8);
+  EXPECT_TRUE(tt.hold);
 }
 
 }  // namespace
