@@ -1,1 +1,3 @@
-tandem_gtest(control_test SOURCES gain_design_test.cpp LIBS tandem::control)
+tandem_gtest(control_test
+  SOURCES gain_design_test.cpp orientation_error_test.cpp trajectory_test.cpp
+  LIBS tandem::control)
