@@ -1,7 +1,11 @@
 # apps/: the executables; the only folder that composes the others.
 tandem_library(apps_common
   SOURCES common/parse.cpp common/config_error.cpp
-  DEPS)
+          common/schema.cpp common/vehicle_schema.cpp common/vehicle_config.cpp
+          common/gains_table.cpp common/gains_request.cpp common/gains_auth.cpp common/gains_gate.cpp
+  DEPS PkgConfig::SODIUM tomlplusplus::tomlplusplus)
+# LCM glue of tandem-side and tandem-gains (issue 6).
+add_subdirectory(side_common)
 
 add_executable(tandem-version tandem-version/main.cpp)
 target_link_libraries(tandem-version PRIVATE tandem::apps_common tandem::dynamics tandem::sim tandem::msgs)

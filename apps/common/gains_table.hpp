@@ -1,0 +1,54 @@
+#pragma once
+// The gains a vehicle can be tuned with, declared once (STYLE.md 19): name
+// (the unit is part of it, STYLE.md 17), unit, allowed range, default, whether
+// it may change while the robot moves, and the largest change one request may
+// make. The vehicle file's [gains] section and the LCM gains requests are
+// both checked against this table. Defaults: THEORY.md sections 4-7.
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string_view>
+
+namespace tandem::apps {
+
+struct GainField {
+  std::string_view name;         ///< e.g. "task_kp_lin_1_s2"
+  std::string_view unit;         ///< e.g. "1/s^2"
+  double min;                    ///< inclusive
+  double max;                    ///< inclusive
+  double default_value;          ///< THEORY.md default
+  bool may_change_while_moving;  ///< false: refused unless the robot is at rest
+  double max_step;               ///< largest |new - old| per request; 0 = no limit
+  std::string_view description;
+};
+
+inline constexpr std::array<GainField, 13> kGainFields{{
+    {"task_kp_ang_1_s2", "1/s^2", 0.0, 2500.0, 400.0, true, 200.0, "task stiffness, angular axes"},
+    {"task_kv_ang_1_s", "1/s", 0.0, 200.0, 40.0, true, 20.0, "task damping, angular axes"},
+    {"task_kp_lin_1_s2", "1/s^2", 0.0, 2500.0, 400.0, true, 200.0, "task stiffness, linear axes"},
+    {"task_kv_lin_1_s", "1/s", 0.0, 200.0, 40.0, true, 20.0, "task damping, linear axes"},
+    {"posture_kp_arm_1_s2", "1/s^2", 0.0, 400.0, 25.0, true, 25.0,
+     "null-space posture stiffness, arm joints"},
+    {"posture_kv_arm_1_s", "1/s", 0.0, 80.0, 10.0, true, 10.0, "null-space posture damping, arm joints"},
+    {"base_kv_1_s", "1/s", 0.0, 40.0, 4.0, true, 4.0, "base velocity gain (x, y)"},
+    {"base_kp_yaw_1_s2", "1/s^2", 0.0, 100.0, 1.0, true, 5.0, "base yaw posture stiffness"},
+    {"base_kv_yaw_1_s", "1/s", 0.0, 40.0, 2.0, true, 4.0, "base yaw damping"},
+    {"force_kf", "1", 0.0, 2.0, 0.2, true, 0.1, "force error gain K_f (THEORY.md 4.3 bound)"},
+    {"force_kvf_1_s", "1/s", 0.0, 400.0, 100.0, true, 50.0, "force-space damping K_vf"},
+    {"force_filter_Hz", "Hz", 1.0, 200.0, 30.0, false, 0.0, "force sensor low-pass cut-off"},
+    {"coop_kf", "1", 0.0, 1.0, 0.1, false, 0.0, "per-grasp force gain K_f,i in cooperation"},
+}};
+
+inline constexpr std::size_t kNumGains = kGainFields.size();
+
+/// One complete gain set, indexed like kGainFields. Trivially copyable, so it
+/// fits a shared-memory mailbox unchanged (STYLE.md 18).
+using GainValues = std::array<double, kNumGains>;
+
+/// Every field at its default.
+[[nodiscard]] GainValues default_gains() noexcept;
+
+/// Index of `name` in kGainFields, or nullopt for an unknown name.
+[[nodiscard]] std::optional<std::size_t> find_gain(std::string_view name) noexcept;
+
+}  // namespace tandem::apps
