@@ -47,10 +47,9 @@ Vec6 unified_task_force(const Eigen::Ref<const Mat6>& Lambda, const Vec6& mu, co
   return Lambda * (Omega * f_star) + Omega_bar * F_force + mu + p;
 }
 
-void task_torque(const RefMat& J, const Vec6& F, const RefMat& N_transpose, const RefVec& Gamma0,
-                 OutVec tau) noexcept {
+void task_torque(const RefMat& J, const Vec6& F, const RefMat& N, const RefVec& Gamma0, OutVec tau) noexcept {
   tau.noalias() = J.transpose() * F;
-  tau.noalias() += N_transpose * Gamma0;
+  tau.noalias() += N.transpose() * Gamma0;
 }
 
 void posture_acceleration(const RefVec& q, const RefVec& qd, const RefVec& q0, const RefVec& qd_ref,

@@ -67,9 +67,10 @@ struct TaskTarget {
 [[nodiscard]] Vec6 unified_task_force(const Eigen::Ref<const Mat6>& Lambda, const Vec6& mu, const Vec6& p,
                                       const Mat6& Omega, const Vec6& f_star, const Vec6& F_force) noexcept;
 
-/// Γ = Jᵀ F + Nᵀ Γ₀ (THEORY 3.2). `tau` must have n rows. RT-safe.
-void task_torque(const RefMat& J, const Vec6& F, const RefMat& N_transpose, const RefVec& Gamma0,
-                 OutVec tau) noexcept;
+/// Γ = Jᵀ F + Nᵀ Γ₀ (THEORY 3.2) with the null-space projector N = I - J̄J
+/// (passed untransposed, as the dynamics Workspace stores it, so no
+/// temporary is formed). `tau` must have n rows. RT-safe.
+void task_torque(const RefMat& J, const Vec6& F, const RefMat& N, const RefVec& Gamma0, OutVec tau) noexcept;
 
 /// Coordination posture (THEORY 6.1): kp = K_p0 and kv = K_v0 diagonals
 /// (base x, y stiffness 0), q̇_ref/q̈_ref the desired hand planar velocity and
