@@ -1,1 +1,4 @@
 tandem_gtest(apps_test SOURCES parse_test.cpp config_error_test.cpp LIBS tandem::apps_common)
+tandem_gtest(vehicle_config_test SOURCES vehicle_config_test.cpp vehicle_schema_test.cpp LIBS tandem::apps_common)
+# GCC 12 -O3 false positive -Wrestrict on `"literal" + std::string` (GCC bug 105329).
+target_compile_options(vehicle_config_test PRIVATE -Wno-restrict)
