@@ -14,6 +14,7 @@ struct CanFrame {
   bool extended = false;      ///< 29-bit identifier
   bool fd = false;            ///< CAN FD frame
   bool brs = false;           ///< FD bit-rate switch (data phase at the data bitrate)
+  bool error = false;         ///< error frame: id = class bits, data = details (linux/can/error.h)
   std::int64_t stamp_ns = 0;  ///< receive (or bus delivery) time, CLOCK_MONOTONIC ns
   std::array<std::uint8_t, 64> data{};
 };
