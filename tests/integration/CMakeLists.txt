@@ -1,0 +1,9 @@
+# tests/integration/: processes and LCM end to end. Tests that use LCM run in
+# a private network namespace (side_netns_run.sh) so they never collide.
+set(TANDEM_NETNS ${CMAKE_CURRENT_SOURCE_DIR}/side_netns_run.sh)
+
+# --- issue 6: LCM side process -------------------------------------------
+add_executable(side_core_test side_core_test.cpp ${PROJECT_SOURCE_DIR}/apps/tandem-side/side_core.cpp)
+target_link_libraries(side_core_test PRIVATE tandem::flags tandem::side_common GTest::gtest GTest::gtest_main)
+add_test(NAME side.core_over_lcm COMMAND ${TANDEM_NETNS} $<TARGET_FILE:side_core_test>)
+set_tests_properties(side.core_over_lcm PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)

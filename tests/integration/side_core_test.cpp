@@ -1,0 +1,313 @@
+// SideCore over real LCM (loopback multicast in a private network namespace)
+// against a test double of tandem-rt: the gains matrix end to end through
+// LCM bytes, acks with the applied cycle, decimation, faults and timing.
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include "apps/common/gains_auth.hpp"
+#include "apps/side_common/channels.hpp"
+#include "apps/side_common/gains_codec.hpp"
+#include "apps/tandem-side/side_core.hpp"
+#include "tandem/lcmt_fault.hpp"
+#include "tests/integration/side_fake_rt.hpp"
+
+namespace tandem::apps {
+namespace {
+
+std::int64_t realtime_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+struct Inbox {
+  std::vector<tandem::lcmt_gains_ack> acks;
+  std::vector<tandem::lcmt_state> states;
+  std::vector<tandem::lcmt_fault> faults;
+  std::vector<tandem::lcmt_timing> timings;
+  void ack(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_gains_ack* m) {
+    acks.push_back(*m);
+  }
+  void state(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_state* m) {
+    states.push_back(*m);
+  }
+  void fault(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_fault* m) {
+    faults.push_back(*m);
+  }
+  void timing(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_timing* m) {
+    timings.push_back(*m);
+  }
+};
+
+class SideCoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(side_lcm_.good()) << "no multicast route (run under tests/integration/side_netns_run.sh)";
+    ASSERT_TRUE(client_.good());
+    seq_file_ =
+        std::filesystem::temp_directory_path() / ("tandem_side_core_" + std::to_string(::getpid()) + ".seq");
+    std::filesystem::remove(seq_file_);
+    client_.subscribe(channel("romeo", "GAINS_ACK"), &Inbox::ack, &in_);
+    client_.subscribe(channel("romeo", "STATE"), &Inbox::state, &in_);
+    client_.subscribe(channel("romeo", "FAULT"), &Inbox::fault, &in_);
+    client_.subscribe(channel("romeo", "TIMING"), &Inbox::timing, &in_);
+  }
+  void TearDown() override { std::filesystem::remove(seq_file_); }
+
+  void start(int decimation = 1, bool allow_unsigned = false) {
+    GainsGateConfig gc;
+    gc.vehicle = "romeo";
+    gc.key = key_;
+    gc.allow_unsigned = allow_unsigned;
+    SideConfig sc;
+    sc.vehicle = "romeo";
+    sc.decimation = decimation;
+    core_ = std::make_unique<SideCore>(sc, rt_, side_lcm_, GainsGate(gc, SequenceStore(seq_file_)));
+    side_lcm_.subscribe(channel("romeo", "GAINS"), &SideCoreTest::on_gains, this);
+  }
+
+  void on_gains(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    core_->on_gains(rbuf->data, rbuf->data_size, realtime_us(), mono_us_);
+  }
+
+  // One control cycle of the double, then one side step, then deliver.
+  void cycle(int n = 1) {
+    for (int i = 0; i < n; ++i) {
+      while (side_lcm_.handleTimeout(0) > 0) {
+      }
+      rt_.run_cycles(1);
+      mono_us_ += 1000;
+      core_->step(realtime_us(), mono_us_);
+      while (client_.handleTimeout(0) > 0) {
+      }
+    }
+  }
+
+  // Loopback multicast is not instantaneous: wait until 20 ms pass quietly.
+  void settle() {
+    while (client_.handleTimeout(20) > 0) {
+    }
+  }
+
+  // Sends raw bytes and runs cycles until an ack arrives (at most 2 s).
+  std::optional<tandem::lcmt_gains_ack> exchange(const std::vector<std::uint8_t>& bytes) {
+    const std::size_t before = in_.acks.size();
+    client_.publish(channel("romeo", "GAINS"), bytes.data(), static_cast<unsigned>(bytes.size()));
+    for (int i = 0; i < 2000 && in_.acks.size() == before; ++i) {
+      side_lcm_.handleTimeout(1);
+      cycle();
+    }
+    if (in_.acks.size() == before) {
+      return std::nullopt;
+    }
+    return in_.acks.back();
+  }
+
+  GainsRequest request(std::vector<std::string> names, std::vector<double> values, bool sign = true) {
+    GainsRequest r;
+    r.stamp_us = realtime_us();
+    r.seq = ++seq_;
+    r.vehicle = "romeo";
+    r.names = std::move(names);
+    r.values = std::move(values);
+    if (sign) {
+      sign_request(r, key_);
+    }
+    return r;
+  }
+  static std::vector<std::uint8_t> bytes_of(const GainsRequest& r) { return encode_lcm(to_lcm(r)); }
+
+  lcm::LCM side_lcm_{std::string(kDefaultLcmUrl)};
+  lcm::LCM client_{std::string(kDefaultLcmUrl)};
+  testing::FakeRt rt_;
+  GainsKey key_ = generate_gains_key();
+  std::filesystem::path seq_file_;
+  std::unique_ptr<SideCore> core_;
+  Inbox in_;
+  std::int64_t mono_us_ = 0;
+  std::int64_t seq_ = 1000;
+};
+
+TEST_F(SideCoreTest, AcceptedGainsAreAckedWithTheCycleTheyTookEffectAndShowInTelemetry) {
+  start();
+  cycle(5);
+  const GainsRequest req = request({"task_kp_ang_1_s2"}, {450.0});
+  const auto ack = exchange(bytes_of(req));
+  ASSERT_TRUE(ack);
+  ASSERT_TRUE(ack->accepted) << ack->reason << " " << ack->field << ": " << ack->detail;
+  EXPECT_EQ(ack->seq, req.seq);
+  EXPECT_EQ(ack->reason, "ok");
+  EXPECT_FALSE(ack->unsigned_mode);
+  EXPECT_TRUE(ack->warning.empty());
+  EXPECT_EQ(rt_.gains()[0], 450.0);
+  EXPECT_EQ(ack->gains_version, rt_.version());
+  // Applied at the first cycle boundary after the request reached the side.
+  EXPECT_GT(ack->cycle_applied, ack->cycle_received);
+  EXPECT_LE(ack->cycle_applied - ack->cycle_received, 2);
+  settle();  // the state of the applied cycle is published right after the ack
+  // The state published for the applied cycle runs the new version and gains.
+  bool seen = false;
+  for (const auto& s : in_.states) {
+    if (s.cycle == ack->cycle_applied) {
+      seen = true;
+      EXPECT_EQ(s.gains_version, ack->gains_version);
+      EXPECT_EQ(s.tau_cmd_Nm[0], 450.0);
+    }
+    if (s.cycle < ack->cycle_applied) {
+      EXPECT_LT(s.gains_version, ack->gains_version);
+    }
+  }
+  EXPECT_TRUE(seen);
+  EXPECT_EQ(ack->value[0], 450.0);
+}
+
+TEST_F(SideCoreTest, GainsMatrixThroughLcm) {
+  start();
+  cycle(3);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  // Accepted first, so every case below has a higher sequence number.
+  const auto good = bytes_of(request({"force_kf"}, {0.25}));
+  const auto good_ack = exchange(good);
+  ASSERT_TRUE(good_ack && good_ack->accepted);
+  struct Case {
+    const char* what;
+    std::vector<std::uint8_t> bytes;
+    const char* reason;
+    const char* field;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"NaN", bytes_of(request({"task_kp_lin_1_s2"}, {nan})), "not_finite", "task_kp_lin_1_s2"});
+  cases.push_back({"inf", bytes_of(request({"task_kp_lin_1_s2"}, {inf})), "not_finite", "task_kp_lin_1_s2"});
+  cases.push_back({"out of range", bytes_of(request({"coop_kf"}, {3.0})), "out_of_range", "coop_kf"});
+  cases.push_back({"unknown", bytes_of(request({"kp"}, {1.0})), "unknown_field", "kp"});
+  {
+    GainsRequest r = request({"force_kf"}, {0.25}, false);
+    r.vehicle = "juliet";
+    sign_request(r, key_);
+    cases.push_back({"wrong vehicle", bytes_of(r), "wrong_vehicle", ""});
+  }
+  cases.push_back({"oversize",
+                   bytes_of(request(std::vector<std::string>(40, "force_kf"), std::vector<double>(40, 0.2))),
+                   "oversize", ""});
+  {
+    auto b = bytes_of(request({"force_kf"}, {0.25}));
+    b.resize(b.size() / 2);
+    cases.push_back({"truncated", b, "truncated", ""});
+  }
+  cases.push_back({"garbage", {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}, "garbage", ""});
+  {
+    GainsRequest r = request({"force_kf"}, {0.25}, false);
+    sign_request(r, generate_gains_key());
+    cases.push_back({"wrong MAC", bytes_of(r), "bad_mac", ""});
+  }
+  cases.push_back({"unsigned", bytes_of(request({"force_kf"}, {0.25}, false)), "unsigned", ""});
+  {
+    GainsRequest r = request({"force_kf"}, {0.25}, false);
+    r.stamp_us -= 60'000'000;
+    sign_request(r, key_);
+    cases.push_back({"old", bytes_of(r), "stale", ""});
+  }
+  cases.push_back({"replayed", good, "replayed", ""});
+
+  const GainValues before = rt_.gains();
+  const std::int64_t version_before = rt_.version();
+  for (const Case& c : cases) {
+    const auto ack = exchange(c.bytes);
+    ASSERT_TRUE(ack) << c.what << ": no ack";
+    EXPECT_FALSE(ack->accepted) << c.what;
+    EXPECT_EQ(ack->reason, c.reason) << c.what << ": " << ack->detail;
+    EXPECT_EQ(ack->field, c.field) << c.what;
+    EXPECT_EQ(ack->cycle_applied, -1) << c.what;
+    cycle(3);
+    EXPECT_EQ(rt_.gains(), before) << c.what << " changed the running gains";
+    EXPECT_EQ(rt_.version(), version_before) << c.what << " wrote the mailbox";
+  }
+  // Telemetry counts the refusals: 12 rejected, 4 of them authentication (bad_mac, unsigned, stale,
+  // replayed).
+  cycle(1);
+  settle();
+  ASSERT_FALSE(in_.states.empty());
+  EXPECT_EQ(in_.states.back().gains_rejected, 12);
+  EXPECT_EQ(in_.states.back().gains_auth_failed, 4);
+}
+
+TEST_F(SideCoreTest, UnsignedLabModeSaysSoInEveryAck) {
+  start(1, /*allow_unsigned=*/true);
+  cycle(2);
+  const auto ok = exchange(bytes_of(request({"force_kf"}, {0.25}, false)));
+  ASSERT_TRUE(ok);
+  EXPECT_TRUE(ok->accepted);
+  EXPECT_TRUE(ok->unsigned_mode);
+  EXPECT_NE(ok->warning.find("UNSIGNED"), std::string::npos);
+  const auto bad = exchange(bytes_of(request({"force_kf"}, {5.0}, false)));
+  ASSERT_TRUE(bad);
+  EXPECT_FALSE(bad->accepted);
+  EXPECT_TRUE(bad->unsigned_mode);
+  EXPECT_NE(bad->warning.find("UNSIGNED"), std::string::npos);
+}
+
+TEST_F(SideCoreTest, StuckRtGivesNotAppliedAndDeadRtGivesNoRt) {
+  start();
+  cycle(2);
+  rt_.adopt = false;
+  const auto stuck = exchange(bytes_of(request({"force_kf"}, {0.25})));
+  ASSERT_TRUE(stuck);
+  EXPECT_FALSE(stuck->accepted);
+  EXPECT_EQ(stuck->reason, "not_applied");
+  rt_.alive = false;
+  const auto dead = exchange(bytes_of(request({"force_kf"}, {0.3})));
+  ASSERT_TRUE(dead);
+  EXPECT_EQ(dead->reason, "no_rt");
+}
+
+TEST_F(SideCoreTest, DecimationFaultsAndTiming) {
+  start(/*decimation=*/10);
+  cycle(100);
+  settle();
+  ASSERT_EQ(in_.states.size(), 10u);
+  for (const auto& s : in_.states) {
+    EXPECT_EQ(s.cycle % 10, 0) << s.cycle;
+    EXPECT_EQ(s.vehicle, "romeo");
+  }
+  rt_.fault_bits = (1 << 3);
+  cycle(5);
+  rt_.fault_bits = (1 << 3) | (1 << 5);
+  cycle(5);
+  settle();
+  ASSERT_EQ(in_.faults.size(), 2u);  // one message per raised bit, not per cycle
+  EXPECT_EQ(in_.faults[0].code, 3);
+  EXPECT_EQ(in_.faults[0].cycle, 101);
+  EXPECT_EQ(in_.faults[1].code, 5);
+  EXPECT_EQ(in_.faults[1].fault_bits, (1 << 3) | (1 << 5));
+  // 110 cycles of 1 ms: TIMING at t = 1 ms, 101 ms (10 Hz).
+  EXPECT_EQ(in_.timings.size(), 2u);
+  ASSERT_FALSE(in_.timings.empty());
+  EXPECT_EQ(in_.timings.back().num_phases, 1);
+  EXPECT_EQ(in_.timings.back().side_published, 10);
+}
+
+TEST_F(SideCoreTest, AtRestOnlyGainRefusedWhileMoving) {
+  start();
+  rt_.dq = 0.5;
+  cycle(2);
+  const auto ack = exchange(bytes_of(request({"force_filter_Hz"}, {40.0})));
+  ASSERT_TRUE(ack);
+  EXPECT_EQ(ack->reason, "while_moving");
+  rt_.dq = 0.0;
+  cycle(2);
+  const auto ok = exchange(bytes_of(request({"force_filter_Hz"}, {40.0})));
+  ASSERT_TRUE(ok);
+  EXPECT_TRUE(ok->accepted) << ok->reason;
+}
+
+}  // namespace
+}  // namespace tandem::apps

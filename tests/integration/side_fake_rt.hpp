@@ -1,0 +1,86 @@
+#pragma once
+// Test double of tandem-rt for SideCore tests: produces telemetry samples on
+// demand and adopts a written gain set at the next cycle boundary, like the
+// RT thread polling its mailbox once per cycle.
+#include <cstdint>
+#include <deque>
+
+#include "apps/tandem-side/rt_link.hpp"
+
+namespace tandem::apps::testing {
+
+class FakeRt final : public RtLink {
+ public:
+  /// Runs `n` control cycles: each adopts pending gains first, then pushes
+  /// one sample (or drops it when `drop` is set, counting the drop).
+  void run_cycles(int n, bool drop = false) {
+    for (int i = 0; i < n; ++i) {
+      ++cycle_;
+      if (adopt && mailbox_version_ > version_) {
+        gains_ = mailbox_;
+        version_ = mailbox_version_;
+      }
+      tandem::lcmt_state s{};
+      s.cycle = cycle_;
+      s.mono_ns = cycle_ * 1'000'000;
+      s.gains_version = version_;
+      s.fault_bits = fault_bits;
+      s.dq_rad_s[4] = dq;
+      s.tau_cmd_Nm[0] = gains_[0];  // lets a test see the running gains in telemetry
+      if (drop) {
+        ++dropped_;
+      } else {
+        s.ring_dropped = dropped_;
+        ring_.push_back(s);
+      }
+    }
+  }
+
+  bool pop_state(tandem::lcmt_state& out) override {
+    if (ring_.empty()) {
+      return false;
+    }
+    out = ring_.front();
+    ring_.pop_front();
+    return true;
+  }
+  void fill_timing(tandem::lcmt_timing& out) override {
+    out.num_phases = 1;
+    out.phase = {"cycle"};
+    out.p50_us = {10.0F};
+    out.p99_us = {20.0F};
+    out.p999_us = {30.0F};
+    out.max_us = {40.0F};
+    out.ring_dropped = dropped_;
+  }
+  GainValues running_gains(std::int64_t& version) override {
+    version = version_;
+    return gains_;
+  }
+  std::int64_t write_gains(const GainValues& g) override {
+    mailbox_ = g;
+    return ++mailbox_version_;
+  }
+  bool rt_alive() override { return alive; }
+
+  [[nodiscard]] const GainValues& gains() const { return gains_; }
+  [[nodiscard]] std::int64_t version() const { return version_; }
+  [[nodiscard]] std::int64_t cycle() const { return cycle_; }
+
+  bool alive = true;
+  std::int64_t fault_bits = 0;
+  double dq = 0.0;
+  /// false: written gains are never adopted (a stuck RT thread).
+  bool adopt = true;
+
+ private:
+  std::deque<tandem::lcmt_state> ring_;
+  std::int64_t cycle_ = 0;
+  std::int64_t dropped_ = 0;
+  GainValues gains_ = default_gains();
+  std::int64_t version_ = 1;
+  GainValues mailbox_ = default_gains();
+  std::int64_t mailbox_version_ = 1;
+};
+
+}  // namespace tandem::apps::testing
