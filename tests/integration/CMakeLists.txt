@@ -7,3 +7,12 @@ add_executable(side_core_test side_core_test.cpp ${PROJECT_SOURCE_DIR}/apps/tand
 target_link_libraries(side_core_test PRIVATE tandem::flags tandem::side_common GTest::gtest GTest::gtest_main)
 add_test(NAME side.core_over_lcm COMMAND ${TANDEM_NETNS} $<TARGET_FILE:side_core_test>)
 set_tests_properties(side.core_over_lcm PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
+
+add_executable(lcm_spy_pub lcm_spy_pub.cpp)
+target_link_libraries(lcm_spy_pub PRIVATE tandem::flags tandem::side_common)
+if(TARGET tandem_types_jar)
+  add_test(NAME lcm_spy.decodes_state_under_xvfb
+    COMMAND ${TANDEM_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_spy_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+            $<TARGET_FILE:lcm_spy_pub>)
+  set_tests_properties(lcm_spy.decodes_state_under_xvfb PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
+endif()
