@@ -1,11 +1,8 @@
 #pragma once
 // Cross-product matrix (THEORY.md 1.2: â b = a × b).
-#include <Eigen/Core>
+#include "dynamics/spatial/types.hpp"
 
 namespace tandem::dynamics {
-
-using Vec3 = Eigen::Vector3d;
-using Mat3 = Eigen::Matrix3d;
 
 /// skew(a) b = a × b. RT-safe.
 [[nodiscard]] Mat3 skew(const Vec3& a) noexcept;

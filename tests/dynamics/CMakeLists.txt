@@ -1,1 +1,7 @@
+include(${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle.cmake)
+
 tandem_gtest(dynamics_test SOURCES skew_test.cpp LIBS tandem::dynamics)
+
+tandem_gtest(dynamics_oracle_test SOURCES oracle_test.cpp
+  LIBS tandem::dynamics_urdf tandem_dyn_oracles)
+target_compile_definitions(dynamics_oracle_test PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,47 @@
+#include "dynamics/kinematics.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "dynamics/detail/passes.hpp"
+
+namespace tandem::dynamics {
+namespace detail {
+
+Status check(const Model& model, VecXRef x) noexcept {
+  if (x.size() != model.n) return Status::kBadSize;
+  if (!x.allFinite()) return Status::kNotFinite;
+  return Status::kOk;
+}
+
+void kinematics_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
+  for (int i = 0; i < model.n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Transform& X_T = model.T_parent_joint[k];
+    Transform& T = ws.T_parent_body[k];
+    if (model.type[k] == JointType::kRevolute) {
+      T.R = X_T.R * Eigen::AngleAxisd(q[i], model.axis[k]).toRotationMatrix();
+      T.p = X_T.p;
+    } else {
+      T.R = X_T.R;
+      T.p = X_T.p + X_T.R * (q[i] * model.axis[k]);
+    }
+    const int par = model.parent[k];
+    ws.T_world_body[k] = par < 0 ? T : ws.T_world_body[static_cast<std::size_t>(par)] * T;
+  }
+}
+
+}  // namespace detail
+
+Status forward_kinematics(const Model& model, Workspace& ws, VecXRef q) noexcept {
+  if (const Status s = detail::check(model, q); s != Status::kOk) return s;
+  detail::kinematics_pass(model, ws, q);
+  return Status::kOk;
+}
+
+Transform frame_pose(const Workspace& ws, const OpFrame& frame) noexcept {
+  if (frame.body < 0) return frame.T_body_frame;
+  return ws.T_world_body[static_cast<std::size_t>(frame.body)] * frame.T_body_frame;
+}
+
+}  // namespace tandem::dynamics

@@ -1,0 +1,101 @@
+#include "dynamics/op_space.hpp"
+
+#include "dynamics/detail/passes.hpp"
+
+namespace tandem::dynamics {
+namespace {
+
+/// S = diag(ℓ I3, I3) for a 6-D task (angular rows first), I for 3-D.
+void scale_rows(MatT& M, double l) noexcept {
+  if (M.rows() != 6) return;
+  M.topRows<3>() *= l;
+  M.leftCols<3>() *= l;
+}
+
+/// M = S Λ⁻¹ S and its eigen-decomposition; m_min.
+void scaled_spectrum(TaskSpace& t, double l) noexcept {
+  t.M_scaled = t.Lambda_inv;
+  scale_rows(t.M_scaled, l);
+  t.eig.compute(t.M_scaled);
+  t.m_min = t.eig.eigenvalues()[0];
+}
+
+}  // namespace
+
+Status task_quantities(const Eigen::LLT<MatX>& llt, const VecX& b, const VecX& g, double length_scale_m,
+                       double effective_mass_cap_kg, TaskSpace& out) noexcept {
+  const double l = out.m == 6 ? length_scale_m : 1.0;
+  // Y = L⁻¹ Jᵀ; Λ⁻¹ = Yᵀ Y (symmetric by construction, A⁻¹ never formed).
+  out.Y = out.J.transpose();
+  llt.matrixL().solveInPlace(out.Y);
+  out.Lambda_inv.noalias() = out.Y.transpose() * out.Y;
+  scaled_spectrum(out, l);
+  // Λ = S U diag(h(m_k)) Uᵀ S with the absolute threshold ε = 1/M_max.
+  const double eps = 1.0 / effective_mass_cap_kg;
+  VecT h(out.m);
+  out.damped = false;
+  for (int k = 0; k < out.m; ++k) {
+    const double mk = out.eig.eigenvalues()[k];
+    out.damped = out.damped || mk < eps;
+    h[k] = damped_inverse(mk, eps);
+  }
+  const auto& U = out.eig.eigenvectors();
+  out.Lambda.noalias() = U * h.asDiagonal() * U.transpose();
+  scale_rows(out.Lambda, l);
+  // J̄ = L⁻ᵀ (Y Λ); μ = J̄ᵀ b − Λ J̇q̇; p = J̄ᵀ g; N = I − J̄ J.
+  out.Jbar.noalias() = out.Y * out.Lambda;
+  llt.matrixU().solveInPlace(out.Jbar);
+  out.mu.noalias() = out.Jbar.transpose() * b;
+  out.mu.noalias() -= out.Lambda * out.Jdot_qdot;
+  out.p.noalias() = out.Jbar.transpose() * g;
+  out.N.setIdentity(out.Jbar.rows(), out.Jbar.rows());
+  out.N.noalias() -= out.Jbar * out.J;
+  return Status::kOk;
+}
+
+Status operational_space(const Model& model, Workspace& ws, const OpFrame& frame, VecXRef q, VecXRef qd,
+                         Task task) noexcept {
+  for (const VecXRef* x : {&q, &qd}) {
+    if (const Status s = detail::check(model, *x); s != Status::kOk) return s;
+  }
+  if (frame.body < 0) return Status::kNoBody;
+  detail::kinematics_pass(model, ws, q);
+  detail::rnea_pass(model, ws, nullptr, nullptr, true, ws.g);
+  // b with q̈ = 0, gravity off: its forward pass is exactly the J̇q̇ pass.
+  detail::rnea_pass(model, ws, qd.data(), nullptr, false, ws.b);
+  detail::jdot_qdot_pass(model, ws, frame);
+  ws.bg = ws.b + ws.g;
+  detail::crba_pass(model, ws);
+  detail::jacobian_pass(model, ws, frame);
+  ws.llt.compute(ws.A);
+  if (ws.llt.info() != Eigen::Success) return Status::kNotPositiveDefinite;
+  TaskSpace& t = ws.task;
+  if (task == Task::kPose) {
+    t.m = 6;
+    t.J = ws.J;
+    t.Jdot_qdot = ws.Jdot_qdot;
+  } else {
+    t.m = 3;
+    t.J = ws.J.bottomRows<3>();
+    t.Jdot_qdot = ws.Jdot_qdot.tail<3>();
+  }
+  return task_quantities(ws.llt, ws.b, ws.g, model.length_scale_m, model.effective_mass_cap_kg, t);
+}
+
+Status arm_inverse_inertia(const Model& model, Workspace& ws, int first_arm_joint) noexcept {
+  const int k = first_arm_joint;
+  const int na = model.n - k;
+  if (k < 0 || na <= 0) return Status::kBadSize;
+  TaskSpace& t = ws.arm;
+  t.m = ws.task.m;
+  ws.A_arm = ws.A.bottomRightCorner(na, na);
+  ws.llt_arm.compute(ws.A_arm);
+  if (ws.llt_arm.info() != Eigen::Success) return Status::kNotPositiveDefinite;
+  t.Y = ws.task.J.rightCols(na).transpose();
+  ws.llt_arm.matrixL().solveInPlace(t.Y);
+  t.Lambda_inv.noalias() = t.Y.transpose() * t.Y;
+  scaled_spectrum(t, t.m == 6 ? model.length_scale_m : 1.0);
+  return Status::kOk;
+}
+
+}  // namespace tandem::dynamics
