@@ -2,6 +2,10 @@
 tandem_library(drivers
   SOURCES
     can/frame.cpp can/can_bus.cpp can/bit_timing.cpp can/sim_bus.cpp
+    can/bus_layout.cpp can/bus_load.cpp
+    motor/canopen.cpp motor/cia402.cpp motor/pdo.cpp motor/drive_scaling.cpp
+    motor/cia402_node.cpp motor/cst_drive.cpp motor/sim_drive.cpp
+    ft_sensor/ft_codec.cpp
   DEPS tandem::rt)
 # shm_open lives in librt on older glibc; harmless on newer ones.
 target_link_libraries(tandem_drivers PUBLIC rt)

@@ -1,0 +1,62 @@
+#pragma once
+// The vehicle's buses and nodes as plain data (filled from the vehicle file
+// by apps/common/vehicle_can.cpp), and the pure check of their consistency.
+// Configuration time only: strings and vectors are fine here.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "drivers/ft_sensor/ft_codec.hpp"
+#include "drivers/motor/cia402_node.hpp"
+#include "drivers/motor/drive_scaling.hpp"
+
+namespace tandem::drivers {
+
+struct BusConfig {
+  std::string name;
+  std::string interface;  ///< "can0" (SocketCAN) or "sim:<name>" (SimBus)
+  bool fd = false;
+  std::uint32_t bitrate_bps = 1'000'000;  ///< nominal / arbitration bitrate
+  std::uint32_t data_bitrate_bps = 0;     ///< FD data phase (FD only)
+  double load_limit = 0.6;                ///< refuse to start above this worst-case load
+  std::uint32_t sync_cob_id = 0x080;
+  std::vector<std::string> nodes;  ///< names of the nodes on this bus
+};
+
+enum class NodeKind : std::uint8_t { kCia402Cst, kBaseDrive, kFtSensor };
+[[nodiscard]] const char* to_string(NodeKind k) noexcept;
+
+struct NodeConfig {
+  std::string name;
+  NodeKind kind = NodeKind::kCia402Cst;
+  std::uint8_t node_id = 1;                 ///< CANopen node id (drives)
+  Cia402NodeConfig pdo;                     ///< drives: PDO mapping, heartbeat consumer time
+  DriveScaling scaling;                     ///< arm drives
+  std::uint32_t heartbeat_period_ms = 100;  ///< producer heartbeat time of the node
+  FtSensorConfig ft;                        ///< F/T sensor
+};
+
+struct BusLayout {
+  double cycle_hz = 1000.0;
+  std::vector<BusConfig> buses;
+  std::vector<NodeConfig> nodes;
+  [[nodiscard]] const NodeConfig* node(const std::string& name) const noexcept;
+  [[nodiscard]] const BusConfig* bus_of(const std::string& node_name) const noexcept;
+};
+
+/// One problem, with the dotted path of the offending field (the TOML
+/// loader turns it into file:line).
+struct LayoutIssue {
+  std::string field;  ///< e.g. "nodes.j1.tpdo[0].cob_id"
+  std::string reason;
+  std::string allowed;
+};
+
+/// Every problem of the layout, in a stable order; empty if it is usable.
+/// Checks: bitrates in range, nodes referenced by a bus exist and are on
+/// exactly one bus, node ids unique per bus, no COB-ID used twice on a bus
+/// (PDOs, SYNC, NMT, EMCY, SDO, heartbeat, F/T), PDO entries do not overlap,
+/// fit the frame and carry the objects the node needs.
+[[nodiscard]] std::vector<LayoutIssue> validate_layout(const BusLayout& layout);
+
+}  // namespace tandem::drivers

@@ -1,0 +1,229 @@
+// PDO codec, unit conversions, and a controller-side drive against the
+// simulated drive over the simulated bus (NMT, SYNC, PDOs, EMCY, SDO).
+#include <cmath>
+#include <numbers>
+
+#include "drivers/motor/cst_drive.hpp"
+#include "drivers/motor/sim_drive.hpp"
+#include "tests/drivers/sim_bus_fixture.hpp"
+
+namespace tandem::drivers {
+namespace {
+
+std::vector<int> bytes(const CanFrame& f) {
+  return {f.data.begin(), f.data.begin() + f.len};
+}
+
+TEST(Pdo, CstRpdoBytesByHand) {
+  const Cia402NodeConfig c = default_cst_drive_config(1, true);
+  PdoValues v;
+  v[PdoObject::kControlword] = 0x000F;
+  v[PdoObject::kTargetTorque] = -250;  // 0xFF06
+  const CanFrame f = encode_pdo(c.rpdo, v);
+  EXPECT_EQ(f.id, 0x201U);
+  EXPECT_EQ(bytes(f), (std::vector<int>{0x0F, 0x00, 0x06, 0xFF}));
+}
+
+TEST(Pdo, TpdoRoundTripAndSignExtension) {
+  const Cia402NodeConfig c = default_cst_drive_config(3, true);
+  PdoValues v;
+  v[PdoObject::kStatusword] = 0x0237;
+  v[PdoObject::kPositionActual] = -123456;
+  v[PdoObject::kVelocityActual] = 2'000'000;
+  v[PdoObject::kTorqueActual] = -32768;
+  const CanFrame a = encode_pdo(c.tpdo[0], v);
+  const CanFrame b = encode_pdo(c.tpdo[1], v);
+  EXPECT_EQ(a.id, 0x183U);
+  EXPECT_EQ(b.id, 0x283U);
+  // statusword 37 02, position -123456 = 0xFFFE1DC0 -> C0 1D FE FF
+  EXPECT_EQ(bytes(a), (std::vector<int>{0x37, 0x02, 0xC0, 0x1D, 0xFE, 0xFF}));
+  PdoValues back;
+  ASSERT_TRUE(decode_pdo(c.tpdo[0], a, back));
+  ASSERT_TRUE(decode_pdo(c.tpdo[1], b, back));
+  EXPECT_EQ(back[PdoObject::kPositionActual], -123456);
+  EXPECT_EQ(back[PdoObject::kVelocityActual], 2'000'000);
+  EXPECT_EQ(back[PdoObject::kTorqueActual], -32768);
+  EXPECT_FALSE(decode_pdo(c.tpdo[0], b, back)) << "wrong COB-ID";
+}
+
+TEST(Pdo, OutOfRangeTargetSaturates) {
+  const Cia402NodeConfig c = default_cst_drive_config(1, false);
+  PdoValues v;
+  v[PdoObject::kTargetTorque] = 100000;
+  PdoValues back;
+  ASSERT_TRUE(decode_pdo(c.rpdo, encode_pdo(c.rpdo, v), back));
+  EXPECT_EQ(back[PdoObject::kTargetTorque], 32767);
+}
+
+TEST(DriveScaling, ConversionsInJointUnits) {
+  DriveScaling s;
+  s.counts_per_rev = 4096;
+  s.gear_ratio = 100;
+  s.rated_torque_Nm = 0.5;
+  s.torque_constant_Nm_A = 0.05;
+  // One joint revolution = 100 motor revolutions = 409600 counts.
+  EXPECT_NEAR(joint_position_rad(s, 409600), 2 * std::numbers::pi, 1e-12);
+  EXPECT_NEAR(joint_velocity_rad_s(s, -204800), -std::numbers::pi, 1e-12);
+  // 25 N m at the joint = 0.25 N m at the motor = 500 per mille of 0.5 N m.
+  EXPECT_EQ(target_torque_permille(s, 25.0), 500);
+  EXPECT_NEAR(joint_torque_Nm(s, 500), 25.0, 1e-12);
+  EXPECT_NEAR(motor_current_A(s, 25.0), 5.0, 1e-12);
+  EXPECT_EQ(target_torque_permille(s, 1e9), 32767);
+  EXPECT_EQ(target_torque_permille(s, std::nan("")), 0);
+  EXPECT_EQ(position_counts(s, 2 * std::numbers::pi), 409600);
+}
+
+using testing::drain;
+using testing::send_one;
+using testing::SimBusTest;
+
+// Controller and drive on one lock-step bus, 1 ms cycles.
+class DriveOverSimBus : public SimBusTest {
+ protected:
+  void SetUp() override {
+    SimBusTest::SetUp();
+    ctl_port_ = bus_->attach("controller");
+    drv_port_ = bus_->attach("drive");
+    scaling_.gear_ratio = 50;
+    scaling_.rated_torque_Nm = 1.0;
+    node_cfg_ = default_cst_drive_config(2, true);
+  }
+  // The drive's side of one bus step: answer every frame it received.
+  void run_drive(SimulatedCia402Node& dev) {
+    for (const CanFrame& f : drain(*drv_port_)) {
+      CanFrame out[4];
+      const std::size_t n = dev.on_frame(f, out);
+      for (std::size_t i = 0; i < n; ++i) send_one(*drv_port_, out[i]);
+    }
+  }
+  // One controller cycle: SYNC, let the drive answer, read feedback, send the command.
+  void cycle(CstDrive& drive, SimulatedCia402Node& dev, double tau_Nm) {
+    drive.node().begin_cycle();
+    send_one(*ctl_port_, encode_sync());
+    t_ += 300'000;
+    bus_->set_time_ns(t_);
+    run_drive(dev);
+    t_ += 300'000;
+    bus_->set_time_ns(t_);
+    for (const CanFrame& f : drain(*ctl_port_)) (void)drive.node().on_frame(f, t_);
+    send_one(*ctl_port_, drive.command(tau_Nm));
+    t_ += 400'000;
+    bus_->set_time_ns(t_);
+    run_drive(dev);
+  }
+  std::unique_ptr<SimBusPort> ctl_port_, drv_port_;
+  DriveScaling scaling_;
+  Cia402NodeConfig node_cfg_;
+  std::int64_t t_ = 0;
+};
+
+TEST_F(DriveOverSimBus, StartEnableCommandFaultAndReset) {
+  CstDrive drive(node_cfg_, scaling_);
+  SimulatedCia402Node dev(node_cfg_);
+  dev.feedback()[PdoObject::kPositionActual] = position_counts(scaling_, 0.5);
+  dev.feedback()[PdoObject::kVelocityActual] = velocity_counts_s(scaling_, -0.25);
+
+  // Pre-operational: SYNC gets no TPDO.
+  cycle(drive, dev, 0.0);
+  EXPECT_FALSE(drive.node().feedback_complete());
+  send_one(*ctl_port_, encode_nmt(NmtCommand::kStart, 2));
+  drive.node().master().set_enabled(true);
+  for (int i = 0; i < 6; ++i) cycle(drive, dev, 20.0);
+  EXPECT_TRUE(drive.node().feedback_complete());
+  EXPECT_EQ(dev.nmt_state(), NmtState::kOperational);
+  EXPECT_EQ(dev.device().state(), Cia402State::kOperationEnabled);
+  EXPECT_EQ(drive.node().state(), Cia402State::kOperationEnabled);
+  // 20 N m joint / 50 gear / 1 N m rated = 400 per mille.
+  EXPECT_EQ(dev.targets()[PdoObject::kTargetTorque], 400);
+  EXPECT_NEAR(drive.feedback().q_rad, 0.5, 2 * std::numbers::pi / 4096 / 50);
+  EXPECT_NEAR(drive.feedback().dq_rad_s, -0.25, 2 * std::numbers::pi / 4096 / 50);
+
+  // Drive fault: EMCY reaches the controller, the state machine stays in fault.
+  send_one(*drv_port_, dev.raise_fault(0x2310));
+  for (int i = 0; i < 5; ++i) cycle(drive, dev, 20.0);
+  EXPECT_EQ(drive.node().emcy_count(), 1U);
+  EXPECT_EQ(drive.node().last_emcy().error_code, 0x2310);
+  EXPECT_EQ(drive.node().state(), Cia402State::kFault);
+  EXPECT_FALSE(dev.device().torque_enabled());
+  drive.node().master().request_fault_reset();
+  for (int i = 0; i < 6; ++i) cycle(drive, dev, 20.0);
+  EXPECT_EQ(drive.node().state(), Cia402State::kOperationEnabled);
+}
+
+TEST_F(DriveOverSimBus, HeartbeatConsumerExpires) {
+  node_cfg_.heartbeat_timeout_ns = 50'000'000;
+  Cia402Node node(node_cfg_);
+  SimulatedCia402Node dev(node_cfg_);
+  node.start_heartbeat_watch(0);
+  for (int ms = 0; ms < 100; ++ms) {
+    if (ms % 20 == 0 && ms < 60) send_one(*drv_port_, dev.heartbeat());  // stops after 40 ms
+    t_ += 1'000'000;
+    bus_->set_time_ns(t_);
+    for (const CanFrame& f : drain(*ctl_port_)) (void)node.on_frame(f, t_);
+    if (ms < 85) {
+      EXPECT_FALSE(node.heartbeat_expired(t_)) << "at " << ms << " ms";
+    }
+  }
+  EXPECT_TRUE(node.heartbeat_expired(t_)) << "last heartbeat at ~40 ms, timeout 50 ms";
+  EXPECT_EQ(node.nmt_state(), NmtState::kPreOperational);
+}
+
+TEST_F(DriveOverSimBus, SdoReadWriteAndAbort) {
+  SimulatedCia402Node dev(node_cfg_);
+  auto transfer = [&](const SdoRequest& rq) {
+    send_one(*ctl_port_, encode_sdo_request(2, rq));
+    t_ += 500'000;
+    bus_->set_time_ns(t_);
+    run_drive(dev);
+    t_ += 500'000;
+    bus_->set_time_ns(t_);
+    SdoResponse rsp;
+    auto got = drain(*ctl_port_);
+    EXPECT_EQ(got.size(), 1U);
+    EXPECT_TRUE(!got.empty() && decode_sdo_response(got[0], 2, rsp));
+    return rsp;
+  };
+  SdoResponse r = transfer({true, 0x6060, 0, static_cast<std::uint32_t>(kModeCyclicSyncTorque), 1});
+  EXPECT_TRUE(r.write_ack);
+  r = transfer({false, 0x6061, 0, 0, 0});
+  EXPECT_FALSE(r.abort);
+  EXPECT_EQ(r.value, 10U) << "mode display follows the CST mode";
+  r = transfer({true, 0x1000, 0, 1, 4});
+  EXPECT_TRUE(r.abort);
+  EXPECT_EQ(r.value, kSdoAbortReadOnly);
+  r = transfer({false, 0x2FFF, 1, 0, 0});
+  EXPECT_TRUE(r.abort);
+  EXPECT_EQ(r.value, kSdoAbortNoObject);
+}
+
+TEST(BaseDrive, WrenchAndOdometryUnits) {
+  const Cia402NodeConfig c = default_base_drive_config(10);
+  BaseDrive base(c);
+  const CanFrame cmd = base.command({12.3, -4.5, 0.67});
+  EXPECT_EQ(cmd.id, 0x20AU);
+  ASSERT_EQ(cmd.len, 8);
+  // controlword 06 00 (shutdown: state unknown yet), Fx 123 = 7B 00, Fy -45 = D3 FF, Mz 67 = 43 00
+  EXPECT_EQ(bytes(cmd), (std::vector<int>{0x06, 0x00, 0x7B, 0x00, 0xD3, 0xFF, 0x43, 0x00}));
+  PdoValues v;
+  v[PdoObject::kBaseX] = 12345;   // 1.2345 m
+  v[PdoObject::kBaseY] = -20000;  // -2 m
+  v[PdoObject::kBaseTheta] = 1'570'796;
+  v[PdoObject::kStatusword] = 0x0237;
+  v[PdoObject::kBaseVx] = 250;
+  v[PdoObject::kBaseVy] = -100;
+  v[PdoObject::kBaseWz] = 300;
+  for (std::uint8_t i = 0; i < c.tpdo_count; ++i)
+    ASSERT_TRUE(base.node().on_frame(encode_pdo(c.tpdo[i], v), 0));
+  const PlanarOdometry o = base.odometry();
+  EXPECT_NEAR(o.x_m, 1.2345, 1e-12);
+  EXPECT_NEAR(o.y_m, -2.0, 1e-12);
+  EXPECT_NEAR(o.theta_rad, 1.570796, 1e-12);
+  EXPECT_NEAR(o.vx_m_s, 0.25, 1e-12);
+  EXPECT_NEAR(o.vy_m_s, -0.1, 1e-12);
+  EXPECT_NEAR(o.wz_rad_s, 0.3, 1e-12);
+  EXPECT_EQ(base.node().state(), Cia402State::kOperationEnabled);
+  EXPECT_TRUE(base.node().feedback_complete());
+}
+
+}  // namespace
+}  // namespace tandem::drivers
