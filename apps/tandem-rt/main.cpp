@@ -1,0 +1,186 @@
+// tandem-rt: the controller process of one vehicle (docs/rt.md).
+// Main thread: load the vehicle file, create the shared memory, build the
+// loop, set up and start the RT thread, then wait for SIGINT/SIGTERM or the
+// requested duration; the loop drives to the safe state before it ends.
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "apps/common/config_error.hpp"
+#include "apps/common/shm_layout.hpp"
+#include "apps/common/vehicle_config.hpp"
+#include "apps/tandem-rt/control_loop.hpp"
+#include "apps/tandem-rt/exit_codes.hpp"
+#include "apps/tandem-rt/robot_io.hpp"
+#include "apps/tandem-rt/summary.hpp"
+#include "rt/guard.hpp"
+#include "rt/periodic_clock.hpp"
+#include "rt/rt_thread.hpp"
+#include "rt/shm_region.hpp"
+
+namespace tandem::apps {
+namespace {
+
+struct Options {
+  std::string vehicle = "config/vehicles/romeo.toml";
+  double seconds = 0.0;  ///< 0 = until SIGINT/SIGTERM
+  bool check_rt = false;
+  std::optional<std::string> rights;
+  std::optional<int> core;
+  std::optional<int> priority;
+  std::string timing_json;
+  bool print_schema = false;
+};
+
+rt::RtSetup rt_setup(const RtSettings& s) {
+  rt::RtSetup r;
+  r.core = s.core;
+  r.priority = s.priority;
+  r.policy = s.rights == RightsPolicy::kEnforce ? rt::RightsPolicy::kEnforce : rt::RightsPolicy::kBestEffort;
+  r.cpu_dma_latency_us = s.cpu_dma_latency_us;
+  return r;
+}
+
+/// Waits for SIGINT/SIGTERM (blocked in every thread), the duration, or the
+/// loop ending on its own; returns the signal number or 0.
+int wait_for_end(const ControlLoop& loop, double seconds) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  const std::int64_t end_ns = seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
+  while (!loop.finished()) {
+    if (end_ns != 0 && rt::monotonic_ns() >= end_ns) return 0;
+    const timespec poll{0, 50'000'000};
+    const int sig = ::sigtimedwait(&set, nullptr, &poll);
+    if (sig > 0) return sig;
+  }
+  return 0;
+}
+
+int run(const Options& opt) {
+  VehicleConfig vehicle;
+  try {
+    vehicle = load_vehicle(opt.vehicle);
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return rt_exit::kConfig;
+  }
+  if (opt.rights)
+    vehicle.rt.rights = *opt.rights == "enforce" ? RightsPolicy::kEnforce : RightsPolicy::kBestEffort;
+  if (opt.core) vehicle.rt.core = *opt.core;
+  if (opt.priority) vehicle.rt.priority = *opt.priority;
+
+  // Everything the loop touches exists before the thread starts.
+  std::optional<rt::ShmRegion> tele_shm;
+  std::optional<rt::ShmRegion> gains_shm;
+  try {
+    tele_shm.emplace(rt::ShmRegion::create(shm::telemetry_shm_name(vehicle.name), shm::kTelemetryLayout));
+    gains_shm.emplace(rt::ShmRegion::create(shm::gains_shm_name(vehicle.name), shm::kGainsLayout));
+  } catch (const rt::ShmError& e) {
+    std::cerr << "tandem-rt: " << e.what() << "\n";
+    return rt_exit::kShm;
+  }
+  for (const auto* r : {&*tele_shm, &*gains_shm}) {
+    if (r->stale_pid() != 0) {
+      std::cerr << "tandem-rt: " << r->name() << ": replaced a stale region of dead writer pid "
+                << r->stale_pid() << "\n";
+    }
+  }
+  auto* telemetry = tele_shm->construct<shm::TelemetryRegion>();
+  telemetry->timing.init();
+  auto* gains = gains_shm->construct<shm::GainsRegion>();
+  gains->mailbox.write(shm::GainsMessage{0, vehicle.gains});  // version 1 = the vehicle file's gains
+  tele_shm->publish();
+  gains_shm->publish();
+
+  NullBus bus;
+  ZeroTorqueController controller;
+  ControlLoop loop(vehicle, bus, controller, *telemetry, *gains, *tele_shm);
+
+  // Signals are handled by sigtimedwait in this thread only; the RT thread
+  // inherits the blocked mask and is never interrupted.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
+
+  RunFacts facts;
+  facts.vehicle = vehicle.name;
+  rt::RtThread thread;
+  const double seconds = opt.check_rt && opt.seconds <= 0 ? 10.0 : opt.seconds;
+  try {
+    facts.rights = thread.start(rt_setup(vehicle.rt), &ControlLoop::run_thunk, &loop);
+  } catch (const rt::RightsError& e) {
+    std::cerr << "tandem-rt: " << e.what() << "\n"
+              << "tandem-rt: refusing to run vehicle " << vehicle.name
+              << " (set rt.rights = \"best_effort\" or pass --rights best_effort to run anyway)\n";
+    return rt_exit::kRights;
+  }
+  std::cout << "tandem-rt " << vehicle.name << ": " << facts.rights.summary() << "\n" << std::flush;
+  const std::int64_t t0 = rt::monotonic_ns();
+  const int sig = wait_for_end(loop, seconds);
+  if (sig != 0) std::cout << "tandem-rt: " << ::strsignal(sig) << ": driving to the safe state\n";
+  loop.request_stop();
+  thread.join();
+  facts.seconds = static_cast<double>(rt::monotonic_ns() - t0) * 1e-9;
+
+  std::cout << timing_summary(facts, *telemetry, loop) << std::flush;
+  if (!opt.timing_json.empty()) std::ofstream(opt.timing_json) << timing_json(facts, *telemetry, loop);
+
+  int code = rt_exit::kOk;
+  if (loop.end() == LoopEnd::kFault) {
+    std::cerr << "tandem-rt: stopped on fault bits 0x" << std::hex << telemetry->status.fault_bits.load()
+              << std::dec << " (safe state reached)\n";
+    code = rt_exit::kFault;
+  }
+  if (opt.check_rt) {
+    const rt::GuardCounts g = loop.rt_counts();
+    const bool ok = g.allocations == 0 && g.locks == 0;
+    std::cout << "check-rt: " << (ok ? "OK" : "FAILED") << ": " << g.allocations << " allocations, "
+              << g.locks << " locks in the RT section after start\n";
+    if (!ok) code = rt_exit::kCheckRtFailed;
+  }
+  return code;
+}
+
+}  // namespace
+}  // namespace tandem::apps
+
+int main(int argc, char** argv) {
+  using tandem::apps::Options;
+  Options opt;
+  CLI::App app{"tandem-rt: the real-time controller of one vehicle"};
+  app.add_option("--vehicle", opt.vehicle, "vehicle file")->capture_default_str();
+  app.add_option("--seconds", opt.seconds,
+                 "run this long, then stop (0 = until SIGINT/SIGTERM; --check-rt: 10)");
+  app.add_flag("--check-rt", opt.check_rt, "fail (exit 6) if the RT section allocates or locks");
+  app.add_option("--rights", opt.rights, "override rt.rights")
+      ->check(CLI::IsMember({"enforce", "best_effort"}));
+  app.add_option("--core", opt.core, "override rt.core")->check(CLI::Range(0, 1023));
+  app.add_option("--priority", opt.priority, "override rt.priority")->check(CLI::Range(1, 99));
+  app.add_option("--timing-json", opt.timing_json, "write the timing summary as JSON to this file");
+  app.add_flag("--print-schema", opt.print_schema, "print the vehicle-file schema (Markdown) and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : tandem::apps::rt_exit::kUsage;
+  }
+  if (opt.print_schema) {
+    std::cout << tandem::apps::vehicle_schema::markdown();
+    return 0;
+  }
+  try {
+    return tandem::apps::run(opt);
+  } catch (const std::exception& e) {
+    std::cerr << "tandem-rt: " << e.what() << "\n";
+    return tandem::apps::rt_exit::kError;
+  }
+}

@@ -1,0 +1,66 @@
+#pragma once
+// The seams of the control cycle that later issues fill: a bus (issue 5:
+// CAN drives and F/T sensor) and a controller (issue 7: operational-space
+// law). For now tandem-rt runs a NullBus and a ZeroTorqueController.
+// Everything here is called from the RT thread: noexcept, no allocation.
+#include <array>
+#include <cstdint>
+
+#include "apps/common/gains_table.hpp"
+#include "apps/common/shm_layout.hpp"
+
+namespace tandem::apps {
+
+enum class IoStatus { kOk, kTimeout, kFault };
+
+/// Measured state of one cycle (flat, STYLE.md 18).
+struct RobotState {
+  std::array<double, shm::kDof> q_rad{};
+  std::array<double, shm::kDof> dq_rad_s{};
+  std::array<double, shm::kDof> tau_meas_Nm{};
+  std::array<double, 6> wrench_sensor_N_Nm{};
+  std::uint32_t fault_bits = 0;
+};
+
+struct Command {
+  std::array<double, shm::kDof> tau_Nm{};
+  bool brakes = false;  ///< engage brakes (safe state)
+};
+
+class Bus {
+ public:
+  virtual ~Bus() = default;
+  /// Drains received frames into `state`. RT-safe.
+  [[nodiscard]] virtual IoStatus read(RobotState& state) noexcept = 0;
+  /// Sends `cmd`. RT-safe.
+  [[nodiscard]] virtual IoStatus write(const Command& cmd) noexcept = 0;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// One control step. RT-safe.
+  [[nodiscard]] virtual Command update(const RobotState& state, const GainValues& gains,
+                                       double dt_s) noexcept = 0;
+};
+
+/// No hardware: the state stays at rest, commands go nowhere (counted).
+class NullBus final : public Bus {
+ public:
+  [[nodiscard]] IoStatus read(RobotState&) noexcept override { return IoStatus::kOk; }
+  [[nodiscard]] IoStatus write(const Command&) noexcept override {
+    ++writes_;
+    return IoStatus::kOk;
+  }
+  [[nodiscard]] std::uint64_t writes() const noexcept { return writes_; }
+
+ private:
+  std::uint64_t writes_ = 0;
+};
+
+class ZeroTorqueController final : public Controller {
+ public:
+  [[nodiscard]] Command update(const RobotState&, const GainValues&, double) noexcept override { return {}; }
+};
+
+}  // namespace tandem::apps

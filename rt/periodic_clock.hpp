@@ -1,0 +1,63 @@
+#pragma once
+// Absolute-deadline periodic clock: clock_nanosleep(CLOCK_MONOTONIC,
+// TIMER_ABSTIME), so the period never drifts with the work done per cycle.
+//
+// Overrun policy (documented in docs/rt.md): a cycle overruns when it ends at
+// or after the next deadline. The clock then SKIPS the missed periods and
+// sleeps to the first deadline still in the future; it never runs back-to-
+// back cycles to catch up. Overruns and skipped periods are counted; `limit`
+// consecutive overruns raise overrun_fault(), which the application maps to
+// the safe stop.
+#include <cstdint>
+
+namespace tandem::rt {
+
+struct NextDeadline {
+  std::int64_t deadline_ns = 0;
+  std::uint32_t skipped = 0;  ///< periods skipped (0: on time)
+};
+
+/// The policy as a pure function: the first deadline after `now_ns` on the
+/// grid prev + k * period, k >= 1. RT-safe.
+[[nodiscard]] NextDeadline next_deadline(std::int64_t prev_deadline_ns, std::int64_t now_ns,
+                                         std::int64_t period_ns) noexcept;
+
+struct Tick {
+  std::uint64_t cycle = 0;       ///< 0, 1, 2, ... (skipped periods do not count)
+  std::int64_t deadline_ns = 0;  ///< CLOCK_MONOTONIC deadline this cycle woke for
+  std::int64_t wake_ns = 0;      ///< when it actually woke
+  std::int64_t latency_ns = 0;   ///< wake - deadline
+  std::uint32_t skipped = 0;     ///< periods skipped before this cycle
+  bool overrun = false;          ///< the previous cycle overran
+};
+
+/// CLOCK_MONOTONIC now in ns. RT-safe (vDSO).
+[[nodiscard]] std::int64_t monotonic_ns() noexcept;
+
+class PeriodicClock {
+ public:
+  PeriodicClock(std::int64_t period_ns, int overrun_limit) noexcept
+      : period_ns_(period_ns), limit_(overrun_limit) {}
+
+  /// First deadline one period from now. RT-safe.
+  void start() noexcept;
+  /// Sleeps until the next deadline (see the policy above). RT-safe.
+  [[nodiscard]] Tick wait() noexcept;
+
+  [[nodiscard]] std::int64_t period_ns() const noexcept { return period_ns_; }
+  [[nodiscard]] std::uint64_t overruns() const noexcept { return overruns_; }
+  [[nodiscard]] std::uint64_t skipped_periods() const noexcept { return skipped_; }
+  [[nodiscard]] int consecutive_overruns() const noexcept { return consecutive_; }
+  [[nodiscard]] bool overrun_fault() const noexcept { return consecutive_ >= limit_; }
+
+ private:
+  std::int64_t period_ns_;
+  int limit_;
+  std::int64_t deadline_ns_ = 0;
+  std::uint64_t cycle_ = 0;
+  std::uint64_t overruns_ = 0;
+  std::uint64_t skipped_ = 0;
+  int consecutive_ = 0;
+};
+
+}  // namespace tandem::rt
