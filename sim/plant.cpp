@@ -1,0 +1,209 @@
+#include "sim/plant.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+namespace tandem::sim {
+namespace {
+
+// Loads URDF/MJCF text through MuJoCo's virtual file system (the scene is
+// generated in memory and never written to disk).
+ModelPtr load_from_text(const std::string& text, const std::string& name) {
+  auto vfs = std::make_unique<mjVFS>();  // ~2 MB: never on the stack
+  mj_defaultVFS(vfs.get());
+  const std::string file = name + ".urdf";
+  if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(text.size())) != 0) {
+    throw SceneError(name + ": MuJoCo VFS refused the scene");
+  }
+  const int idx = mj_findFileVFS(vfs.get(), file.c_str());
+  std::memcpy(vfs->filedata[idx], text.data(), text.size());
+  std::array<char, 1024> error{};
+  mjModel* m = mj_loadXML(file.c_str(), vfs.get(), error.data(), static_cast<int>(error.size()));
+  mj_deleteVFS(vfs.get());
+  if (m == nullptr) throw SceneError("scene '" + name + "': MuJoCo could not load it: " + error.data());
+  return ModelPtr(m);
+}
+
+int require_id(const mjModel* m, int type, const std::string& name, const std::string& scene,
+               const char* what) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw SceneError("scene '" + scene + "': no " + what + " named '" + name + "' in the robot");
+  return id;
+}
+
+}  // namespace
+
+Plant::Plant(const SceneSpec& spec) : spec_(spec), rng_(spec.ft_noise.seed) {
+  model_ = load_from_text(scene_urdf(spec), spec.name);
+  mjModel* m = model_.get();
+  dof_ = m->nv;
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) {
+      throw SceneError("scene '" + spec.name + "': joint '" + mj_id2name(m, mjOBJ_JOINT, j) +
+                       "' is not 1-DOF");
+    }
+    joint_names_.emplace_back(mj_id2name(m, mjOBJ_JOINT, j));
+  }
+  tool_body_ = require_id(m, mjOBJ_BODY, spec.tool_link, spec.name, "tool link");
+  sensor_body_ = require_id(m, mjOBJ_BODY, spec.sensor_link, spec.name, "sensor link");
+  tip_geom_ = -1;
+  const int tip_body = require_id(m, mjOBJ_BODY, "tandem_tool_tip", spec.name, "tool tip body");
+
+  m->opt.timestep = spec.timestep_s;
+  m->opt.gravity[0] = 0.0;
+  m->opt.gravity[1] = 0.0;
+  m->opt.gravity[2] = -spec.gravity_m_s2;
+  if (!spec.armature.empty()) {
+    if (static_cast<int>(spec.armature.size()) != dof_) {
+      throw SceneError("scene '" + spec.name + "': armature has " + std::to_string(spec.armature.size()) +
+                       " entries, the robot has " + std::to_string(dof_) + " joints");
+    }
+    for (int i = 0; i < dof_; ++i) m->dof_armature[i] = spec.armature[static_cast<std::size_t>(i)];
+  }
+  // MuJoCo gives a body without <inertial> the inertia of its geoms (density
+  // 1000): the tool tip sphere would add 4 g to the tool. The tip and the
+  // surfaces are geometry only.
+  for (int b = 0; b < m->nbody; ++b) {
+    const char* bn = mj_id2name(m, mjOBJ_BODY, b);
+    if (b == tip_body || std::strncmp(bn, "surface_", 8) == 0) {
+      m->body_mass[b] = 0.0;
+      for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] = 0.0;
+    }
+  }
+  // Only the tool tip touches the surfaces: no self-collision, no floor.
+  for (int g = 0; g < m->ngeom; ++g) {
+    const bool tip = m->geom_bodyid[g] == tip_body;
+    const bool surface = std::strncmp(mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g]), "surface_", 8) == 0;
+    m->geom_contype[g] = tip ? 1 : 0;
+    m->geom_conaffinity[g] = surface ? 1 : 0;
+    if (tip) tip_geom_ = g;
+    if (tip || surface) {
+      m->geom_solref[2 * g] = spec.contact.timeconst_s;
+      m->geom_solref[2 * g + 1] = spec.contact.dampratio;
+      m->geom_friction[3 * g] = spec.contact.friction;
+      // A zero-friction pyramidal cone is degenerate (its edges collapse on
+      // the normal) and makes the contact chatter; frictionless is condim 1.
+      if (spec.contact.friction <= 0.0) m->geom_condim[g] = 1;
+    }
+  }
+  // Deliberate mismatch.
+  if (spec.mismatch.payload_kg > 0.0) m->body_mass[tool_body_] += spec.mismatch.payload_kg;
+  if (spec.mismatch.link_mass_scale != 1.0) {
+    for (const char* link : {"link2", "link3", "link4", "link5", "link6"}) {
+      const int b = mj_name2id(m, mjOBJ_BODY, link);
+      if (b < 0) continue;
+      m->body_mass[b] *= spec.mismatch.link_mass_scale;
+      for (int k = 0; k < 3; ++k) m->body_inertia[3 * b + k] *= spec.mismatch.link_mass_scale;
+    }
+  }
+  if (spec.mismatch.joint_viscous_Nms_rad > 0.0) {
+    for (int i = 3; i < dof_; ++i) m->dof_damping[i] = spec.mismatch.joint_viscous_Nms_rad;
+  }
+  data_ = make_data(m);
+  mj_forward(m, data_.get());
+}
+
+void Plant::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  if (q.size() != dof_ || qd.size() != dof_) throw SceneError("Plant::set_state: wrong vector size");
+  for (int i = 0; i < dof_; ++i) {
+    d->qpos[m->jnt_qposadr[i]] = q(i);
+    d->qvel[m->jnt_dofadr[i]] = qd(i);
+  }
+  mj_forward(m, d);
+}
+
+void Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, double dt_s) {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  for (int i = 0; i < dof_; ++i) d->qfrc_applied[m->jnt_dofadr[i]] = tau(i);
+  const int substeps = std::max(1, static_cast<int>(std::lround(dt_s / m->opt.timestep)));
+  for (int k = 0; k < substeps; ++k) mj_step(m, d);
+}
+
+Eigen::VectorXd Plant::q() const {
+  Eigen::VectorXd out(dof_);
+  for (int i = 0; i < dof_; ++i) out(i) = data_->qpos[model_->jnt_qposadr[i]];
+  return out;
+}
+
+Eigen::VectorXd Plant::qd() const {
+  Eigen::VectorXd out(dof_);
+  for (int i = 0; i < dof_; ++i) out(i) = data_->qvel[model_->jnt_dofadr[i]];
+  return out;
+}
+
+double Plant::time_s() const noexcept {
+  return data_->time;
+}
+
+Eigen::Isometry3d Plant::body_pose_(int body) const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const double* R = data_->xmat + 9 * body;
+  T.linear() << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
+  T.translation() << data_->xpos[3 * body], data_->xpos[3 * body + 1], data_->xpos[3 * body + 2];
+  return T;
+}
+
+Eigen::Isometry3d Plant::T_world_tool() const {
+  return body_pose_(tool_body_);
+}
+Eigen::Isometry3d Plant::T_world_sensor() const {
+  return body_pose_(sensor_body_);
+}
+
+Vec6 Plant::sensor_wrench() {
+  mjModel* m = model_.get();
+  mjData* d = data_.get();
+  // The state is the one after the last step; recompute the forward pass so
+  // that the interaction forces belong to it, then the post-constraint RNE.
+  mj_forward(m, d);
+  mj_rnePostConstraint(m, d);
+  // cfrc_int: force of the parent on the body (subtree), [torque; force], in
+  // world orientation about subtree_com of the tree's root body.
+  const double* f = d->cfrc_int + 6 * sensor_body_;
+  const int root = m->body_rootid[sensor_body_];
+  const Eigen::Vector3d c(d->subtree_com[3 * root], d->subtree_com[3 * root + 1],
+                          d->subtree_com[3 * root + 2]);
+  const Eigen::Vector3d n_c(f[0], f[1], f[2]);
+  const Eigen::Vector3d force(f[3], f[4], f[5]);
+  const Eigen::Isometry3d T_ws = T_world_sensor();
+  const Eigen::Vector3d n_s = n_c + (c - T_ws.translation()).cross(force);
+  Vec6 w;
+  w.head<3>() = T_ws.linear().transpose() * n_s;
+  w.tail<3>() = T_ws.linear().transpose() * force;
+  w += spec_.ft_noise.bias;
+  for (int k = 0; k < 3; ++k) {
+    w(k) += spec_.ft_noise.torque_sigma_Nm * normal_(rng_);
+    w(3 + k) += spec_.ft_noise.force_sigma_N * normal_(rng_);
+  }
+  return w;
+}
+
+Vec6 Plant::contact_wrench_world() const {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  Vec6 total = Vec6::Zero();
+  const Eigen::Vector3d p_tool = T_world_tool().translation();
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.geom1 != tip_geom_ && c.geom2 != tip_geom_) continue;
+    mjtNum cf[6];
+    mj_contactForce(m, d, i, cf);
+    // cf is in the contact frame (rows of c.frame; the first row is the
+    // normal, pointing from geom1 to geom2): it is the force geom1 exerts on geom2.
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> F(c.frame);
+    Eigen::Vector3d f_world = F.transpose() * Eigen::Vector3d(cf[0], cf[1], cf[2]);
+    if (c.geom2 == tip_geom_) f_world = -f_world;  // want: tip on surface
+    const Eigen::Vector3d p(c.pos[0], c.pos[1], c.pos[2]);
+    total.tail<3>() += f_world;
+    total.head<3>() += (p - p_tool).cross(f_world);
+  }
+  return total;
+}
+
+}  // namespace tandem::sim

@@ -1,0 +1,72 @@
+#pragma once
+// The MuJoCo plant of one vehicle: MuJoCo's own import of the scene URDF,
+// stepped with joint torques, reporting joint state, the wrist F/T sensor
+// wrench and ground truth for the test metrics. Used by tandem-sim behind
+// the simulated drives, and directly by closed-loop tests.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sim/mujoco_model.hpp"
+#include "sim/scene.hpp"
+
+namespace tandem::sim {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+class Plant {
+ public:
+  /// Loads the scene. @throws SceneError naming the file and MuJoCo's reason.
+  explicit Plant(const SceneSpec& spec);
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+  Plant(Plant&&) = default;
+  Plant& operator=(Plant&&) = default;
+  ~Plant() = default;
+
+  /// Number of joints (= DOF; every joint is 1-DOF), in URDF/tree order.
+  [[nodiscard]] int dof() const noexcept { return dof_; }
+  [[nodiscard]] const std::vector<std::string>& joint_names() const noexcept { return joint_names_; }
+
+  /// Sets q, q̇ (sizes dof()) and recomputes positions and the sensor.
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  /// Applies joint torques `tau` (N m / N, size dof()) for dt_s, in substeps
+  /// of the scene's timestep.
+  void step(const Eigen::Ref<const Eigen::VectorXd>& tau, double dt_s);
+
+  [[nodiscard]] Eigen::VectorXd q() const;
+  [[nodiscard]] Eigen::VectorXd qd() const;
+  [[nodiscard]] double time_s() const noexcept;
+
+  /// Wrench transmitted through the wrist sensor: exerted by the flange side
+  /// on the sensor/tool side, in the sensor frame, angular first, moment
+  /// about the sensor origin; includes the tool's gravity and inertial load
+  /// (a real sensor sees them too), plus the scene's noise and bias.
+  [[nodiscard]] Vec6 sensor_wrench();
+  /// Ground truth: total wrench the tool tip exerts on the surfaces, world
+  /// frame, angular first, moment about the tool point.
+  [[nodiscard]] Vec6 contact_wrench_world() const;
+  /// Ground truth poses.
+  [[nodiscard]] Eigen::Isometry3d T_world_tool() const;
+  [[nodiscard]] Eigen::Isometry3d T_world_sensor() const;
+
+  [[nodiscard]] const mjModel_* model() const noexcept { return model_.get(); }
+  [[nodiscard]] mjData_* data() noexcept { return data_.get(); }
+
+ private:
+  [[nodiscard]] Eigen::Isometry3d body_pose_(int body) const;
+  SceneSpec spec_;
+  ModelPtr model_;
+  DataPtr data_;
+  int dof_ = 0;
+  int tool_body_ = -1;
+  int sensor_body_ = -1;
+  int tip_geom_ = -1;
+  std::vector<std::string> joint_names_;
+  std::mt19937 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+}  // namespace tandem::sim

@@ -1,0 +1,118 @@
+#include "sim/plant.hpp"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+
+namespace tandem::sim {
+namespace {
+
+constexpr double kG = 9.81;
+const char* kUrdf = "config/robots/xr4000_puma560.urdf";
+
+Eigen::VectorXd q_nominal() {
+  Eigen::VectorXd q(9);
+  q << 0.3, -0.2, 0.1, 0.0, M_PI / 4, -M_PI, 0.0, M_PI / 4, 0.0;  // THEORY 6.1 q_n on a moved base
+  return q;
+}
+
+// Holding the robot with MuJoCo's own bias forces leaves it at rest: the
+// sensor then sees exactly the weight of everything beyond it.
+TEST(Plant, SensorReadsToolWeightAtRest) {
+  SceneSpec spec;
+  spec.robot_urdf = kUrdf;
+  Plant plant(spec);
+  ASSERT_EQ(plant.dof(), 9);
+  EXPECT_EQ(plant.joint_names()[0], "base_x");
+  EXPECT_EQ(plant.joint_names()[8], "joint6");
+  plant.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
+  mjData* d = plant.data();
+  const mjModel* m = plant.model();
+  for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = d->qfrc_bias[i];
+  mj_forward(m, d);
+  for (int i = 0; i < m->nv; ++i) ASSERT_NEAR(d->qacc[i], 0.0, 1e-8);
+
+  const Vec6 w = plant.sensor_wrench();
+  const Eigen::Isometry3d T_ws = plant.T_world_sensor();
+  const Eigen::Vector3d f_world = T_ws.linear() * w.tail<3>();
+  const double m_beyond = 0.35 + 0.2;  // sensor + tool (THEORY 8.5)
+  EXPECT_NEAR(f_world.z(), m_beyond * kG, 1e-9);
+  EXPECT_NEAR(f_world.head<2>().norm(), 0.0, 1e-9);
+  // Moment about the sensor origin = Σ (c_i - s) × (m_i g ẑ), from the COMs.
+  Eigen::Vector3d n_world = Eigen::Vector3d::Zero();
+  for (const char* body : {"ft_sensor", "tool"}) {
+    const int b = mj_name2id(m, mjOBJ_BODY, body);
+    const Eigen::Vector3d c(d->xipos[3 * b], d->xipos[3 * b + 1], d->xipos[3 * b + 2]);
+    n_world += (c - T_ws.translation()).cross(Eigen::Vector3d(0, 0, m->body_mass[b] * kG));
+  }
+  EXPECT_LT((T_ws.linear() * w.head<3>() - n_world).norm(), 1e-9);
+}
+
+// Pushing the tool tip into a board with a known force (via MuJoCo's own
+// Jacobian) settles to a contact force equal to the push, and the sensor
+// reads push + tool weight.
+TEST(Plant, ContactForceMatchesPushAndSensor) {
+  SceneSpec spec;
+  spec.robot_urdf = kUrdf;
+  spec.contact.friction = 0.0;
+  Plant probe(spec);
+  probe.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
+  const Eigen::Vector3d p_tool = probe.T_world_tool().translation();
+  Surface board;
+  board.name = "board";
+  board.half_size_m = {0.01, 0.5, 0.5};  // thin in world x
+  board.p_world_m = p_tool + Eigen::Vector3d(spec.tool_tip_radius_m + 0.01 - 1e-4, 0.0, 0.0);
+  spec.surfaces.push_back(board);
+  Plant plant(spec);
+  plant.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
+
+  mjModel* m = const_cast<mjModel*>(plant.model());
+  mjData* d = plant.data();
+  // Joint damping integrated implicitly by MuJoCo settles the contact
+  // (explicit damping on the light wrist would be unstable at 0.5 ms).
+  for (int i = 0; i < m->nv; ++i) m->dof_damping[i] = 20.0;
+  const int tool = mj_name2id(m, mjOBJ_BODY, "tool");
+  const Eigen::Vector3d push(20.0, 0.0, 0.0);
+  std::vector<double> jacp(3 * static_cast<std::size_t>(m->nv));
+  Eigen::VectorXd tau(9);
+  // Means over the last second (the sensor also sees the small inertial
+  // load of any residual motion).
+  Vec6 c_mean = Vec6::Zero();
+  Eigen::Vector3d f_mean = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 4000; ++k) {  // 4 s at 1 ms
+    mj_jacBody(m, d, jacp.data(), nullptr, tool);
+    for (int i = 0; i < m->nv; ++i) {
+      double jtf = 0.0;
+      for (int r = 0; r < 3; ++r) jtf += jacp[static_cast<std::size_t>(r * m->nv + i)] * push(r);
+      tau(i) = d->qfrc_bias[i] + jtf;
+    }
+    plant.step(tau, 1e-3);
+    if (k >= 3000) {
+      c_mean += plant.contact_wrench_world() / 1000.0;
+      f_mean += plant.T_world_sensor().linear() * plant.sensor_wrench().tail<3>() / 1000.0;
+    }
+  }
+  EXPECT_NEAR(c_mean(3), 20.0, 1e-2);
+  EXPECT_NEAR(c_mean.tail<2>().norm(), 0.0, 1e-2);
+  EXPECT_NEAR(f_mean.x(), 20.0, 1e-2);
+  EXPECT_NEAR(f_mean.z(), 0.55 * kG, 1e-2);
+}
+
+TEST(Plant, MismatchAndErrors) {
+  SceneSpec spec;
+  spec.robot_urdf = kUrdf;
+  spec.mismatch.payload_kg = 1.0;
+  Plant plant(spec);
+  EXPECT_NEAR(plant.model()->body_mass[mj_name2id(plant.model(), mjOBJ_BODY, "tool")], 1.2, 1e-12);
+  spec.armature = {1.0, 2.0};
+  EXPECT_THROW(Plant{spec}, SceneError);
+  spec.armature.clear();
+  spec.tool_link = "no_such_link";
+  EXPECT_THROW(Plant{spec}, SceneError);
+  spec.robot_urdf = "config/robots/missing.urdf";
+  EXPECT_THROW(Plant{spec}, SceneError);
+}
+
+}  // namespace
+}  // namespace tandem::sim
