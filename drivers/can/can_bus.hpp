@@ -11,6 +11,12 @@
 
 namespace tandem::drivers {
 
+/// Acceptance filter as in SocketCAN: (frame.id & mask) == (id & mask).
+struct CanFilter {
+  std::uint32_t id = 0;
+  std::uint32_t mask = 0;
+};
+
 /// ISO 11898-1 fault confinement state of this node's controller.
 enum class BusState : std::uint8_t { kErrorActive, kErrorPassive, kBusOff };
 

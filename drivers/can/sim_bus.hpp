@@ -41,12 +41,6 @@ struct SimBusConfig {
   std::int64_t bus_off_restart_ns = 0;  ///< auto-restart after bus-off (0: only recover())
 };
 
-/// Acceptance filter as in SocketCAN: (frame.id & mask) == (id & mask).
-struct CanFilter {
-  std::uint32_t id = 0;
-  std::uint32_t mask = 0;
-};
-
 struct SimNodeStats {
   char name[32] = {};
   bool attached = false;

@@ -25,8 +25,10 @@ BusLayout one_classical_bus() {
   BusConfig b;
   b.name = "can0";
   for (std::uint8_t j = 1; j <= 6; ++j) {
-    l.nodes.push_back(arm_drive("j" + std::to_string(j), j));
-    b.nodes.push_back("j" + std::to_string(j));
+    std::string name = "j";  // appended, not "j" + ...: GCC 12 -O3 false -Wrestrict (PR 105329)
+    name += std::to_string(j);
+    l.nodes.push_back(arm_drive(name, j));
+    b.nodes.push_back(name);
   }
   NodeConfig base;
   base.name = "base";

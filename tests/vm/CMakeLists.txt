@@ -1,0 +1,13 @@
+# SocketCanBus against real SocketCAN: one statically linked gtest binary run
+# on vcan0/vcan1, inside one QEMU boot (tests/vm/run-vm-test -> scripts/vcan-vm)
+# unless the host has vcan itself. Label vm.
+if(TANDEM_SANITIZE OR TANDEM_TSAN)
+  # Sanitizer runtimes do not link statically; the release build runs these.
+  return()
+endif()
+add_executable(socketcan_vm_test socketcan_vm_test.cpp)
+target_link_libraries(socketcan_vm_test PRIVATE tandem::flags tandem::drivers GTest::gtest GTest::gtest_main)
+target_link_options(socketcan_vm_test PRIVATE -static)
+add_test(NAME vm.socketcan
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-vm-test $<TARGET_FILE:socketcan_vm_test> --gtest_brief=1)
+set_tests_properties(vm.socketcan PROPERTIES LABELS vm RUN_SERIAL TRUE TIMEOUT 600)
