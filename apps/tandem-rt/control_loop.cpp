@@ -98,6 +98,7 @@ void ControlLoop::run() noexcept {
   bool safe = false;
   LoopEnd why = LoopEnd::kStopped;
 
+  poll_gains();  // adopt the gains written before start (version 1) for cycle 0
   st.running.store(1, std::memory_order_release);
   base_ = rt::thread_guard_counts();  // everything after this line is the RT section
   clock_.start();

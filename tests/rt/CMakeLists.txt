@@ -5,3 +5,17 @@ tandem_gtest(rt_lockfree_test SOURCES spsc_ring_test.cpp seqlock_mailbox_test.cp
   LABELS "unit;tsan" TIMEOUT 120)
 # Links the allocation/lock interposition; only this test binary and tandem-rt do.
 tandem_gtest(rt_guard_test SOURCES guard_test.cpp LIBS tandem::rt_guard)
+
+# tandem-rt's loop and process tests. Their sources are in tests/integration/
+# (STYLE.md 23); they are declared here, next to the rt tests, so the shared
+# tests/integration/CMakeLists.txt needs no edit.
+if(TARGET tandem-rt)
+  tandem_gtest(rt_loop_test
+    SOURCES ${PROJECT_SOURCE_DIR}/tests/integration/rt_loop_test.cpp ${PROJECT_SOURCE_DIR}/apps/tandem-rt/control_loop.cpp
+    LIBS tandem::apps_common tandem::rt_guard LABELS integration TIMEOUT 60)
+  tandem_gtest(rt_process_test SOURCES ${PROJECT_SOURCE_DIR}/tests/integration/rt_process_test.cpp
+    LIBS tandem::apps_common tandem::rt LABELS timing TIMEOUT 120)
+  target_compile_definitions(rt_process_test PRIVATE TANDEM_RT_BIN="$<TARGET_FILE:tandem-rt>")
+  target_compile_options(rt_process_test PRIVATE -Wno-restrict)  # GCC bug 105329, see tests/apps
+  add_dependencies(rt_process_test tandem-rt)
+endif()

@@ -1,0 +1,165 @@
+// The real control loop of tandem-rt, in process, with the allocation/lock
+// guards linked: the real loop counts 0, a deliberately allocating
+// controller is caught, overruns raise the fault, gains arrive through the
+// mailbox, and every stop goes through the safe state.
+#include "apps/tandem-rt/control_loop.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rt/rt_thread.hpp"
+
+namespace tandem::apps {
+namespace {
+
+VehicleConfig test_vehicle(int overrun_limit) {
+  VehicleConfig v;
+  v.name = "loop_test_" + std::to_string(::getpid());
+  v.rt.period_ns = 1'000'000;
+  v.rt.overrun_limit = overrun_limit;
+  v.limits.tau_max.fill(50.0);
+  v.gains = default_gains();
+  return v;
+}
+
+struct Harness {
+  explicit Harness(const VehicleConfig& v, Controller& controller)
+      : tele_shm(rt::ShmRegion::create(shm::telemetry_shm_name(v.name), shm::kTelemetryLayout)),
+        gains_shm(rt::ShmRegion::create(shm::gains_shm_name(v.name), shm::kGainsLayout)),
+        telemetry(tele_shm.construct<shm::TelemetryRegion>()),
+        gains(gains_shm.construct<shm::GainsRegion>()),
+        loop(v, bus, controller, *telemetry, *gains, tele_shm) {
+    telemetry->timing.init();
+    gains->mailbox.write(shm::GainsMessage{0, v.gains});
+  }
+  /// Starts the loop without RT rights (not needed for these properties).
+  void start() {
+    rt::RtSetup s;
+    s.policy = rt::RightsPolicy::kBestEffort;
+    s.lock_memory = false;
+    s.heap_prefault_bytes = 0;
+    (void)thread.start(s, &ControlLoop::run_thunk, &loop);
+  }
+  /// Pops everything available into `out`.
+  void drain(std::vector<shm::TelemetrySample>& out) {
+    shm::TelemetrySample x;
+    while (telemetry->ring.pop(x)) out.push_back(x);
+  }
+  void wait_finished() {
+    while (!loop.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    thread.join();
+  }
+
+  rt::ShmRegion tele_shm;
+  rt::ShmRegion gains_shm;
+  shm::TelemetryRegion* telemetry;
+  shm::GainsRegion* gains;
+  NullBus bus;
+  ControlLoop loop;
+  rt::RtThread thread;
+};
+
+void expect_safe_tail(const std::vector<shm::TelemetrySample>& s) {
+  ASSERT_GE(s.size(), static_cast<std::size_t>(ControlLoop::kSafeCycles));
+  for (std::size_t i = s.size() - ControlLoop::kSafeCycles; i < s.size(); ++i) {
+    EXPECT_NE(s[i].fault_bits & shm::kFaultSafeStop, 0u) << "cycle " << s[i].cycle;
+    for (double tau : s[i].tau_cmd_Nm) EXPECT_EQ(tau, 0.0) << "zero torque + brakes";
+  }
+}
+
+TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
+  const VehicleConfig v = test_vehicle(1000);  // overruns from machine noise must not stop this test
+  ZeroTorqueController controller;
+  Harness h(v, controller);
+  h.start();
+  std::vector<shm::TelemetrySample> samples;
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  GainValues g = default_gains();
+  g[0] = 123.0;
+  h.gains->mailbox.write(shm::GainsMessage{7, g});  // version 2
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  h.drain(samples);
+  h.loop.request_stop();
+  h.wait_finished();
+  h.drain(samples);
+
+  EXPECT_EQ(h.loop.end(), LoopEnd::kStopped);
+  EXPECT_EQ(h.loop.rt_counts().allocations, 0u);
+  EXPECT_EQ(h.loop.rt_counts().frees, 0u);
+  EXPECT_EQ(h.loop.rt_counts().locks, 0u);
+  ASSERT_GT(samples.size(), 200u);
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    ASSERT_EQ(samples[i].cycle, samples[i - 1].cycle + 1) << "no sample lost (nothing dropped)";
+  }
+  EXPECT_EQ(samples.front().gains_version, 1u) << "the vehicle file's gains";
+  EXPECT_EQ(samples.back().gains_version, 2u) << "the mailbox write was adopted";
+  EXPECT_EQ(h.telemetry->status.gains_version.load(), 2u);
+  EXPECT_EQ(samples.back().rt_allocations, 0u);
+  EXPECT_EQ(h.telemetry->ring.dropped(), 0u);
+  EXPECT_EQ(h.telemetry->timing.of(rt::Phase::kWakeup).count(), samples.size());
+  expect_safe_tail(samples);
+  EXPECT_EQ(h.tele_shm.header().heartbeat.load(), samples.size());
+}
+
+class AllocatingController final : public Controller {
+ public:
+  Command update(const RobotState&, const GainValues&, double) noexcept override {
+    sink_ = new int(1);  // the bug the guard must catch
+    delete sink_;
+    return {};
+  }
+
+ private:
+  int* volatile sink_ = nullptr;
+};
+
+TEST(ControlLoop, AllocatingControllerIsCaughtAndStopsSafely) {
+  const VehicleConfig v = test_vehicle(1000);
+  AllocatingController controller;
+  Harness h(v, controller);
+  h.start();
+  h.wait_finished();  // stops on its own: the first allocation is a fault
+  std::vector<shm::TelemetrySample> samples;
+  h.drain(samples);
+  EXPECT_EQ(h.loop.end(), LoopEnd::kFault);
+  EXPECT_GE(h.loop.rt_counts().allocations, 1u);
+  EXPECT_GE(h.loop.rt_counts().frees, 1u);
+  EXPECT_NE(h.telemetry->status.fault_bits.load() & shm::kFaultRtAllocation, 0u);
+  ASSERT_FALSE(samples.empty());
+  EXPECT_GE(samples.back().rt_allocations, 1u) << "the counters are published in telemetry";
+  expect_safe_tail(samples);
+}
+
+class SlowController final : public Controller {
+ public:
+  Command update(const RobotState&, const GainValues&, double) noexcept override {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::microseconds(2500);
+    while (std::chrono::steady_clock::now() < end) {
+    }
+    return {};
+  }
+};
+
+TEST(ControlLoop, ConsecutiveOverrunsRaiseTheFault) {
+  const VehicleConfig v = test_vehicle(3);
+  SlowController controller;  // 2.5 periods of work: every cycle overruns
+  Harness h(v, controller);
+  h.start();
+  h.wait_finished();
+  std::vector<shm::TelemetrySample> samples;
+  h.drain(samples);
+  EXPECT_EQ(h.loop.end(), LoopEnd::kFault);
+  EXPECT_NE(h.telemetry->status.fault_bits.load() & shm::kFaultOverrun, 0u);
+  EXPECT_GE(h.loop.clock().overruns(), 3u);
+  EXPECT_GE(h.loop.clock().skipped_periods(), 2 * h.loop.clock().overruns())
+      << "missed periods skipped, not run";
+  expect_safe_tail(samples);
+}
+
+}  // namespace
+}  // namespace tandem::apps

@@ -1,0 +1,222 @@
+// tandem-rt as a process: --check-rt over 10 s, missing rights under both
+// policies, SIGTERM through the safe state, a second instance, a stale
+// region, a bad vehicle file. Each case checks its message and exit code.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apps/common/shm_layout.hpp"
+#include "apps/tandem-rt/control_loop.hpp"
+#include "apps/tandem-rt/exit_codes.hpp"
+#include "tests/apps/vehicle_test_util.hpp"
+#include "tests/rt/drop_rights.hpp"
+
+namespace tandem::apps {
+namespace {
+
+namespace ex = rt_exit;
+
+/// A vehicle file with a name of its own (shm names are per vehicle).
+struct TestVehicle {
+  explicit TestVehicle(const std::string& tag) {
+    name = "rtproc_" + tag + "_" + std::to_string(::getpid());
+    std::string text = testing::read_text("config/vehicles/romeo.toml");
+    const std::string from = "name = \"romeo\"";
+    text.replace(text.find(from), from.size(), "name = \"" + name + "\"");
+    // Machine noise must not end these runs: a high overrun limit.
+    const std::string ov = "overrun_limit = 5";
+    text.replace(text.find(ov), ov.size(), "overrun_limit = 1000");
+    path = dir.write(name + ".toml", text);
+  }
+  testing::VehicleDir dir;
+  std::string name;
+  std::string path;
+};
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+class Proc {
+ public:
+  Proc(const std::vector<std::string>& args, bool drop_rights) {
+    char out_t[] = "/tmp/tandem-rtproc-out-XXXXXX";
+    char err_t[] = "/tmp/tandem-rtproc-err-XXXXXX";
+    const int out_fd = ::mkstemp(out_t);
+    const int err_fd = ::mkstemp(err_t);
+    out_path_ = out_t;
+    err_path_ = err_t;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(out_fd, 1);
+      ::dup2(err_fd, 2);
+      if (drop_rights && tandem::rt::testing::drop_rt_rights() != 0) ::_exit(90);
+      std::vector<char*> argv;
+      std::string bin = TANDEM_RT_BIN;
+      argv.push_back(bin.data());
+      std::vector<std::string> copy = args;
+      for (auto& a : copy) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(bin.c_str(), argv.data());
+      ::_exit(91);
+    }
+    ::close(out_fd);
+    ::close(err_fd);
+  }
+  ~Proc() {
+    if (pid_ > 0 && code_ < 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    ::unlink(out_path_.c_str());
+    ::unlink(err_path_.c_str());
+  }
+  Proc(const Proc&) = delete;
+  Proc& operator=(const Proc&) = delete;
+
+  [[nodiscard]] pid_t pid() const { return pid_; }
+  Result wait() {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return {code_, testing::read_text(out_path_), testing::read_text(err_path_)};
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int code_ = -1;
+  std::string out_path_, err_path_;
+};
+
+Result run(const std::vector<std::string>& args, bool drop_rights = false) {
+  Proc p(args, drop_rights);
+  return p.wait();
+}
+
+bool contains(const std::string& s, const std::string& what) {
+  return s.find(what) != std::string::npos;
+}
+
+/// Attaches to a running tandem-rt's telemetry (retrying while it starts).
+std::optional<rt::ShmRegion> attach_telemetry(const std::string& vehicle) {
+  for (int i = 0; i < 200; ++i) {
+    try {
+      return rt::ShmRegion::attach(shm::telemetry_shm_name(vehicle), shm::kTelemetryLayout);
+    } catch (const rt::ShmError&) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  return std::nullopt;
+}
+
+TEST(TandemRt, CheckRtTenSecondsCountsZero) {
+  const TestVehicle v("check");
+  const Result r = run({"--check-rt", "--vehicle", v.path, "--rights", "best_effort"});
+  EXPECT_EQ(r.code, ex::kOk) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "check-rt: OK: 0 allocations, 0 locks in the RT section after start")) << r.out;
+  EXPECT_TRUE(contains(r.out, "RT section after start: 0 allocations, 0 frees, 0 locks")) << r.out;
+  // About 10 000 cycles in 10 s; generous bounds (overruns skip periods).
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("tandem-rt " + v.name + ": ([0-9]+) cycles in")))
+      << r.out;
+  const auto n = std::stoull(m[1].str());
+  EXPECT_GT(n, 8000u) << r.out;
+  EXPECT_LT(n, 10100u) << r.out;
+  EXPECT_TRUE(contains(r.out, "wakeup ")) << "per-phase summary printed";
+}
+
+TEST(TandemRt, EnforceWithoutRightsExits4NamingWhatIsMissing) {
+  const TestVehicle v("enforce");
+  const Result r = run({"--vehicle", v.path, "--seconds", "1"}, /*drop_rights=*/true);
+  EXPECT_EQ(r.code, ex::kRights) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "tandem-rt: real-time rights missing (rights policy: enforce):")) << r.err;
+  EXPECT_TRUE(contains(r.err, "SCHED_FIFO priority 80: Operation not permitted")) << r.err;
+  EXPECT_TRUE(contains(r.err, "refusing to run vehicle " + v.name)) << r.err;
+}
+
+TEST(TandemRt, BestEffortWithoutRightsWarnsAndRuns) {
+  const TestVehicle v("besteffort");
+  const Result r = run({"--vehicle", v.path, "--seconds", "1", "--rights", "best_effort"}, true);
+  EXPECT_EQ(r.code, ex::kOk) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "WARNING: running WITHOUT full real-time rights (rights policy: best_effort)"))
+      << r.err;
+  EXPECT_TRUE(contains(r.err, "WARNING:   missing SCHED_FIFO priority 80")) << r.err;
+  EXPECT_TRUE(contains(r.out, "SCHED_OTHER on core 1")) << "reports what it actually got\n" << r.out;
+}
+
+TEST(TandemRt, SigtermDrivesToTheSafeStateThenExits) {
+  const TestVehicle v("sigterm");
+  Proc p({"--vehicle", v.path, "--rights", "best_effort"}, false);
+  auto region = attach_telemetry(v.name);
+  ASSERT_TRUE(region.has_value()) << "tandem-rt did not create its telemetry region";
+  auto* t = region->as<shm::TelemetryRegion>();
+  while (t->status.cycles.load() < 100) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::vector<shm::TelemetrySample> s;
+  shm::TelemetrySample x;
+  while (t->ring.pop(x)) s.clear();  // keep only what comes after the signal
+  ::kill(p.pid(), SIGTERM);
+  const Result r = p.wait();
+  while (t->ring.pop(x)) s.push_back(x);  // our mapping outlives the unlinked region
+  EXPECT_EQ(r.code, ex::kOk) << r.err;
+  EXPECT_TRUE(contains(r.out, "Terminated: driving to the safe state")) << r.out;
+  EXPECT_TRUE(contains(r.out, "phase        p50 us")) << r.out;
+  ASSERT_GE(s.size(), static_cast<std::size_t>(ControlLoop::kSafeCycles));
+  for (std::size_t i = s.size() - ControlLoop::kSafeCycles; i < s.size(); ++i) {
+    EXPECT_NE(s[i].fault_bits & shm::kFaultSafeStop, 0u);
+  }
+  EXPECT_EQ(t->status.running.load(), 0u);
+}
+
+TEST(TandemRt, SecondInstanceOfAVehicleExits5) {
+  const TestVehicle v("twice");
+  Proc first({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "5"}, false);
+  ASSERT_TRUE(attach_telemetry(v.name).has_value());
+  const Result r = run({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "1"});
+  EXPECT_EQ(r.code, ex::kShm) << r.err;
+  EXPECT_TRUE(contains(r.err, "shm /tandem-" + v.name + "-telemetry: in use by running writer pid " +
+                                  std::to_string(first.pid())))
+      << r.err;
+  ::kill(first.pid(), SIGINT);
+  EXPECT_EQ(first.wait().code, ex::kOk);
+}
+
+TEST(TandemRt, StaleRegionOfADeadInstanceIsReplaced) {
+  const TestVehicle v("stale");
+  Proc first({"--vehicle", v.path, "--rights", "best_effort"}, false);
+  ASSERT_TRUE(attach_telemetry(v.name).has_value());
+  ::kill(first.pid(), SIGKILL);  // dies without unlinking its regions
+  (void)first.wait();
+  const Result r = run({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "0.5"});
+  EXPECT_EQ(r.code, ex::kOk) << r.err;
+  EXPECT_TRUE(contains(r.err, "tandem-rt: /tandem-" + v.name +
+                                  "-telemetry: replaced a stale region of dead writer pid " +
+                                  std::to_string(first.pid())))
+      << r.err;
+}
+
+TEST(TandemRt, BadVehicleFileExits3WithEveryProblem) {
+  testing::VehicleDir dir;
+  std::string text = testing::read_text("config/vehicles/romeo.toml");
+  text.replace(text.find("priority = 80"), 13, "priority = 800");
+  text.replace(text.find("period_us = 1000"), 16, "period_us = 1000\nperiod_ms = 1");
+  const std::string path = dir.write("bad.toml", text);
+  const Result r = run({"--vehicle", path});
+  EXPECT_EQ(r.code, ex::kConfig);
+  EXPECT_TRUE(contains(r.err, path + ":9: rt.priority: out of range: 800 (allowed: 1..99)")) << r.err;
+  EXPECT_TRUE(contains(r.err, path + ":11: rt.period_ms: unknown key")) << r.err;
+}
+
+}  // namespace
+}  // namespace tandem::apps
