@@ -14,6 +14,17 @@ using testing::VehicleDir;
 
 const std::string kRomeo = testing::read_text("config/vehicles/romeo.toml");
 
+/// Only the required fields.
+const std::string kMinimal = R"(name = "mini"
+[robot]
+urdf = "../robots/xr4000_puma560.urdf"
+[limits]
+q_min = [-1, -1, -1, -1, -1, -1, -1, -1, -1]
+q_max = [1, 1, 1, 1, 1, 1, 1, 1, 1]
+dq_max = [1, 1, 1, 1, 1, 1, 1, 1, 1]
+tau_max = [1, 1, 1, 1, 1, 1, 1, 1, 1]
+)";
+
 /// Replaces the first occurrence of `from` in `text` (the test fails if absent,
 /// so a changed vehicle file cannot make a test vacuous).
 std::string replace(std::string text, const std::string& from, const std::string& to) {
@@ -70,16 +81,7 @@ TEST(VehicleConfig, ShippedFilesLoad) {
 
 TEST(VehicleConfig, DefaultsFillOmittedFields) {
   const VehicleDir dir;
-  const std::string minimal = R"(name = "mini"
-[robot]
-urdf = "../robots/xr4000_puma560.urdf"
-[limits]
-q_min = [-1, -1, -1, -1, -1, -1, -1, -1, -1]
-q_max = [1, 1, 1, 1, 1, 1, 1, 1, 1]
-dq_max = [1, 1, 1, 1, 1, 1, 1, 1, 1]
-tau_max = [1, 1, 1, 1, 1, 1, 1, 1, 1]
-)";
-  const VehicleConfig c = load_vehicle(dir.write("mini.toml", minimal));
+  const VehicleConfig c = load_vehicle(dir.write("mini.toml", kMinimal));
   EXPECT_EQ(c.rt.priority, 80);
   EXPECT_EQ(c.rt.overrun_limit, 5);
   EXPECT_EQ(c.rt.rights, RightsPolicy::kEnforce);
@@ -219,14 +221,15 @@ TEST(VehicleConfig, EveryProblemOfAFileIsReported) {
 
 TEST(VehicleConfig, BusesAndNodesAreKeptWithSourceLines) {
   const VehicleDir dir;
-  const std::string text = kRomeo + "\n[buses.can0]\nbitrate = 1000000\n\n[nodes.j1]\nbus = \"can0\"\n";
+  // kMinimal, not romeo.toml: the shipped files have [buses]/[nodes] of their own.
+  const std::string text = kMinimal + "\n[buses.can0]\nbitrate = 1000000\n\n[nodes.j1]\nbus = \"can0\"\n";
   const VehicleConfig c = load_vehicle(dir.write("can.toml", text));
   ASSERT_NE(c.doc, nullptr);
   const toml::node* bus = c.doc->at_path("nodes.j1.bus").node();
   ASSERT_NE(bus, nullptr);
   EXPECT_EQ(schema::line_of(*bus), line_starting(text, "bus = \"can0\""));
   // ... but they must still be tables.
-  EXPECT_NE(load_error(dir, replace(kRomeo, "name = \"romeo\"", "name = \"romeo\"\nbuses = 3"))
+  EXPECT_NE(load_error(dir, replace(kMinimal, "name = \"mini\"", "name = \"mini\"\nbuses = 3"))
                 .find("buses: wrong type: expected a table [buses]"),
             std::string::npos);
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "apps/common/vehicle_config.hpp"
+#include "tests/apps/vehicle_test_util.hpp"
 
 namespace tandem::apps::schema {
 namespace {
@@ -77,6 +78,13 @@ TEST(Schema, EveryDefaultIsInsideItsRange) {
       }
     }
   }
+}
+
+TEST(Schema, DocumentationIsGeneratedFromTheSchema) {
+  const std::string doc = testing::read_text("docs/vehicle-file.md");
+  ASSERT_FALSE(doc.empty());
+  EXPECT_NE(doc.find(vehicle_schema::markdown()), std::string::npos)
+      << "docs/vehicle-file.md is stale: regenerate its Fields section with tandem-rt --print-schema";
 }
 
 }  // namespace
