@@ -33,6 +33,10 @@ class RtLink {
   /// boundary and echoes the returned version in lcmt_state.gains_version.
   [[nodiscard]] virtual std::int64_t write_gains(const GainValues& gains) = 0;
 
+  /// The cycle tandem-rt is in now (not the latest sample read): what a
+  /// request's arrival is measured against. -1 if unknown.
+  [[nodiscard]] virtual std::int64_t current_cycle() = 0;
+
   /// False once tandem-rt has gone (its heartbeat stopped or its pid died).
   [[nodiscard]] virtual bool rt_alive() = 0;
 };

@@ -24,7 +24,7 @@ SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, GainsGate gate)
 
 void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
   tandem::lcmt_state s;
-  while (rt_.pop_state(s)) {
+  for (int n = 0; n < config_.max_per_step && rt_.pop_state(s); ++n) {
     last_cycle_ = s.cycle;
     seen_version_ = s.gains_version;
     double dq_max = 0.0;
@@ -76,7 +76,8 @@ void SideCore::on_gains(const void* data, std::size_t size, std::int64_t now_us,
     }
   }
   tandem::lcmt_gains_ack ack = make_ack(gate_, seq, v, v.ok() ? v.next : running_);
-  ack.cycle_received = last_cycle_;
+  const std::int64_t rt_cycle = rt_.current_cycle();
+  ack.cycle_received = rt_cycle >= 0 ? rt_cycle : last_cycle_;
   count_verdict(v.reason);
   const bool is_set = d.reason == GainsReason::kOk && d.request.op == static_cast<std::int8_t>(GainsOp::kSet);
   if (!v.ok() || !is_set) {

@@ -25,6 +25,11 @@ struct SideConfig {
   std::int64_t timing_period_us = 100'000;  ///< _TIMING at 10 Hz
   std::int64_t ack_timeout_us = 200'000;    ///< RT must adopt gains within this, else not_applied
   double moving_threshold = 0.01;           ///< max |dq| (rad/s, m/s) above which the robot moves
+  /// Samples published per step at most. step() runs about every 1 ms, so a
+  /// backlog (after a restart the ring holds 4 s) drains at ~3 kHz instead of
+  /// one burst of thousands of datagrams that overflows subscribers' socket
+  /// buffers (measured: most of a 4096-sample burst lost on loopback).
+  int max_per_step = 3;
 };
 
 struct SideCounters {

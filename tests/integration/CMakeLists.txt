@@ -16,3 +16,11 @@ if(TARGET tandem_types_jar)
             $<TARGET_FILE:lcm_spy_pub>)
   set_tests_properties(lcm_spy.decodes_state_under_xvfb PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
+
+add_executable(side_gap_counter side_gap_counter.cpp)
+target_link_libraries(side_gap_counter PRIVATE tandem::flags tandem::side_common CLI11::CLI11)
+if(TARGET tandem-rt AND TARGET tandem-side)
+  add_test(NAME side.telemetry_60s_kill_restart
+    COMMAND ${TANDEM_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/side_telemetry_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(side.telemetry_60s_kill_restart PROPERTIES LABELS integration TIMEOUT 150 RUN_SERIAL TRUE)
+endif()

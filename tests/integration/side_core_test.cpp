@@ -309,5 +309,21 @@ TEST_F(SideCoreTest, AtRestOnlyGainRefusedWhileMoving) {
   EXPECT_TRUE(ok->accepted) << ok->reason;
 }
 
+TEST_F(SideCoreTest, BacklogIsPacedNotBurst) {
+  start();
+  rt_.run_cycles(30);  // a backlog, as after a restart of tandem-side
+  core_->step(realtime_us(), 1000);
+  settle();
+  EXPECT_EQ(in_.states.size(), 3u);
+  for (int i = 0; i < 20; ++i) {
+    core_->step(realtime_us(), 2000 + i * 1000);
+  }
+  settle();
+  ASSERT_EQ(in_.states.size(), 30u);  // all of it, in order, over 10 steps
+  for (std::size_t i = 0; i < in_.states.size(); ++i) {
+    EXPECT_EQ(in_.states[i].cycle, static_cast<std::int64_t>(i + 1));
+  }
+}
+
 }  // namespace
 }  // namespace tandem::apps

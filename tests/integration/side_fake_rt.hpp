@@ -61,6 +61,7 @@ class FakeRt final : public RtLink {
     mailbox_ = g;
     return ++mailbox_version_;
   }
+  std::int64_t current_cycle() override { return cycle_; }
   bool rt_alive() override { return alive; }
 
   [[nodiscard]] const GainValues& gains() const { return gains_; }

@@ -1,0 +1,182 @@
+// tandem-side: the non-RT side process of one vehicle. Attaches to
+// tandem-rt's shared memory, publishes TANDEM_<VEHICLE>_STATE / _TIMING /
+// _FAULT over LCM and answers _GAINS requests (validated, authenticated,
+// acked with the cycle they took effect). It may be stopped and restarted at
+// any time; tandem-rt never waits for it.
+//   tandem-side --vehicle-file config/vehicles/romeo.toml [--lcm-url URL]
+//               [--decimation N] [--gains-key FILE | --allow-unsigned-gains]
+//               [--seq-file FILE] [--duration-s S] [--exit-with-rt]
+// When tandem-rt goes away it waits (--attach-wait-s) for the next one.
+// Exit: 0 on SIGINT/SIGTERM or after --duration-s, 1 on setup errors (or no
+// tandem-rt within the wait), 4 when tandem-rt goes away (with --exit-with-rt).
+#include <poll.h>
+#include <sys/resource.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "apps/common/config_error.hpp"
+#include "apps/common/gains_auth.hpp"
+#include "apps/common/vehicle_config.hpp"
+#include "apps/side_common/channels.hpp"
+#include "apps/tandem-side/shm_rt_link.hpp"
+#include "apps/tandem-side/side_core.hpp"
+
+namespace {
+
+using namespace tandem::apps;
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int) {
+  g_stop.store(true);
+}
+
+std::int64_t realtime_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+std::int64_t mono_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+std::int64_t cpu_us() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1'000'000LL + ru.ru_utime.tv_usec + ru.ru_stime.tv_usec;
+}
+
+struct GainsHandler {
+  SideCore* core = nullptr;
+  void on(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    core->on_gains(rbuf->data, rbuf->data_size, realtime_us(), mono_us());
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tandem-side: LCM telemetry and gains for one vehicle"};
+  std::string vehicle_file;
+  std::string url;
+  int decimation = 0;
+  std::string key_file;
+  std::string seq_file;
+  bool allow_unsigned = false;
+  bool exit_with_rt = false;
+  double duration_s = 0.0;
+  double attach_wait_s = 10.0;
+  app.add_option("--vehicle-file,-c", vehicle_file, "the vehicle file tandem-rt runs (name, [lcm], [gains])")
+      ->required();
+  app.add_option("--lcm-url", url, "LCM URL (default: [lcm] url of the vehicle file)");
+  app.add_option("--decimation", decimation, "publish every N-th cycle (default: [lcm] telemetry_decimation)")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--gains-key", key_file, "the vehicle's gains key file (tandem-gains keygen)");
+  app.add_flag("--allow-unsigned-gains", allow_unsigned, "LAB BENCH ONLY: accept unsigned gains requests");
+  app.add_option("--seq-file", seq_file,
+                 "where the last accepted sequence number is kept (default: <gains-key>.seq)");
+  app.add_option("--duration-s", duration_s, "stop after this many seconds (0: run until signalled)");
+  app.add_option("--attach-wait-s", attach_wait_s, "how long to wait for tandem-rt's shared memory")
+      ->capture_default_str();
+  app.add_flag("--exit-with-rt", exit_with_rt,
+               "exit (code 4) when tandem-rt goes away instead of waiting for it");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const VehicleConfig vehicle = load_vehicle(vehicle_file);
+    SideConfig cfg;
+    cfg.vehicle = vehicle.name;
+    cfg.decimation = decimation > 0 ? decimation : vehicle.lcm.telemetry_decimation;
+    if (url.empty()) {
+      url = vehicle.lcm.url;
+    }
+    GainsGateConfig gc;
+    gc.vehicle = vehicle.name;
+    gc.allow_unsigned = allow_unsigned;
+    if (!key_file.empty()) {
+      gc.key = read_gains_key(key_file);
+    }
+    if (seq_file.empty()) {
+      seq_file = !key_file.empty() ? key_file + ".seq" : "/tmp/tandem-" + vehicle.name + "-gains.seq";
+    }
+    if (allow_unsigned) {
+      std::fprintf(stderr, "tandem-side: %s\n", GainsGate(gc, SequenceStore(seq_file)).warning().c_str());
+    }
+
+    lcm::LCM lcm(url);
+    if (!lcm.good()) {
+      throw ConfigError("LCM: cannot open " + url + " (no multicast route? run scripts/lcm-route)");
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const std::int64_t start = mono_us();
+    const auto out_of_time = [&](std::int64_t now) {
+      return duration_s > 0.0 && static_cast<double>(now - start) > duration_s * 1e6;
+    };
+
+    // One pass per tandem-rt lifetime: when it goes away, wait for the next.
+    while (!g_stop.load() && !out_of_time(mono_us())) {
+      std::unique_ptr<RtLink> rt = attach_rt(vehicle.name, vehicle.gains, attach_wait_s);
+      SideCore core(cfg, *rt, lcm, GainsGate(gc, SequenceStore(seq_file)));
+      GainsHandler handler{&core};
+      lcm::Subscription* sub = lcm.subscribe(channel(vehicle.name, "GAINS"), &GainsHandler::on, &handler);
+      std::fprintf(stderr, "tandem-side: %s attached, publishing on %s (decimation %d)\n",
+                   vehicle.name.c_str(), url.c_str(), cfg.decimation);
+
+      std::int64_t cpu_mark = cpu_us();
+      std::int64_t wall_mark = mono_us();
+      pollfd pfd{lcm.getFileno(), POLLIN, 0};
+      bool rt_gone = false;
+      while (!g_stop.load() && !rt_gone) {
+        // 1 ms poll: the ring holds 4 s of samples, so this bounds the
+        // telemetry latency without spinning a core.
+        if (::poll(&pfd, 1, 1) > 0 && (pfd.revents & POLLIN) != 0) {
+          lcm.handle();
+        }
+        const std::int64_t now_mono = mono_us();
+        core.step(realtime_us(), now_mono);
+        if (now_mono - wall_mark >= 1'000'000) {
+          const std::int64_t cpu = cpu_us();
+          core.set_cpu_percent(static_cast<float>(100.0 * static_cast<double>(cpu - cpu_mark) /
+                                                  static_cast<double>(now_mono - wall_mark)));
+          cpu_mark = cpu;
+          wall_mark = now_mono;
+          rt_gone = !rt->rt_alive();
+        }
+        if (out_of_time(now_mono)) {
+          break;
+        }
+      }
+      core.step(realtime_us(), mono_us());  // what is left in the ring
+      lcm.unsubscribe(sub);
+      const SideCounters& c = core.counters();
+      std::fprintf(stderr,
+                   "tandem-side: published %lld states, %lld lcm errors, gains %lld accepted / %lld rejected "
+                   "(%lld auth)\n",
+                   static_cast<long long>(c.published), static_cast<long long>(c.lcm_errors),
+                   static_cast<long long>(c.gains_accepted), static_cast<long long>(c.gains_rejected),
+                   static_cast<long long>(c.gains_auth_failed));
+      if (rt_gone) {
+        std::fprintf(stderr, "tandem-side: tandem-rt of %s is gone\n", vehicle.name.c_str());
+        if (exit_with_rt) {
+          return 4;
+        }
+      } else {
+        break;
+      }
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tandem-side: %s\n", e.what());
+    return 1;
+  }
+}
