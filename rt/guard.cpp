@@ -6,6 +6,7 @@
 #include <dlfcn.h>
 #include <pthread.h>
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdlib>
 #include <new>
@@ -74,9 +75,9 @@ void* aligned_alloc(std::size_t a, std::size_t n) {
 }
 int posix_memalign(void** out, std::size_t a, std::size_t n) {
   ++t_allocations;
-  if (a < sizeof(void*) || (a & (a - 1)) != 0) return 22;  // EINVAL
+  if (a < sizeof(void*) || (a & (a - 1)) != 0) return EINVAL;
   void* p = __libc_memalign(a, n);
-  if (p == nullptr) return 12;  // ENOMEM
+  if (p == nullptr) return ENOMEM;
   *out = p;
   return 0;
 }

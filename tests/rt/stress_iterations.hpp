@@ -1,17 +1,12 @@
 #pragma once
-// Operation counts of the two-thread stress tests. 10^7 by default (the
-// issue's figure). Under ThreadSanitizer every atomic access goes through the
-// runtime (~20-50x slower on this 2-core VM), so the count is scaled to 1e6
-// there to keep the test near the ~60 s budget; TSan's job in that build is
-// to see the interleavings, which a shorter run on 2 cores still covers.
+// Operation count of the two-thread stress tests: 10^7 (the figure)
+// in every build. Measured on the 2-core VM: ~4 s in release, ~22 s under
+// ThreadSanitizer (the threads yield when the ring is full/empty, so a loaded
+// machine runs the other side instead of a spin).
 #include <cstdint>
 
 namespace tandem::rt::testing {
 
-#if defined(__SANITIZE_THREAD__)
-inline constexpr std::uint64_t kStressOps = 1'000'000;
-#else
 inline constexpr std::uint64_t kStressOps = 10'000'000;
-#endif
 
 }  // namespace tandem::rt::testing
