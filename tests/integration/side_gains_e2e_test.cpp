@@ -1,0 +1,299 @@
+// The gains matrix end to end: the real tandem-rt (null bus, 1 kHz) and
+// tandem-side processes, requests sent as LCM bytes and through tandem-gains.
+// Every bad request gets its specific ack reason and leaves the running gains
+// (ack values, gains_version in telemetry) unchanged; the accepted one runs
+// within 2 cycles of its arrival and shows up in telemetry at that cycle.
+// Runs inside side_netns_run.sh; binaries are passed as compile definitions.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apps/common/gains_auth.hpp"
+#include "apps/side_common/channels.hpp"
+#include "apps/side_common/gains_codec.hpp"
+#include "tandem/lcmt_gains_ack.hpp"
+#include "tandem/lcmt_state.hpp"
+
+extern char** environ;
+
+namespace tandem::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::int64_t realtime_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> args;
+  for (const std::string& a : argv) {
+    args.push_back(const_cast<char*>(a.c_str()));
+  }
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ) != 0) {
+    pid = -1;
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+/// Runs a command to completion; returns its exit status and output.
+std::pair<int, std::string> run(const std::vector<std::string>& argv, const fs::path& log) {
+  const pid_t pid = spawn(argv, log);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(log)};
+}
+
+struct Inbox {
+  std::vector<tandem::lcmt_gains_ack> acks;
+  std::vector<tandem::lcmt_state> states;
+  void ack(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_gains_ack* m) {
+    acks.push_back(*m);
+  }
+  void state(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_state* m) {
+    states.push_back(*m);
+  }
+};
+
+class SideGainsE2E : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("tandem_side_e2e_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    key_path_ = dir_ / "romeo.key";
+    key_ = generate_gains_key();
+    write_gains_key(key_path_, key_);
+    rt_pid_ = spawn({TANDEM_RT_BIN, "--vehicle", TANDEM_SOURCE_DIR "/config/vehicles/romeo.toml", "--rights",
+                     "best_effort", "--seconds", "60"},
+                    dir_ / "rt.log");
+    side_pid_ = spawn({TANDEM_SIDE_BIN, "-c", TANDEM_SOURCE_DIR "/config/vehicles/romeo.toml", "--gains-key",
+                       key_path_.string()},
+                      dir_ / "side.log");
+  }
+  static void TearDownTestSuite() {
+    for (const pid_t p : {side_pid_, rt_pid_}) {
+      if (p > 0) {
+        ::kill(p, SIGTERM);
+        int st = 0;
+        ::waitpid(p, &st, 0);
+      }
+    }
+    fs::remove_all(dir_);
+  }
+
+  void SetUp() override {
+    ASSERT_GT(rt_pid_, 0);
+    ASSERT_GT(side_pid_, 0);
+    ASSERT_TRUE(lcm_.good()) << "no multicast route (run under side_netns_run.sh)";
+    lcm_.subscribe(channel("romeo", "GAINS_ACK"), &Inbox::ack, &in_);
+    lcm::Subscription* s = lcm_.subscribe(channel("romeo", "STATE"), &Inbox::state, &in_);
+    s->setQueueCapacity(100000);
+    // Telemetry flowing = both processes are up.
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (in_.states.size() < 50 && std::chrono::steady_clock::now() < end) {
+      lcm_.handleTimeout(20);
+    }
+    ASSERT_GE(in_.states.size(), 50u) << "no telemetry\n"
+                                      << slurp(dir_ / "rt.log") << slurp(dir_ / "side.log");
+  }
+
+  void pump(int ms) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    while (std::chrono::steady_clock::now() < end) {
+      lcm_.handleTimeout(5);
+    }
+  }
+
+  std::optional<tandem::lcmt_gains_ack> exchange(const std::vector<std::uint8_t>& bytes, std::int64_t seq) {
+    const std::size_t before = in_.acks.size();
+    lcm_.publish(channel("romeo", "GAINS"), bytes.data(), static_cast<unsigned>(bytes.size()));
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (std::chrono::steady_clock::now() < end) {
+      lcm_.handleTimeout(5);
+      for (std::size_t i = before; i < in_.acks.size(); ++i) {
+        if (in_.acks[i].seq == seq) {
+          return in_.acks[i];
+        }
+      }
+    }
+    return std::nullopt;
+  }
+
+  GainsRequest request(std::vector<std::string> names, std::vector<double> values, bool sign = true) {
+    GainsRequest r;
+    r.stamp_us = realtime_us();
+    r.seq = r.stamp_us;
+    r.vehicle = "romeo";
+    r.names = std::move(names);
+    r.values = std::move(values);
+    if (sign) {
+      sign_request(r, key_);
+    }
+    return r;
+  }
+  static std::vector<std::uint8_t> bytes_of(const GainsRequest& r) { return encode_lcm(to_lcm(r)); }
+
+  static inline fs::path dir_;
+  static inline fs::path key_path_;
+  static inline GainsKey key_{};
+  static inline pid_t rt_pid_ = -1;
+  static inline pid_t side_pid_ = -1;
+  lcm::LCM lcm_{std::string(kDefaultLcmUrl)};
+  Inbox in_;
+};
+
+TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
+  const std::int64_t v0 = in_.states.back().gains_version;
+  const GainValues g0 = default_gains();  // romeo.toml holds the THEORY.md defaults
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+
+  // Accepted first (and replayed last): every case below has a higher seq.
+  const GainsRequest replay = request({"force_kf"}, {0.25});
+  const auto first = exchange(bytes_of(replay), replay.seq);
+  ASSERT_TRUE(first && first->accepted) << (first ? first->reason + ": " + first->detail : "no ack");
+  const std::int64_t v1 = first->gains_version;
+  GainValues g1 = g0;
+  g1[*find_gain("force_kf")] = 0.25;
+  struct Case {
+    const char* what;
+    std::vector<std::uint8_t> bytes;
+    std::int64_t seq;  // 0: undecodable, the ack echoes 0
+    const char* reason;
+    const char* field;
+  };
+  std::vector<Case> cases;
+  const auto add = [&](const char* what, const GainsRequest& r, const char* reason, const char* field = "") {
+    cases.push_back({what, bytes_of(r), r.seq, reason, field});
+    std::this_thread::sleep_for(std::chrono::microseconds(5));  // distinct seq (µs stamps)
+  };
+  add("valid but NaN", request({"task_kp_lin_1_s2"}, {nan}), "not_finite", "task_kp_lin_1_s2");
+  add("inf", request({"task_kv_lin_1_s"}, {inf}), "not_finite", "task_kv_lin_1_s");
+  add("out of range", request({"coop_kf"}, {3.0}), "out_of_range", "coop_kf");
+  add("unknown field", request({"kp"}, {1.0}), "unknown_field", "kp");
+  {
+    GainsRequest r = request({"force_kf"}, {0.25}, false);
+    r.vehicle = "juliet";
+    sign_request(r, key_);
+    add("wrong vehicle", r, "wrong_vehicle");
+  }
+  add("oversize", request(std::vector<std::string>(40, "force_kf"), std::vector<double>(40, 0.2)),
+      "oversize");
+  {
+    auto b = bytes_of(request({"force_kf"}, {0.25}));
+    b.resize(b.size() - 5);
+    cases.push_back({"truncated", b, 0, "truncated", ""});
+    cases.push_back({"garbage", {0x13, 0x37, 0, 1, 2, 3, 4, 5, 6, 7, 8}, 0, "garbage", ""});
+  }
+  {
+    GainsRequest r = request({"force_kf"}, {0.25}, false);
+    sign_request(r, generate_gains_key());
+    add("wrong MAC", r, "bad_mac");
+  }
+  add("unsigned", request({"force_kf"}, {0.25}, false), "unsigned");
+  cases.push_back({"replayed", bytes_of(replay), replay.seq, "replayed", ""});
+
+  int auth_failures = 0;
+  for (const Case& c : cases) {
+    const auto ack = exchange(c.bytes, c.seq);
+    ASSERT_TRUE(ack) << c.what << ": no ack";
+    EXPECT_FALSE(ack->accepted) << c.what;
+    EXPECT_EQ(ack->reason, c.reason) << c.what << ": " << ack->detail;
+    EXPECT_EQ(ack->field, c.field) << c.what;
+    EXPECT_EQ(ack->cycle_applied, -1) << c.what;
+    ASSERT_EQ(ack->value.size(), kNumGains) << c.what;
+    for (std::size_t i = 0; i < kNumGains; ++i) {
+      EXPECT_EQ(ack->value[i], g1[i]) << c.what << ": " << kGainFields[i].name;
+    }
+    const std::string r = c.reason;
+    auth_failures += (r == "bad_mac" || r == "unsigned" || r == "replayed" || r == "stale") ? 1 : 0;
+    pump(5);
+    EXPECT_EQ(in_.states.back().gains_version, v1) << c.what << " changed the gains tandem-rt runs";
+  }
+  EXPECT_EQ(in_.states.back().gains_auth_failed, auth_failures);
+  EXPECT_EQ(in_.states.back().gains_rejected, static_cast<std::int64_t>(cases.size()));
+  EXPECT_EQ(v1, v0 + 1);
+
+  // The accepted request: applied within 2 cycles, visible in telemetry at that cycle.
+  const GainsRequest ok = request({"task_kp_lin_1_s2", "task_kv_lin_1_s"}, {450.0, 45.0});
+  const auto ack = exchange(bytes_of(ok), ok.seq);
+  ASSERT_TRUE(ack);
+  ASSERT_TRUE(ack->accepted) << ack->reason << ": " << ack->detail;
+  EXPECT_EQ(ack->gains_version, v1 + 1);
+  EXPECT_GE(ack->cycle_applied, ack->cycle_received);
+  EXPECT_LE(ack->cycle_applied - ack->cycle_received, 2)
+      << "received " << ack->cycle_received << ", applied " << ack->cycle_applied;
+  std::printf("RESULT accepted: received at cycle %lld, applied at cycle %lld (version %lld)\n",
+              static_cast<long long>(ack->cycle_received), static_cast<long long>(ack->cycle_applied),
+              static_cast<long long>(ack->gains_version));
+  EXPECT_EQ(ack->value[*find_gain("task_kp_lin_1_s2")], 450.0);
+  pump(50);
+  bool at_applied = false;
+  for (const auto& s : in_.states) {
+    if (s.cycle == ack->cycle_applied) {
+      at_applied = true;
+      EXPECT_EQ(s.gains_version, ack->gains_version);
+    } else if (s.cycle == ack->cycle_applied - 1) {
+      EXPECT_EQ(s.gains_version, v1);
+    }
+  }
+  EXPECT_TRUE(at_applied) << "no STATE for cycle " << ack->cycle_applied;
+
+  // The same through tandem-gains: exit codes and what it prints.
+  const std::string key = key_path_.string();
+  auto [rc_set, out_set] =
+      run({TANDEM_GAINS_BIN, "set", "-v", "romeo", "--key", key, "task_kp_lin_1_s2=500"}, dir_ / "g1.log");
+  EXPECT_EQ(rc_set, 0) << out_set;
+  EXPECT_NE(out_set.find("accepted: seq"), std::string::npos) << out_set;
+  EXPECT_NE(out_set.find("applied at cycle"), std::string::npos) << out_set;
+  auto [rc_bad, out_bad] =
+      run({TANDEM_GAINS_BIN, "set", "-v", "romeo", "--key", key, "coop_kf=3"}, dir_ / "g2.log");
+  EXPECT_EQ(rc_bad, 2) << out_bad;
+  EXPECT_NE(out_bad.find("rejected: out_of_range coop_kf"), std::string::npos) << out_bad;
+  auto [rc_uns, out_uns] =
+      run({TANDEM_GAINS_BIN, "set", "-v", "romeo", "--unsigned", "coop_kf=0.2"}, dir_ / "g3.log");
+  EXPECT_EQ(rc_uns, 2) << out_uns;
+  EXPECT_NE(out_uns.find("rejected: unsigned"), std::string::npos) << out_uns;
+  auto [rc_get, out_get] = run({TANDEM_GAINS_BIN, "get", "-v", "romeo"}, dir_ / "g4.log");
+  EXPECT_EQ(rc_get, 0) << out_get;
+  EXPECT_NE(out_get.find("task_kp_lin_1_s2       = 500"), std::string::npos) << out_get;
+  auto [rc_to, out_to] =
+      run({TANDEM_GAINS_BIN, "get", "-v", "juliet", "--timeout-ms", "300"}, dir_ / "g5.log");
+  EXPECT_EQ(rc_to, 3) << out_to;  // nobody answers for juliet
+}
+
+}  // namespace
+}  // namespace tandem::apps
