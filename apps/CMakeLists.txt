@@ -3,7 +3,8 @@ tandem_library(apps_common
   SOURCES common/parse.cpp common/config_error.cpp
           common/schema.cpp common/vehicle_schema.cpp common/vehicle_config.cpp
           common/gains_table.cpp common/gains_request.cpp common/gains_auth.cpp common/gains_gate.cpp
-  DEPS PkgConfig::SODIUM tomlplusplus::tomlplusplus)
+          common/vehicle_can.cpp
+  DEPS PkgConfig::SODIUM tomlplusplus::tomlplusplus tandem::drivers)
 # LCM glue of tandem-side and tandem-gains (issue 6).
 add_subdirectory(side_common)
 

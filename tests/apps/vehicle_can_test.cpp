@@ -1,0 +1,152 @@
+// [buses]/[nodes] of the vehicle file: the shipped vehicles pass, and each
+// kind of mistake gives one precise `file:line: field: reason` message.
+#include "apps/common/vehicle_can.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace tandem::apps {
+namespace {
+
+// Line numbers below refer to this text (line 1 = "[buses.arm]").
+constexpr const char* kGood = R"([buses.arm]
+interface = "sim:t_arm"
+fd = true
+bitrate = 1000000
+data_bitrate = 5000000
+nodes = ["j1", "j2"]
+
+[nodes.j1]
+type = "cia402_cst"
+node_id = 1
+gear_ratio = 50.0
+rpdo = { cob_id = 0x201, fd = true, map = ["controlword", "target_torque"] }
+tpdo = [{ cob_id = 0x181, fd = true, map = ["statusword", "position_actual", "velocity_actual"] }]
+
+[nodes.j2]
+type = "cia402_cst"
+node_id = 2
+tpdo = [{ cob_id = 0x182, map = ["statusword", "position_actual"] }, { cob_id = 0x282, map = ["velocity_actual"] }]
+)";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+drivers::BusLayout parse(const std::string& text) {
+  const toml::table doc = toml::parse(std::string_view(text), std::string_view("t.toml"));
+  return parse_vehicle_can(doc, "t.toml", 1000.0);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << text;
+  return {};
+}
+
+TEST(VehicleCan, GoodLayoutParses) {
+  const drivers::BusLayout l = parse(kGood);
+  ASSERT_EQ(l.buses.size(), 1U);
+  EXPECT_TRUE(l.buses[0].fd);
+  EXPECT_EQ(l.buses[0].data_bitrate_bps, 5'000'000U);
+  ASSERT_EQ(l.nodes.size(), 2U);
+  const drivers::NodeConfig& j1 = *l.node("j1");
+  EXPECT_EQ(j1.pdo.rpdo.cob_id, 0x201U);
+  EXPECT_TRUE(j1.pdo.rpdo.fd);
+  ASSERT_EQ(j1.pdo.tpdo_count, 1);
+  EXPECT_EQ(j1.pdo.tpdo[0].length(), 10);
+  EXPECT_DOUBLE_EQ(j1.scaling.gear_ratio, 50.0);
+  EXPECT_EQ(j1.pdo.heartbeat_timeout_ns, 250'000'000) << "schema default";
+  EXPECT_EQ(l.node("j2")->pdo.tpdo_count, 2);
+  EXPECT_EQ(l.node("j2")->pdo.rpdo.cob_id, 0x202U) << "default RPDO1 of node 2";
+}
+
+TEST(VehicleCan, UnknownNode) {
+  const std::string e = error_of(replace(kGood, R"(nodes = ["j1", "j2"])", R"(nodes = ["j1", "j2", "j9"])"));
+  EXPECT_NE(e.find("t.toml:6: buses.arm.nodes[2]: unknown node 'j9' (allowed: a name defined under [nodes])"),
+            std::string::npos)
+      << e;
+}
+
+TEST(VehicleCan, DuplicateCobId) {
+  const std::string e = error_of(replace(kGood, "cob_id = 0x182", "cob_id = 0x181"));
+  EXPECT_NE(e.find("t.toml:18: nodes.j2.tpdo[0].cob_id: duplicate COB-ID 0x181 on bus arm (also "
+                   "nodes.j1.tpdo[0].cob_id)"),
+            std::string::npos)
+      << e;
+}
+
+TEST(VehicleCan, OverlappingMapping) {
+  const std::string e = error_of(replace(kGood, R"("statusword", "position_actual", "velocity_actual"])",
+                                         R"("statusword", "position_actual@1", "velocity_actual"])"));
+  EXPECT_NE(
+      e.find("t.toml:13: nodes.j1.tpdo[0].map[1]: overlapping mapping: position_actual (bytes 1..4) overlaps "
+             "statusword (bytes 0..1)"),
+      std::string::npos)
+      << e;
+}
+
+TEST(VehicleCan, BitrateOutOfRange) {
+  std::string e = error_of(replace(kGood, "bitrate = 1000000", "bitrate = 2000000"));
+  EXPECT_NE(e.find("t.toml:4: buses.arm.bitrate: out of range: 2000000 (allowed: 10000..1e+06)"),
+            std::string::npos)
+      << e;
+  e = error_of(replace(kGood, "data_bitrate = 5000000", "data_bitrate = 500000"));
+  EXPECT_NE(e.find("t.toml:5: buses.arm.data_bitrate: data bitrate out of range: 500000"), std::string::npos)
+      << e;
+}
+
+TEST(VehicleCan, FieldMistakesAreAllReported) {
+  std::string t = replace(kGood, R"(type = "cia402_cst"
+node_id = 2)",
+                          R"(type = "cia402_cst"
+node_id = 200
+gear = 3)");
+  t = replace(t, R"(map = ["controlword", "target_torque"])", R"(map = ["controlword", "torque"])");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("t.toml:17: nodes.j2.node_id: out of range: 200 (allowed: 1..127)"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("t.toml:18: nodes.j2.gear: unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("t.toml:12: nodes.j1.rpdo.map[1]: unknown object 'torque'"), std::string::npos) << e;
+}
+
+TEST(VehicleCan, FdPdoOnClassicalBus) {
+  const std::string e = error_of(replace(kGood, "fd = true\nbitrate", "fd = false\nbitrate"));
+  EXPECT_NE(e.find("buses.arm.data_bitrate: set on a classical bus"), std::string::npos) << e;
+}
+
+TEST(VehicleCan, ShippedVehiclesPassTheLoadCheck) {
+  for (const char* f : {"config/vehicles/romeo.toml", "config/vehicles/juliet.toml"}) {
+    const VehicleConfig v = load_vehicle(f);
+    const drivers::BusLayout l = load_vehicle_can(v);
+    EXPECT_EQ(l.buses.size(), 3U) << f;
+    EXPECT_EQ(l.nodes.size(), 8U) << f;
+    EXPECT_NO_THROW(require_bus_load_within_limits(l, f)) << f;
+  }
+}
+
+TEST(VehicleCan, OverloadedVehicleIsRefusedWithTable) {
+  const VehicleConfig v = load_vehicle("tests/apps/vehicle_can_overloaded.toml");
+  const drivers::BusLayout l = load_vehicle_can(v);
+  try {
+    require_bus_load_within_limits(l, v.file);
+    FAIL() << "overloaded layout accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("worst-case bus load above the limit, refusing to start"), std::string::npos) << m;
+    EXPECT_NE(m.find("bus all:"), std::string::npos) << m;
+    EXPECT_NE(m.find("wrist_ft"), std::string::npos) << m;
+    EXPECT_NE(m.find("266.0%  limit 60%: OVERLOADED"), std::string::npos) << m;
+  }
+}
+
+}  // namespace
+}  // namespace tandem::apps
