@@ -6,7 +6,8 @@
 #    (0 unexplained gaps: drops are counted, not hidden, and LCM lost nothing);
 #  - the outage did drop samples (so the check above was exercised);
 #  - tandem-rt's overruns around the kill and the restart stay within noise;
-#  - tandem-rt ran with 0 allocations / 0 locks and exited cleanly.
+#  - tandem-rt ran with 0 allocations / 0 locks and exited cleanly;
+#  - scripts/record logs 3 s of it and scripts/plot turns the log into PNGs.
 #   side_telemetry_test.sh ROOT BUILD_DIR
 set -u
 ROOT=$1 BUILD=$2
@@ -31,7 +32,10 @@ sleep 1
 "$BUILD/tests/integration/side_gap_counter" --vehicle romeo --seconds 60 --events "$TMP/events" \
   --min-messages 50000 --expect-drops >"$TMP/counter.out" 2>&1 &
 COUNTER=$!
-sleep 19
+sleep 1
+scripts/record --seconds 3 "$TMP/run.lcmlog" >"$TMP/record.log" 2>&1 &
+RECORD=$!
+sleep 18
 now_us >>"$TMP/events"; kill -9 "$SIDE_PID"; wait "$SIDE_PID" 2>/dev/null
 echo "killed tandem-side at 20 s"
 sleep 6
@@ -46,4 +50,11 @@ grep -E "published|attached|gone" "$TMP/side.log"
 [ $crc = 0 ] || fail "gap counter checks failed"
 [ $rrc = 0 ] || fail "tandem-rt exited with $rrc"
 grep -q "0 allocations, 0 frees, 0 locks" "$TMP/rt.log" || fail "tandem-rt RT section allocated or locked"
-echo "ok: 60 s telemetry, kill/restart of tandem-side, every gap counted"
+wait "$RECORD" || fail "scripts/record failed"
+/usr/bin/python3 scripts/plot "$TMP/run.lcmlog" "$TMP/plots" >"$TMP/plot.log" 2>&1 || fail "scripts/plot failed"
+cat "$TMP/plot.log"
+for p in tracking_error joint_torques wrench sigma_w timing; do
+  [ -s "$TMP/plots/romeo_$p.png" ] || fail "scripts/plot did not write romeo_$p.png"
+done
+grep -Eiq "romeo: [0-9]{4} state, [1-9][0-9]* timing messages" "$TMP/plot.log" || fail "plot: too few messages in the 3 s log"
+echo "ok: 60 s telemetry, kill/restart of tandem-side, every gap counted; record + plot wrote 5 PNGs"
