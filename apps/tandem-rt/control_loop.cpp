@@ -100,7 +100,8 @@ void ControlLoop::run() noexcept {
 
   poll_gains();  // adopt the gains written before start (version 1) for cycle 0
   st.running.store(1, std::memory_order_release);
-  base_ = rt::thread_guard_counts();  // everything after this line is the RT section
+  const rt::ThreadUsage usage_start = rt::thread_usage();  // a syscall: only at the section boundaries
+  base_ = rt::thread_guard_counts();                       // everything after this line is the RT section
   clock_.start();
   while (true) {
     const rt::Tick tick = clock_.wait();
@@ -154,6 +155,7 @@ void ControlLoop::run() noexcept {
     st.fault_bits.store(faults_, std::memory_order_relaxed);
     if (safe && --safe_left <= 0) break;
   }
+  usage_ = rt::thread_usage() - usage_start;
   st.running.store(0, std::memory_order_release);
   end_.store(why, std::memory_order_release);
 }

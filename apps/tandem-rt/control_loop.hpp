@@ -11,6 +11,7 @@
 #include "apps/tandem-rt/robot_io.hpp"
 #include "rt/guard.hpp"
 #include "rt/periodic_clock.hpp"
+#include "rt/thread_usage.hpp"
 
 namespace tandem::apps {
 
@@ -36,6 +37,8 @@ class ControlLoop {
 
   /// Counts in the RT section since the first cycle (valid once finished()).
   [[nodiscard]] rt::GuardCounts rt_counts() const noexcept { return counts_; }
+  /// Page faults and context switches of the RT section (valid once finished()).
+  [[nodiscard]] rt::ThreadUsage rt_usage() const noexcept { return usage_; }
   [[nodiscard]] const rt::PeriodicClock& clock() const noexcept { return clock_; }
 
   static constexpr int kSafeCycles = 20;  ///< cycles of safe command sent before the thread ends
@@ -59,6 +62,7 @@ class ControlLoop {
   std::uint32_t faults_ = 0;
   rt::GuardCounts base_{};
   rt::GuardCounts counts_{};
+  rt::ThreadUsage usage_{};
   std::atomic<bool> stop_{false};
   std::atomic<LoopEnd> end_{LoopEnd::kRunning};
 };

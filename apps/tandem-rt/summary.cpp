@@ -31,6 +31,11 @@ std::string timing_summary(const RunFacts& run, const shm::TelemetryRegion& t, c
        std::to_string(loop.clock().skipped_periods()) + "), telemetry dropped " +
        std::to_string(t.ring.dropped()) + ", gains version " + std::to_string(t.status.gains_version.load()) +
        "\n";
+  const rt::ThreadUsage u = loop.rt_usage();
+  s += "RT thread after start: " + std::to_string(u.minor_faults) + " minor / " +
+       std::to_string(u.major_faults) + " major page faults, " + std::to_string(u.voluntary_switches) +
+       " voluntary (sleeps: at most one per cycle) / " + std::to_string(u.involuntary_switches) +
+       " involuntary context switches\n";
   s += "RT section after start: " + std::to_string(g.allocations) + " allocations, " +
        std::to_string(g.frees) + " frees, " + std::to_string(g.locks) + " locks" +
        (rt::locks_counted() ? "" : " (locks not counted in this build)") + "\n";
@@ -61,6 +66,11 @@ std::string timing_json(const RunFacts& run, const shm::TelemetryRegion& t, cons
   j["rt_allocations"] = g.allocations;
   j["rt_frees"] = g.frees;
   j["rt_locks"] = g.locks;
+  const rt::ThreadUsage u = loop.rt_usage();
+  j["rt_minor_faults"] = u.minor_faults;
+  j["rt_major_faults"] = u.major_faults;
+  j["rt_voluntary_switches"] = u.voluntary_switches;
+  j["rt_involuntary_switches"] = u.involuntary_switches;
   return j.dump(2) + "\n";
 }
 
