@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "apps/common/gains_request.hpp"
 #include "apps/common/gains_table.hpp"
@@ -107,6 +109,43 @@ TEST(GainsCheck, ReasonNamesAreDistinct) {
   }
   EXPECT_TRUE(is_auth_failure(GainsReason::kReplayed));
   EXPECT_FALSE(is_auth_failure(GainsReason::kOutOfRange));
+}
+
+// docs/lcm.md repeats the table for readers; it must not drift from the code.
+TEST(GainsTable, DocumentationTableMatchesTheCode) {
+  std::ifstream f("docs/lcm.md");  // ctest runs in the project root
+  ASSERT_TRUE(f) << "docs/lcm.md not found";
+  std::string line;
+  std::size_t rows = 0;
+  while (std::getline(f, line)) {
+    if (line.rfind("| `", 0) != 0) {
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream ss(line.substr(1));
+    std::string c;
+    while (std::getline(ss, c, '|')) {
+      cells.push_back(
+          c.substr(c.find_first_not_of(' '), c.find_last_not_of(' ') - c.find_first_not_of(' ') + 1));
+    }
+    if (cells.size() != 7) {
+      continue;  // another table (channels)
+    }
+    const std::string name = cells[0].substr(1, cells[0].size() - 2);
+    const auto idx = find_gain(name);
+    ASSERT_TRUE(idx.has_value()) << "docs/lcm.md lists unknown gain " << name;
+    const GainField& g = kGainFields[*idx];
+    EXPECT_EQ(std::stod(cells[2]), g.min) << name;
+    EXPECT_EQ(std::stod(cells[3]), g.max) << name;
+    EXPECT_EQ(std::stod(cells[4]), g.default_value) << name;
+    EXPECT_EQ(cells[5], g.may_change_while_moving ? "yes" : "no") << name;
+    EXPECT_EQ(g.max_step == 0.0 ? "–" : cells[6], cells[6]) << name;
+    if (g.max_step != 0.0) {
+      EXPECT_EQ(std::stod(cells[6]), g.max_step) << name;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, kNumGains) << "docs/lcm.md must list every gain once";
 }
 
 }  // namespace
