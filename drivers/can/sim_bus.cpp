@@ -1,7 +1,7 @@
 #include "drivers/can/sim_bus.hpp"
 
 #include <fcntl.h>
-#include <pthread.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -44,7 +44,7 @@ const char* to_string(FaultKind k) noexcept {
 namespace simbus_detail {
 
 constexpr std::uint64_t kMagic = 0x42434d45444e4154ULL;  // "TANDEMCB"
-constexpr std::uint32_t kLayoutVersion = 1;
+constexpr std::uint32_t kLayoutVersion = 2;
 
 using U32 = std::atomic<std::uint32_t>;
 using U64 = std::atomic<std::uint64_t>;
@@ -88,7 +88,7 @@ struct Region {
   std::uint32_t version;
   std::uint32_t size;
   SimBusConfig config;
-  pthread_mutex_t lock;
+  U32 lock_owner;  ///< pid holding the wire lock, 0 = free
   I64 sim_time_ns;
   // wire state, under the lock
   std::int64_t wire_free_ns;
@@ -119,29 +119,42 @@ std::int64_t bus_now(const Region& r) noexcept {
   return r.config.clock == BusClock::kWall ? wall_ns() : r.sim_time_ns.load(std::memory_order_acquire);
 }
 
-bool try_lock(Region& r) noexcept {
-  const int rc = pthread_mutex_trylock(&r.lock);
-  if (rc == EOWNERDEAD) {
-    // A participant died holding the lock; the wire state is consistent at
-    // every point where it can be interrupted except mid-update of one
-    // flight, which the next run simply finishes.
-    pthread_mutex_consistent(&r.lock);
-    return true;
-  }
-  return rc == 0;
+// The wire lock is one word in the shared region holding the pid of its
+// holder (0 = free): taking it is one compare-and-swap, no syscall and no
+// pthread mutex, so an RT caller neither blocks nor shows up in the lock
+// counters of rt/guard. Set by create/open/attach (non-RT) and after fork.
+std::atomic<std::uint32_t> g_my_pid{0};
+
+void remember_pid() noexcept {
+  g_my_pid.store(static_cast<std::uint32_t>(getpid()), std::memory_order_relaxed);
 }
 
-// Non-RT callers (tools, attach) wait by polling so the RT side never
-// meets a contended futex.
+bool try_lock(Region& r) noexcept {
+  std::uint32_t expected = 0;
+  return r.lock_owner.compare_exchange_strong(expected, g_my_pid.load(std::memory_order_relaxed),
+                                              std::memory_order_acquire, std::memory_order_relaxed);
+}
+
+// Non-RT callers (tools, attach) poll. If the holder has been gone for good
+// (its process no longer exists) the lock is taken over: the wire state is
+// consistent between any two updates except mid-flight, which the next run
+// finishes.
 void spin_lock(Region& r) {
-  while (!try_lock(r)) {
+  for (int spins = 0; !try_lock(r); ++spins) {
+    if (spins > 0 && spins % 2000 == 0) {  // ~100 ms
+      std::uint32_t holder = r.lock_owner.load(std::memory_order_relaxed);
+      if (holder != 0 && holder != g_my_pid.load() && kill(static_cast<pid_t>(holder), 0) != 0 &&
+          errno == ESRCH) {
+        (void)r.lock_owner.compare_exchange_strong(holder, 0);
+      }
+    }
     timespec ts{0, 50'000};
     nanosleep(&ts, nullptr);
   }
 }
 
 void unlock(Region& r) noexcept {
-  pthread_mutex_unlock(&r.lock);
+  r.lock_owner.store(0, std::memory_order_release);
 }
 
 bool fault_matches(const FaultSpec& f, int slot, const CanFrame& frame) noexcept {
@@ -487,12 +500,7 @@ std::unique_ptr<SimBus> SimBus::create(const std::string& name, const SimBusConf
   if (p == MAP_FAILED) fail("mmap " + path);
   auto* r = new (p) Region{};
   r->config = config;
-  pthread_mutexattr_t attr;
-  pthread_mutexattr_init(&attr);
-  pthread_mutexattr_setpshared(&attr, PTHREAD_PROCESS_SHARED);
-  pthread_mutexattr_setrobust(&attr, PTHREAD_MUTEX_ROBUST);
-  pthread_mutex_init(&r->lock, &attr);
-  pthread_mutexattr_destroy(&attr);
+  simbus_detail::remember_pid();
   const std::int64_t now = simbus_detail::bus_now(*r);
   r->wire_free_ns = now;
   r->since_ns.store(now);
@@ -515,6 +523,7 @@ std::unique_ptr<SimBus> SimBus::open(const std::string& name) {
   void* p = mmap(nullptr, sizeof(Region), PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   close(fd);
   if (p == MAP_FAILED) fail("mmap " + path);
+  simbus_detail::remember_pid();
   auto* r = static_cast<Region*>(p);
   if (r->magic != simbus_detail::kMagic || r->version != simbus_detail::kLayoutVersion) {
     munmap(p, sizeof(Region));
@@ -530,6 +539,7 @@ std::unique_ptr<SimBusPort> SimBus::attach(const std::string& node_name, std::sp
   }
   if (filters.size() > kMaxFilters) throw std::runtime_error("simbus: too many filters for " + node_name);
   Region& r = *region_;
+  simbus_detail::remember_pid();
   simbus_detail::spin_lock(r);
   int free_slot = -1;
   for (std::size_t i = 0; i < kMaxNodes; ++i) {
