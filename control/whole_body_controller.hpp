@@ -1,0 +1,117 @@
+#pragma once
+// The per-vehicle controller of [K96]: one operational-space task on the
+// whole 9-DOF vehicle+arm (motion, or unified motion/force with the wrist
+// sensor), with the dynamic vehicle/arm coordination of THEORY.md 6.1 in the
+// null space, joint limits last. Called once per cycle as
+// update(state, target) -> torques (STYLE.md 10); it owns its dynamics
+// Workspace and allocates nothing after construction.
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "control/coordination.hpp"
+#include "control/joint_limits.hpp"
+#include "control/op_space_law.hpp"
+#include "dynamics/model.hpp"
+#include "dynamics/status.hpp"
+#include "dynamics/workspace.hpp"
+
+namespace tandem::control {
+
+using dynamics::VecX;
+
+/// What the controller needs of the robot each cycle (flat, trivially copyable).
+struct RobotState {
+  double t_s = 0.0;
+  VecX q;                             ///< n, rad / m
+  VecX qd;                            ///< n
+  Vec6 wrench_sensor = Vec6::Zero();  ///< F/T reading in the sensor frame S, angular first, tared
+  bool wrench_valid = false;
+};
+
+struct ControllerConfig {
+  MotionGains motion;
+  ForceGains force;
+  double force_filter_hz = 30.0;
+  double dt_s = 1e-3;
+  // coordination (THEORY 6.1)
+  VecX q_nominal;   ///< q₀ (base x, y entries unused)
+  VecX posture_kp;  ///< K_p0 diagonal
+  VecX posture_kv;  ///< K_v0 diagonal
+  bool base_feedforward = true;
+  bool heading_pull = true;  ///< θ₀ from the wrist centre; false: k_θ acts on q₀(θ) as given
+  double psi0_rad = -0.245;  ///< nominal azimuth of the wrist centre in B
+  int first_arm_joint = 3;   ///< joints before it are the base (x, y, θ)
+  BaseLimits base;
+  JointLimits limits;
+  // frames
+  dynamics::OpFrame ee;      ///< operational frame E (origin = P)
+  dynamics::OpFrame sensor;  ///< F/T sensor frame S
+  dynamics::OpFrame wrist;   ///< wrist centre (for θ₀)
+  // tool beyond the sensor, for gravity compensation of the reading
+  double tool_mass_kg = 0.0;
+  Vec3 tool_com_sensor_m = Vec3::Zero();
+  /// Near a singularity (m_min below this multiple of ε = 1/M_max) the task
+  /// gains are scaled down in proportion, so the damped Λ is not asked for
+  /// large accelerations along a direction it cannot deliver.
+  double singular_margin = 2.0;
+};
+
+/// Telemetry of one cycle.
+struct ControllerOutput {
+  Vec6 pose_error = Vec6::Zero();  ///< [e_ω; e_p], world
+  Vec6 f_star = Vec6::Zero();
+  Vec6 F_task = Vec6::Zero();
+  Vec6 wrench_at_P = Vec6::Zero();  ///< filtered, gravity-compensated, robot on environment, world at P
+  Vec3 p_world_m = Vec3::Zero();
+  Mat3 R_world = Mat3::Identity();
+  Vec6 xdot = Vec6::Zero();
+  double m_min = 0.0;              ///< task conditioning (1/kg)
+  double gain_scale = 1.0;         ///< singularity response (1 = none)
+  double posture_error_rad = 0.0;  ///< |q_arm - q_arm,nom|
+  LimitReport limits;
+  dynamics::Status status = dynamics::Status::kOk;
+};
+
+class WholeBodyController {
+ public:
+  /// @throws std::invalid_argument if config sizes do not match the model.
+  WholeBodyController(const dynamics::Model& model, const ControllerConfig& config);
+  WholeBodyController(const WholeBodyController&) = delete;
+  WholeBodyController& operator=(const WholeBodyController&) = delete;
+
+  /// Force-controlled axes (THEORY 4.4): `motion_axes` σ per axis of the
+  /// compliance frame (1 motion, 0 force), desired wrench f_d in W at P
+  /// (robot on environment). Call between cycles. RT-safe.
+  void set_force_task(const Mat3& R_world_task, const Vec6& motion_axes,
+                      const Vec6& f_desired_world) noexcept;
+  /// Back to pure motion control on every axis. RT-safe.
+  void clear_force_task() noexcept;
+  /// Replace the gains between cycles (from the gains mailbox). RT-safe.
+  void set_motion_gains(const MotionGains& g) noexcept { config_.motion = g; }
+  void set_force_gains(const ForceGains& g) noexcept { config_.force = g; }
+
+  /// One cycle: Γ into `tau_out` (n). Returns the status of the dynamics;
+  /// on error tau_out is zero. RT-safe.
+  [[nodiscard]] dynamics::Status update(const RobotState& state, const TaskTarget& target,
+                                        Eigen::Ref<Eigen::VectorXd> tau_out) noexcept;
+
+  [[nodiscard]] const ControllerOutput& output() const noexcept { return out_; }
+  /// σ_w of the whole vehicle+arm and of the arm alone (base locked) at the
+  /// last update, along a unit task direction w (angular first, ℓ-scaled
+  /// coordinates as THEORY 5). Computes the arm quantities on demand. RT-safe.
+  void sigma_w(const Vec6& w, double& vehicle_arm, double& arm_alone) noexcept;
+  [[nodiscard]] const dynamics::Workspace& workspace() const noexcept { return ws_; }
+
+ private:
+  const dynamics::Model& model_;
+  ControllerConfig config_;
+  dynamics::Workspace ws_;
+  WrenchFilter filter_;
+  ControllerOutput out_;
+  Mat6 Omega_ = Mat6::Identity();
+  Vec6 f_desired_ = Vec6::Zero();
+  bool force_task_ = false;
+  VecX q0_, qd_ref_, qdd_ref_, phi0_, Gamma0_, A_diag_;
+};
+
+}  // namespace tandem::control
