@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "drivers/motor/cst_drive.hpp"
+#include "drivers/motor/sdo_client.hpp"
 #include "drivers/motor/sim_drive.hpp"
 #include "tests/drivers/sim_bus_fixture.hpp"
 
@@ -194,6 +195,32 @@ TEST_F(DriveOverSimBus, SdoReadWriteAndAbort) {
   r = transfer({false, 0x2FFF, 1, 0, 0});
   EXPECT_TRUE(r.abort);
   EXPECT_EQ(r.value, kSdoAbortNoObject);
+}
+
+TEST_F(DriveOverSimBus, SdoClientConfiguresTheDriveAtStartUp) {
+  SimulatedCia402Node dev(node_cfg_);
+  SdoTiming timing;
+  timing.idle = [&] {  // the bus and the drive move on while the client waits
+    t_ += 100'000;
+    bus_->set_time_ns(t_);
+    run_drive(dev);
+  };
+  sdo_write(*ctl_port_, 2, 0x6060, 0, static_cast<std::uint32_t>(kModeCyclicSyncTorque), 1, timing);
+  EXPECT_EQ(sdo_read(*ctl_port_, 2, 0x6061, 0, timing), 10U);
+  sdo_write(*ctl_port_, 2, 0x1017, 0, 50, 2, timing);
+  EXPECT_EQ(dev.object(0x1017, 0)->value, 50U);
+  try {
+    sdo_write(*ctl_port_, 2, 0x1000, 0, 1, 4, timing);
+    FAIL() << "read-only object written";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "SDO node 2 object 0x1000:00: aborted by the node, code 0x06010002");
+  }
+  try {
+    (void)sdo_read(*ctl_port_, 9, 0x6041, 0, {20'000'000, timing.idle});  // no node 9 on the bus
+    FAIL() << "answer from a missing node";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "SDO node 9 object 0x6041:00: no response within 20 ms");
+  }
 }
 
 TEST(BaseDrive, WrenchAndOdometryUnits) {

@@ -1,0 +1,73 @@
+#include "drivers/motor/sdo_client.hpp"
+
+#include <cstdio>
+#include <ctime>
+#include <stdexcept>
+#include <string>
+
+#include "drivers/motor/canopen.hpp"
+
+namespace tandem::drivers {
+namespace {
+
+std::int64_t mono_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+std::string where(std::uint8_t node, std::uint16_t index, std::uint8_t sub) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "SDO node %u object 0x%04X:%02X", node, index, sub);
+  return buf;
+}
+
+SdoResponse transfer(CanBus& bus, std::uint8_t node, const SdoRequest& rq, const SdoTiming& timing) {
+  const CanFrame f = encode_sdo_request(node, rq);
+  std::size_t sent = 0;
+  const CanStatus s = bus.send({&f, 1}, sent);
+  if (s != CanStatus::kOk || sent != 1) {
+    throw std::runtime_error(where(node, rq.index, rq.subindex) + ": request not sent: " + to_string(s));
+  }
+  // Simulated buses in lock-step have no wall-clock relation: the number of
+  // polls bounds the wait there as well.
+  const std::int64_t deadline = mono_ns() + timing.timeout_ns;
+  for (long polls = 0; mono_ns() < deadline && polls < 1'000'000; ++polls) {
+    CanFrame buf[16];
+    std::size_t n = 0;
+    (void)bus.receive(buf, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      SdoResponse r;
+      if (decode_sdo_response(buf[i], node, r) && r.index == rq.index && r.subindex == rq.subindex) {
+        if (r.abort) {
+          char code[16];
+          std::snprintf(code, sizeof code, "0x%08X", r.value);
+          throw std::runtime_error(where(node, rq.index, rq.subindex) + ": aborted by the node, code " +
+                                   code);
+        }
+        return r;
+      }
+    }
+    if (timing.idle) timing.idle();
+  }
+  throw std::runtime_error(where(node, rq.index, rq.subindex) + ": no response within " +
+                           std::to_string(timing.timeout_ns / 1'000'000) + " ms");
+}
+
+}  // namespace
+
+std::uint32_t sdo_read(CanBus& bus, std::uint8_t node_id, std::uint16_t index, std::uint8_t subindex,
+                       const SdoTiming& timing) {
+  const SdoResponse r = transfer(bus, node_id, SdoRequest{false, index, subindex, 0, 0}, timing);
+  if (r.write_ack) throw std::runtime_error(where(node_id, index, subindex) + ": write ack to a read");
+  return r.value;
+}
+
+void sdo_write(CanBus& bus, std::uint8_t node_id, std::uint16_t index, std::uint8_t subindex,
+               std::uint32_t value, std::uint8_t size, const SdoTiming& timing) {
+  const SdoResponse r = transfer(bus, node_id, SdoRequest{true, index, subindex, value, size}, timing);
+  if (!r.write_ack)
+    throw std::runtime_error(where(node_id, index, subindex) + ": read data in reply to a write");
+}
+
+}  // namespace tandem::drivers
