@@ -14,3 +14,8 @@ target_compile_definitions(dynamics_urdf_test PRIVATE TANDEM_SOURCE_DIR="${PROJE
 
 tandem_gtest(dynamics_alloc_test SOURCES alloc_test.cpp LIBS tandem::dynamics_urdf)
 target_compile_definitions(dynamics_alloc_test PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+tandem_gtest(dynamics_tandem_dyn_test SOURCES tandem_dyn_test.cpp LIBS tandem::dynamics_urdf nlohmann_json::nlohmann_json)
+target_compile_definitions(dynamics_tandem_dyn_test PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TANDEM_DYN_BIN="$<TARGET_FILE:tandem-dyn>")
+add_dependencies(dynamics_tandem_dyn_test tandem-dyn)
