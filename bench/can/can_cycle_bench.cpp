@@ -4,7 +4,9 @@
 // <= 20 us, encode + send <= 20 us). Baseline measured in the same run:
 // copying the same 17 + 7 frames (memcpy of 24 CanFrame), so the ratio says
 // what the protocol work costs above moving the bytes. Also the exact bit
-// count of one frame (stuffing + CRC), the cost SimBus pays per frame.
+// count of one frame (stuffing + CRC), and the SimBus wire run for the 17
+// feedback frames (in lock-step it runs in set_time_ns; on a wall-clock bus
+// in whichever participant's send/receive comes first).
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,7 +44,7 @@ int main(int argc, char** argv) {
   testing::CanCycleRig rig("bench-" + std::to_string(getpid()));
   for (int i = 0; i < 50; ++i) (void)rig.cycle(1.0);
 
-  std::vector<double> rx_us, tx_us, base_us, bits_ns;
+  std::vector<double> rx_us, tx_us, base_us, bits_ns, wire_us;
   std::vector<CanFrame> src(24), dst(24);
   for (std::size_t i = 0; i < src.size(); ++i) src[i].id = static_cast<std::uint32_t>(0x181 + i);
   volatile std::uint32_t sink = 0;
@@ -50,8 +52,10 @@ int main(int argc, char** argv) {
     rig.controller_sync();
     rig.step_time(50'000);
     rig.plant_step();
-    rig.step_time(3'000'000);
     std::int64_t t0 = now_ns();
+    rig.step_time(3'000'000);  // arbitration + delivery of the 17 TPDO/F/T frames
+    wire_us.push_back(static_cast<double>(now_ns() - t0) / 1e3);
+    t0 = now_ns();
     const std::size_t got = rig.controller_receive();
     std::int64_t t1 = now_ns();
     (void)rig.controller_send(2.0);
@@ -81,7 +85,8 @@ int main(int argc, char** argv) {
     bits_ns.push_back(static_cast<double>(t1 - t0));
   }
   (void)sink;
-  const Stats rx = stats(rx_us), tx = stats(tx_us), base = stats(base_us), bits = stats(bits_ns);
+  const Stats rx = stats(rx_us), tx = stats(tx_us), base = stats(base_us), bits = stats(bits_ns),
+              wire = stats(wire_us);
   std::printf("bench_can_cycle: %d cycles, 6 CST drives + base + F/T on one lock-step SimBus\n", cycles);
   std::printf("%-28s %10s %10s %10s %14s\n", "phase", "p50", "p99", "max", "p50/baseline");
   std::printf("%-28s %8.2fus %8.2fus %8.2fus %14s\n", "baseline: copy 24 frames", base.p50, base.p99,
@@ -90,6 +95,8 @@ int main(int argc, char** argv) {
               rx.p50 / std::max(base.p50, 0.001));
   std::printf("%-28s %8.2fus %8.2fus %8.2fus %14.1f\n", "encode + send (7 out)", tx.p50, tx.p99, tx.max,
               tx.p50 / std::max(base.p50, 0.001));
+  std::printf("%-28s %8.2fus %8.2fus %8.2fus %14.1f\n", "SimBus wire, 17 frames", wire.p50, wire.p99,
+              wire.max, wire.p50 / std::max(base.p50, 0.001));
   std::printf("%-28s %8.0fns %8.0fns %8.0fns\n", "frame_bits (8-byte frame)", bits.p50, bits.p99, bits.max);
   std::printf("budget (DESIGN.md): receive + decode <= 20 us: p50 %s, encode + send <= 20 us: p50 %s\n",
               rx.p50 <= 20.0 ? "within" : "ABOVE", tx.p50 <= 20.0 ? "within" : "ABOVE");
