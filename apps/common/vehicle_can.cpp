@@ -159,7 +159,7 @@ const std::vector<FieldSpec> kFtFields{
      .def = std::int64_t{32000},
      .min = 1,
      .max = 2147483647,
-     .description = "|raw| at or above this is reported saturated"},
+     .description = "absolute raw value at or above which a channel is saturated"},
     {.key = "stale_cycles",
      .type = Type::kInt,
      .def = std::int64_t{3},
@@ -421,16 +421,18 @@ void require_bus_load_within_limits(const drivers::BusLayout& layout, const std:
 
 namespace vehicle_can_schema {
 std::string markdown() {
-  std::string s = schema::markdown_table("buses.<name>", kBusFields);
+  std::string s = "Buses:\n\n";
+  s += schema::markdown_table("buses.<name>", kBusFields);
   s += "\n`buses.<name>.nodes`: array of node names (each node on exactly one bus).\n\n";
-  s += schema::markdown_table("nodes.<name> (cia402_cst)", drive_fields(true));
-  s += "\n";
-  s += schema::markdown_table("nodes.<name> (base_drive)", drive_fields(false));
-  s += "\n";
-  s += schema::markdown_table("nodes.<name> (ft_sensor)", kFtFields);
-  s += "\n";
-  s += schema::markdown_table("nodes.<name>.rpdo / tpdo[i]", kPdoFields);
-  s += "\n`map`: array of object names, or \"name@byte\" for an explicit offset.\n";
+  s += "Arm drives (`type = \"cia402_cst\"`):\n\n";
+  s += schema::markdown_table("nodes.<name>", drive_fields(true));
+  s += "\nBase drive (`type = \"base_drive\"`):\n\n";
+  s += schema::markdown_table("nodes.<name>", drive_fields(false));
+  s += "\nF/T sensor (`type = \"ft_sensor\"`):\n\n";
+  s += schema::markdown_table("nodes.<name>", kFtFields);
+  s += "\nPDOs of the drives (`rpdo = {...}`, `tpdo = [{...}, ...]`, up to 4 TPDOs):\n\n";
+  s += schema::markdown_table("nodes.<name>.rpdo", kPdoFields);
+  s += "\n`map`: array of object names, or \"name@byte\" for an explicit byte offset.\n";
   return s;
 }
 }  // namespace vehicle_can_schema

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace tandem::apps {
@@ -146,6 +148,17 @@ TEST(VehicleCan, OverloadedVehicleIsRefusedWithTable) {
     EXPECT_NE(m.find("wrist_ft"), std::string::npos) << m;
     EXPECT_NE(m.find("266.0%  limit 60%: OVERLOADED"), std::string::npos) << m;
   }
+}
+
+TEST(VehicleCan, DocsListEveryField) {
+  std::ifstream in("docs/can.md");
+  ASSERT_TRUE(in.good());
+  std::stringstream doc;
+  doc << in.rdbuf();
+  EXPECT_NE(doc.str().find(vehicle_can_schema::markdown()), std::string::npos)
+      << "docs/can.md \"Field reference\" is out of date; regenerate it from "
+         "vehicle_can_schema::markdown():\n"
+      << vehicle_can_schema::markdown();
 }
 
 }  // namespace
