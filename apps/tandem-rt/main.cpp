@@ -116,6 +116,7 @@ int run(const Options& opt) {
   facts.vehicle = vehicle.name;
   rt::RtThread thread;
   const double seconds = opt.check_rt && opt.seconds <= 0 ? 10.0 : opt.seconds;
+  const std::int64_t t0 = rt::monotonic_ns();  // before start: the loop's whole life is inside [t0, t1]
   try {
     facts.rights = thread.start(rt_setup(vehicle.rt), &ControlLoop::run_thunk, &loop);
   } catch (const rt::RightsError& e) {
@@ -125,7 +126,6 @@ int run(const Options& opt) {
     return rt_exit::kRights;
   }
   std::cout << "tandem-rt " << vehicle.name << ": " << facts.rights.summary() << "\n" << std::flush;
-  const std::int64_t t0 = rt::monotonic_ns();
   const int sig = wait_for_end(loop, seconds);
   if (sig != 0) std::cout << "tandem-rt: " << ::strsignal(sig) << ": driving to the safe state\n";
   loop.request_stop();

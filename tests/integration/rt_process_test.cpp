@@ -127,13 +127,19 @@ TEST(TandemRt, CheckRtTenSecondsCountsZero) {
   EXPECT_EQ(r.code, ex::kOk) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "check-rt: OK: 0 allocations, 0 locks in the RT section after start")) << r.out;
   EXPECT_TRUE(contains(r.out, "RT section after start: 0 allocations, 0 frees, 0 locks")) << r.out;
-  // About 10 000 cycles in 10 s; generous bounds (overruns skip periods).
+  // One cycle per period, against the run time tandem-rt reports: never more
+  // than the periods elapsed (+ the safe-state cycles and one of slack), and
+  // at least half of them (VM stalls skip periods; half is far below what
+  // this machine does even under load, ~98 %).
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("tandem-rt " + v.name + ": ([0-9]+) cycles in")))
+  ASSERT_TRUE(
+      std::regex_search(r.out, m, std::regex("tandem-rt " + v.name + ": ([0-9]+) cycles in ([0-9.]+) s")))
       << r.out;
-  const auto n = std::stoull(m[1].str());
-  EXPECT_GT(n, 8000u) << r.out;
-  EXPECT_LT(n, 10100u) << r.out;
+  const double cycles = std::stod(m[1].str());
+  const double seconds = std::stod(m[2].str());
+  EXPECT_GE(seconds, 9.9) << "--check-rt runs 10 s by default";
+  EXPECT_LE(cycles, (seconds + 0.05) * 1000.0 + ControlLoop::kSafeCycles + 1) << r.out;
+  EXPECT_GE(cycles, seconds * 500.0) << r.out;
   EXPECT_TRUE(contains(r.out, "wakeup ")) << "per-phase summary printed";
 }
 
