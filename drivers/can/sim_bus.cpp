@@ -84,7 +84,7 @@ struct Fault {
 };
 
 struct Region {
-  std::uint64_t magic;
+  U64 magic;  ///< written last (release): a reader that sees it sees the rest
   std::uint32_t version;
   std::uint32_t size;
   SimBusConfig config;
@@ -506,8 +506,7 @@ std::unique_ptr<SimBus> SimBus::create(const std::string& name, const SimBusConf
   r->since_ns.store(now);
   r->version = simbus_detail::kLayoutVersion;
   r->size = static_cast<std::uint32_t>(sizeof(Region));
-  std::atomic_thread_fence(std::memory_order_release);
-  r->magic = simbus_detail::kMagic;
+  r->magic.store(simbus_detail::kMagic, std::memory_order_release);
   return std::unique_ptr<SimBus>(new SimBus(name, r, true));
 }
 
@@ -525,7 +524,8 @@ std::unique_ptr<SimBus> SimBus::open(const std::string& name) {
   if (p == MAP_FAILED) fail("mmap " + path);
   simbus_detail::remember_pid();
   auto* r = static_cast<Region*>(p);
-  if (r->magic != simbus_detail::kMagic || r->version != simbus_detail::kLayoutVersion) {
+  if (r->magic.load(std::memory_order_acquire) != simbus_detail::kMagic ||
+      r->version != simbus_detail::kLayoutVersion) {
     munmap(p, sizeof(Region));
     throw std::runtime_error("simbus: " + path + " layout version mismatch");
   }

@@ -5,3 +5,5 @@ tandem_gtest(drivers_test
   LIBS tandem::drivers)
 # rt_guard interposes malloc and pthread locks for the whole executable: its own binary.
 tandem_gtest(drivers_alloc_test SOURCES can_cycle_alloc_test.cpp LIBS tandem::drivers tandem::rt_guard)
+# Threads sharing one SimBus; also built and run by the tsan preset.
+tandem_gtest(drivers_threads_test SOURCES sim_bus_threads_test.cpp LIBS tandem::drivers LABELS unit tsan TIMEOUT 120)
