@@ -31,13 +31,7 @@ Tick PeriodicClock::wait() noexcept {
   Tick t;
   t.skipped = next.skipped;
   t.overrun = next.skipped != 0;
-  if (t.overrun) {
-    ++overruns_;
-    skipped_ += next.skipped;
-    ++consecutive_;
-  } else {
-    consecutive_ = 0;
-  }
+  counter_.account(next.skipped);
   deadline_ns_ = next.deadline_ns;
   const timespec ts = from_ns(deadline_ns_);
   while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {

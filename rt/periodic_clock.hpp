@@ -22,6 +22,33 @@ struct NextDeadline {
 [[nodiscard]] NextDeadline next_deadline(std::int64_t prev_deadline_ns, std::int64_t now_ns,
                                          std::int64_t period_ns) noexcept;
 
+/// The overrun bookkeeping of the policy, separate from the clock so it can
+/// be checked without real time. RT-safe.
+class OverrunCounter {
+ public:
+  explicit OverrunCounter(int limit) noexcept : limit_(limit) {}
+  /// One wake-up; `skipped` periods were missed before it (0: on time).
+  void account(std::uint32_t skipped) noexcept {
+    if (skipped == 0) {
+      consecutive_ = 0;
+      return;
+    }
+    ++overruns_;
+    skipped_ += skipped;
+    ++consecutive_;
+  }
+  [[nodiscard]] std::uint64_t overruns() const noexcept { return overruns_; }
+  [[nodiscard]] std::uint64_t skipped_periods() const noexcept { return skipped_; }
+  [[nodiscard]] int consecutive() const noexcept { return consecutive_; }
+  [[nodiscard]] bool fault() const noexcept { return consecutive_ >= limit_; }
+
+ private:
+  int limit_;
+  std::uint64_t overruns_ = 0;
+  std::uint64_t skipped_ = 0;
+  int consecutive_ = 0;
+};
+
 struct Tick {
   std::uint64_t cycle = 0;       ///< 0, 1, 2, ... (skipped periods do not count)
   std::int64_t deadline_ns = 0;  ///< CLOCK_MONOTONIC deadline this cycle woke for
@@ -37,7 +64,7 @@ struct Tick {
 class PeriodicClock {
  public:
   PeriodicClock(std::int64_t period_ns, int overrun_limit) noexcept
-      : period_ns_(period_ns), limit_(overrun_limit) {}
+      : period_ns_(period_ns), counter_(overrun_limit) {}
 
   /// First deadline one period from now. RT-safe.
   void start() noexcept;
@@ -45,19 +72,16 @@ class PeriodicClock {
   [[nodiscard]] Tick wait() noexcept;
 
   [[nodiscard]] std::int64_t period_ns() const noexcept { return period_ns_; }
-  [[nodiscard]] std::uint64_t overruns() const noexcept { return overruns_; }
-  [[nodiscard]] std::uint64_t skipped_periods() const noexcept { return skipped_; }
-  [[nodiscard]] int consecutive_overruns() const noexcept { return consecutive_; }
-  [[nodiscard]] bool overrun_fault() const noexcept { return consecutive_ >= limit_; }
+  [[nodiscard]] std::uint64_t overruns() const noexcept { return counter_.overruns(); }
+  [[nodiscard]] std::uint64_t skipped_periods() const noexcept { return counter_.skipped_periods(); }
+  [[nodiscard]] int consecutive_overruns() const noexcept { return counter_.consecutive(); }
+  [[nodiscard]] bool overrun_fault() const noexcept { return counter_.fault(); }
 
  private:
   std::int64_t period_ns_;
-  int limit_;
+  OverrunCounter counter_;
   std::int64_t deadline_ns_ = 0;
   std::uint64_t cycle_ = 0;
-  std::uint64_t overruns_ = 0;
-  std::uint64_t skipped_ = 0;
-  int consecutive_ = 0;
 };
 
 }  // namespace tandem::rt

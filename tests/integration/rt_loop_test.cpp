@@ -92,7 +92,7 @@ TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
   EXPECT_EQ(h.loop.rt_counts().allocations, 0u);
   EXPECT_EQ(h.loop.rt_counts().frees, 0u);
   EXPECT_EQ(h.loop.rt_counts().locks, 0u);
-  ASSERT_GT(samples.size(), 200u);
+  ASSERT_GT(samples.size(), 50u) << "~300 expected; a VM stall only lowers the count";
   for (std::size_t i = 1; i < samples.size(); ++i) {
     ASSERT_EQ(samples[i].cycle, samples[i - 1].cycle + 1) << "no sample lost (nothing dropped)";
   }

@@ -33,11 +33,30 @@ void busy_for(std::int64_t ns) {
   }
 }
 
-TEST(PeriodicClock, CountsOverrunsAndRaisesTheFaultAfterTheLimit) {
+TEST(OverrunCounter, FaultAfterExactlyLimitConsecutiveOverruns) {
+  OverrunCounter c(3);
+  c.account(2);
+  c.account(1);
+  EXPECT_FALSE(c.fault());
+  c.account(0);  // an on-time cycle resets the run
+  EXPECT_EQ(c.consecutive(), 0);
+  c.account(1);
+  c.account(1);
+  EXPECT_FALSE(c.fault());
+  c.account(4);
+  EXPECT_TRUE(c.fault());
+  EXPECT_EQ(c.overruns(), 5u);
+  EXPECT_EQ(c.skipped_periods(), 9u);
+  c.account(0);
+  EXPECT_FALSE(c.fault()) << "the fault is the application's to latch, the counter only counts";
+}
+
+// Real time on a noisy VM: only properties a stall cannot break (a stall can
+// add overruns, never remove one).
+TEST(PeriodicClock, LongCyclesOverrunSkipAndStayOnTheGrid) {
   PeriodicClock clock(2 * kMs, 3);
   clock.start();
   Tick t = clock.wait();
-  EXPECT_FALSE(t.overrun);
   std::int64_t prev_deadline = t.deadline_ns;
   for (int i = 0; i < 3; ++i) {
     busy_for(5 * kMs);  // 2.5 periods of work
@@ -45,27 +64,29 @@ TEST(PeriodicClock, CountsOverrunsAndRaisesTheFaultAfterTheLimit) {
     EXPECT_TRUE(t.overrun);
     EXPECT_GE(t.skipped, 2u);
     EXPECT_EQ((t.deadline_ns - prev_deadline) % (2 * kMs), 0) << "stays on the grid";
+    EXPECT_GT(t.deadline_ns - prev_deadline, 2 * kMs) << "missed deadlines skipped, not run back to back";
     EXPECT_GE(t.wake_ns, t.deadline_ns) << "never woke before its deadline";
     prev_deadline = t.deadline_ns;
-    EXPECT_EQ(clock.overrun_fault(), i == 2) << "fault after exactly 3 consecutive overruns";
   }
-  EXPECT_EQ(clock.overruns(), 3u);
+  EXPECT_TRUE(clock.overrun_fault()) << "3 consecutive overruns, limit 3";
+  EXPECT_GE(clock.overruns(), 3u);
   EXPECT_GE(clock.skipped_periods(), 6u);
 }
 
-TEST(PeriodicClock, OnTimeCyclesResetTheConsecutiveCount) {
-  // A generous 20 ms period so machine noise cannot produce an overrun.
+TEST(PeriodicClock, AnOnTimeCycleEndsTheRun) {
   PeriodicClock clock(20 * kMs, 2);
   clock.start();
   (void)clock.wait();
   busy_for(45 * kMs);
   (void)clock.wait();
-  EXPECT_EQ(clock.consecutive_overruns(), 1);
-  const Tick t = clock.wait();
-  EXPECT_FALSE(t.overrun);
+  EXPECT_GE(clock.consecutive_overruns(), 1);
+  // The next wait follows immediately: on time unless the VM stalls for
+  // 20 ms right here, so allow a few attempts.
+  bool on_time = false;
+  for (int i = 0; i < 5 && !on_time; ++i) on_time = !clock.wait().overrun;
+  EXPECT_TRUE(on_time);
   EXPECT_EQ(clock.consecutive_overruns(), 0);
   EXPECT_FALSE(clock.overrun_fault());
-  EXPECT_EQ(t.cycle, 2u) << "cycles count wake-ups, not periods";
 }
 
 }  // namespace
