@@ -60,6 +60,7 @@ TEST(SpscRing, TwoThreadStressNoLossTearOrReorder) {
   });
   std::uint64_t expected = 0;
   std::uint64_t bad = 0;
+  std::uint64_t first_bad = 0;
   Item out{};
   while (expected < n) {
     if (!ring.pop(out)) {
@@ -67,13 +68,12 @@ TEST(SpscRing, TwoThreadStressNoLossTearOrReorder) {
       continue;
     }
     for (std::size_t k = 0; k < out.w.size(); ++k) {
-      if (out.w[k] != expected * 8 + k) ++bad;
+      if (out.w[k] != expected * 8 + k && bad++ == 0) first_bad = expected;
     }
-    ++expected;
-    if (bad > 0) break;
+    ++expected;  // keep draining after a failure, so the producer can finish
   }
   producer.join();
-  EXPECT_EQ(bad, 0u) << "torn or reordered item at " << expected;
+  EXPECT_EQ(bad, 0u) << "torn or reordered item, first at " << first_bad;
   EXPECT_EQ(expected, n);
   EXPECT_FALSE(ring.pop(out)) << "nothing extra";
   EXPECT_EQ(ring.pushed(), n);
