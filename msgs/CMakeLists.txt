@@ -26,6 +26,13 @@ target_link_libraries(tandem_msgs INTERFACE PkgConfig::LCM)
 # cannot follow that and warns. A false positive in generated code we may not
 # edit (STYLE.md 22).
 target_compile_options(tandem_msgs INTERFACE -Wno-maybe-uninitialized)
+# UBSan's vptr check fires inside LCM's own lcm-cpp-impl.hpp (the dispatch
+# callback cb_func of every C++ subscription), reproduced by a 20-line
+# program with no tandem code; ASan, and UBSan without vptr, are clean there.
+# Only code that uses LCM loses that one sub-check.
+if(TANDEM_SANITIZE)
+  target_compile_options(tandem_msgs INTERFACE -fno-sanitize=vptr)
+endif()
 
 find_package(Java COMPONENTS Development QUIET)
 if(Java_FOUND AND EXISTS /usr/share/java/lcm.jar)
