@@ -13,6 +13,7 @@
 #include "apps/common/vehicle_config.hpp"
 #include "drivers/can/candump.hpp"
 #include "drivers/can/sim_bus.hpp"
+#include "rt/periodic_clock.hpp"
 
 namespace tandem::apps::canbus {
 namespace {
@@ -24,12 +25,6 @@ void on_signal(int) {
 void install_signals() {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-}
-
-std::int64_t mono_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
 void sleep_us(long us) {
@@ -76,11 +71,11 @@ int cmd_dump(const std::string& bus_name, std::int64_t count, double seconds) {
   const std::string me = "dump-" + std::to_string(getpid());
   auto port = bus->attach(me, {}, true);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  const std::int64_t end_ns = seconds > 0 ? mono_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
+  const std::int64_t end_ns = seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
   std::int64_t printed = 0;
   drivers::CanFrame buf[64];
   char line[drivers::kCandumpLineMax];
-  while (g_stop == 0 && (count <= 0 || printed < count) && (end_ns == 0 || mono_ns() < end_ns)) {
+  while (g_stop == 0 && (count <= 0 || printed < count) && (end_ns == 0 || rt::monotonic_ns() < end_ns)) {
     std::size_t n = 0;
     if (port->receive(buf, n) != drivers::CanStatus::kOk) return 1;
     for (std::size_t i = 0; i < n && (count <= 0 || printed < count); ++i) {
@@ -99,8 +94,8 @@ int cmd_stats(const std::string& bus_name, double interval_s) {
   drivers::SimBusStats a = bus->stats();
   drivers::SimBusStats b = a;
   if (interval_s > 0) {
-    const std::int64_t end = mono_ns() + static_cast<std::int64_t>(interval_s * 1e9);
-    while (mono_ns() < end) {
+    const std::int64_t end = rt::monotonic_ns() + static_cast<std::int64_t>(interval_s * 1e9);
+    while (rt::monotonic_ns() < end) {
       (void)bus->advance();
       sleep_us(1000);
     }
@@ -197,8 +192,8 @@ int cmd_create(const std::string& bus_name, std::int64_t bitrate, std::int64_t d
   std::printf("created simulated bus %s (%lld bit/s%s), holding it; Ctrl-C to remove\n", bus_name.c_str(),
               static_cast<long long>(bitrate), data_bitrate ? ", FD" : "");
   std::fflush(stdout);
-  const std::int64_t end = seconds > 0 ? mono_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
-  while (g_stop == 0 && (end == 0 || mono_ns() < end)) {
+  const std::int64_t end = seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
+  while (g_stop == 0 && (end == 0 || rt::monotonic_ns() < end)) {
     (void)bus->advance();
     sleep_us(1000);
   }

@@ -18,15 +18,10 @@
 #include <vector>
 
 #include "drivers/can/bit_timing.hpp"
+#include "rt/periodic_clock.hpp"
 #include "tests/drivers/can_cycle_fixture.hpp"
 
 namespace {
-
-std::int64_t now_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
 
 struct Stats {
   double p50, p99, max;
@@ -52,14 +47,14 @@ int main(int argc, char** argv) {
     rig.controller_sync();
     rig.step_time(50'000);
     rig.plant_step();
-    std::int64_t t0 = now_ns();
+    std::int64_t t0 = tandem::rt::monotonic_ns();
     rig.step_time(3'000'000);  // arbitration + delivery of the 17 TPDO/F/T frames
-    wire_us.push_back(static_cast<double>(now_ns() - t0) / 1e3);
-    t0 = now_ns();
+    wire_us.push_back(static_cast<double>(tandem::rt::monotonic_ns() - t0) / 1e3);
+    t0 = tandem::rt::monotonic_ns();
     const std::size_t got = rig.controller_receive();
-    std::int64_t t1 = now_ns();
+    std::int64_t t1 = tandem::rt::monotonic_ns();
     (void)rig.controller_send(2.0);
-    std::int64_t t2 = now_ns();
+    std::int64_t t2 = tandem::rt::monotonic_ns();
     rig.step_time(1'000'000);
     rig.plant_step();
     if (got != 17) {
@@ -70,18 +65,18 @@ int main(int argc, char** argv) {
     tx_us.push_back(static_cast<double>(t2 - t1) / 1e3);
 
     src[0].data[0] = static_cast<std::uint8_t>(i);
-    t0 = now_ns();
+    t0 = tandem::rt::monotonic_ns();
     std::memcpy(dst.data(), src.data(), sizeof(CanFrame) * dst.size());
     sink = sink + dst[static_cast<std::size_t>(i) % dst.size()].data[0];
-    t1 = now_ns();
+    t1 = tandem::rt::monotonic_ns();
     base_us.push_back(static_cast<double>(t1 - t0) / 1e3);
 
     CanFrame f = src[1];
     f.len = 8;
     f.data[3] = static_cast<std::uint8_t>(i * 7);
-    t0 = now_ns();
+    t0 = tandem::rt::monotonic_ns();
     sink = sink + frame_bits(f).total();
-    t1 = now_ns();
+    t1 = tandem::rt::monotonic_ns();
     bits_ns.push_back(static_cast<double>(t1 - t0));
   }
   (void)sink;

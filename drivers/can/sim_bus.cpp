@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "drivers/can/error_frame.hpp"
+#include "rt/periodic_clock.hpp"
 
 namespace tandem::drivers {
 
@@ -109,14 +110,9 @@ struct Region {
 
 namespace {
 
-std::int64_t wall_ns() noexcept {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
 std::int64_t bus_now(const Region& r) noexcept {
-  return r.config.clock == BusClock::kWall ? wall_ns() : r.sim_time_ns.load(std::memory_order_acquire);
+  return r.config.clock == BusClock::kWall ? rt::monotonic_ns()
+                                           : r.sim_time_ns.load(std::memory_order_acquire);
 }
 
 // The wire lock is one word in the shared region holding the pid of its

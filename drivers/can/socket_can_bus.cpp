@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "drivers/can/error_frame.hpp"
+#include "rt/periodic_clock.hpp"
 
 namespace tandem::drivers {
 
@@ -227,11 +228,11 @@ CanStatus SocketCanBus::receive(std::span<CanFrame> out, std::size_t& received) 
       return CanStatus::kIoError;
     }
     // Kernel stamps are CLOCK_REALTIME; the cycle works on CLOCK_MONOTONIC.
-    const std::int64_t rt_to_mono = clock_ns(CLOCK_MONOTONIC) - clock_ns(CLOCK_REALTIME);
+    const std::int64_t rt_to_mono = rt::monotonic_ns() - clock_ns(CLOCK_REALTIME);
     for (int i = 0; i < rc; ++i) {
       CanFrame& f = out[received];
       from_wire(slots_[static_cast<std::size_t>(i)].frame, msgs_[static_cast<std::size_t>(i)].msg_len, f);
-      f.stamp_ns = clock_ns(CLOCK_MONOTONIC);
+      f.stamp_ns = rt::monotonic_ns();
       msghdr& h = msgs_[static_cast<std::size_t>(i)].msg_hdr;
       for (cmsghdr* c = CMSG_FIRSTHDR(&h); c != nullptr; c = CMSG_NXTHDR(&h, c)) {
         if (c->cmsg_level != SOL_SOCKET) continue;

@@ -83,82 +83,84 @@ bool decode_emcy(const CanFrame& f, std::uint8_t node_id, Emcy& out) noexcept {
   return true;
 }
 
-// Expedited SDO command specifiers (CiA 301 7.2.4.3): ccs/scs in bits 7..5,
-// n (unused bytes) in bits 3..2, e = bit 1, s = bit 0.
-CanFrame encode_sdo_request(std::uint8_t node_id, const SdoRequest& r) noexcept {
+// Expedited SDO (CiA 301 7.2.4.3): command specifier in bits 7..5, n (unused
+// data bytes) in bits 3..2, e = bit 1, s = bit 0; index LE in bytes 1-2,
+// subindex in byte 3, data in bytes 4-7.
+namespace {
+
+CanFrame sdo_frame(std::uint32_t cob_id, std::uint16_t index, std::uint8_t subindex,
+                   std::uint8_t cs) noexcept {
   CanFrame f;
-  f.id = kSdoRxBase + node_id;
+  f.id = cob_id;
   f.len = 8;
-  if (r.write) {
-    const std::uint8_t size = r.size < 1 ? 1 : (r.size > 4 ? 4 : r.size);
-    f.data[0] = static_cast<std::uint8_t>(0x23U | ((4U - size) << 2));
-    put_u32(f, 4, r.value & size_mask(size));
-  } else {
-    f.data[0] = 0x40;
-  }
-  put_u16(f, 1, r.index);
-  f.data[3] = r.subindex;
+  f.data[0] = cs;
+  put_u16(f, 1, index);
+  f.data[3] = subindex;
+  return f;
+}
+
+// Sets the e and s bits and n for `size` (clamped to 1..4) on top of `cs`.
+void put_expedited(CanFrame& f, std::uint8_t cs, std::uint32_t value, std::uint8_t size) noexcept {
+  const std::uint8_t n = size < 1 ? 1 : (size > 4 ? 4 : size);
+  f.data[0] = static_cast<std::uint8_t>(cs | 0x03U | ((4U - n) << 2));
+  put_u32(f, 4, value & size_mask(n));
+}
+
+// True if byte 0 is an expedited transfer with specifier `cs` (bits 7..5).
+bool get_expedited(const CanFrame& f, std::uint8_t cs, std::uint32_t& value, std::uint8_t& size) noexcept {
+  if ((f.data[0] & 0xE0U) != cs || (f.data[0] & 0x03U) != 0x03U) return false;
+  size = static_cast<std::uint8_t>(4U - ((f.data[0] >> 2) & 0x03U));
+  value = get_u32(f, 4) & size_mask(size);
+  return true;
+}
+
+constexpr std::uint8_t kCsDownload = 0x20;  // request: write
+constexpr std::uint8_t kCsUpload = 0x40;    // request: read; response: read data
+constexpr std::uint8_t kCsDownloadAck = 0x60;
+constexpr std::uint8_t kCsAbort = 0x80;
+
+}  // namespace
+
+CanFrame encode_sdo_request(std::uint8_t node_id, const SdoRequest& r) noexcept {
+  CanFrame f = sdo_frame(kSdoRxBase + node_id, r.index, r.subindex, kCsUpload);
+  if (r.write) put_expedited(f, kCsDownload, r.value, r.size);
   return f;
 }
 
 bool decode_sdo_request(const CanFrame& f, std::uint8_t node_id, SdoRequest& out) noexcept {
   if (!is_std(f) || f.id != kSdoRxBase + node_id || f.len != 8) return false;
-  const std::uint8_t cs = f.data[0];
   out.index = get_u16(f, 1);
   out.subindex = f.data[3];
-  if ((cs & 0xE0U) == 0x20U && (cs & 0x03U) == 0x03U) {
-    out.write = true;
-    out.size = static_cast<std::uint8_t>(4U - ((cs >> 2) & 0x03U));
-    out.value = get_u32(f, 4) & size_mask(out.size);
-    return true;
-  }
-  if ((cs & 0xE0U) == 0x40U) {
-    out.write = false;
-    return true;
-  }
-  return false;
+  out.write = get_expedited(f, kCsDownload, out.value, out.size);
+  return out.write || (f.data[0] & 0xE0U) == kCsUpload;
 }
 
 CanFrame encode_sdo_response(std::uint8_t node_id, const SdoResponse& r) noexcept {
-  CanFrame f;
-  f.id = kSdoTxBase + node_id;
-  f.len = 8;
+  CanFrame f = sdo_frame(kSdoTxBase + node_id, r.index, r.subindex, kCsDownloadAck);
   if (r.abort) {
-    f.data[0] = 0x80;
+    f.data[0] = kCsAbort;
     put_u32(f, 4, r.value);
-  } else if (r.write_ack) {
-    f.data[0] = 0x60;
-  } else {
-    const std::uint8_t size = r.size < 1 ? 1 : (r.size > 4 ? 4 : r.size);
-    f.data[0] = static_cast<std::uint8_t>(0x43U | ((4U - size) << 2));
-    put_u32(f, 4, r.value & size_mask(size));
+  } else if (!r.write_ack) {
+    put_expedited(f, kCsUpload, r.value, r.size);
   }
-  put_u16(f, 1, r.index);
-  f.data[3] = r.subindex;
   return f;
 }
 
 bool decode_sdo_response(const CanFrame& f, std::uint8_t node_id, SdoResponse& out) noexcept {
   if (!is_std(f) || f.id != kSdoTxBase + node_id || f.len != 8) return false;
-  const std::uint8_t cs = f.data[0];
   out = SdoResponse{};
   out.index = get_u16(f, 1);
   out.subindex = f.data[3];
-  if (cs == 0x80) {
+  if (f.data[0] == kCsAbort) {
     out.abort = true;
     out.value = get_u32(f, 4);
     return true;
   }
-  if (cs == 0x60) {
+  if (f.data[0] == kCsDownloadAck) {
     out.write_ack = true;
     return true;
   }
-  if ((cs & 0xE0U) == 0x40U && (cs & 0x03U) == 0x03U) {
-    out.size = static_cast<std::uint8_t>(4U - ((cs >> 2) & 0x03U));
-    out.value = get_u32(f, 4) & size_mask(out.size);
-    return true;
-  }
-  return false;
+  return get_expedited(f, kCsUpload, out.value, out.size);
 }
 
 }  // namespace tandem::drivers

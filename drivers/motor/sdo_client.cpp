@@ -6,15 +6,10 @@
 #include <string>
 
 #include "drivers/motor/canopen.hpp"
+#include "rt/periodic_clock.hpp"
 
 namespace tandem::drivers {
 namespace {
-
-std::int64_t mono_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
 
 std::string where(std::uint8_t node, std::uint16_t index, std::uint8_t sub) {
   char buf[64];
@@ -31,8 +26,8 @@ SdoResponse transfer(CanBus& bus, std::uint8_t node, const SdoRequest& rq, const
   }
   // Simulated buses in lock-step have no wall-clock relation: the number of
   // polls bounds the wait there as well.
-  const std::int64_t deadline = mono_ns() + timing.timeout_ns;
-  for (long polls = 0; mono_ns() < deadline && polls < 1'000'000; ++polls) {
+  const std::int64_t deadline = rt::monotonic_ns() + timing.timeout_ns;
+  for (long polls = 0; rt::monotonic_ns() < deadline && polls < 1'000'000; ++polls) {
     CanFrame buf[16];
     std::size_t n = 0;
     (void)bus.receive(buf, n);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "drivers/can/sim_bus.hpp"
+#include "rt/periodic_clock.hpp"
 
 namespace tandem::apps {
 namespace {
@@ -38,12 +39,6 @@ ToolRun finish(FILE* p) {
 
 ToolRun run(const std::string& args) {
   return finish(start(args));
-}
-
-std::int64_t mono_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
 }
 
 std::string bus_name(const char* what) {
@@ -89,7 +84,7 @@ TEST(TandemCanbus, DumpWritesCandumpLogLines) {
   ASSERT_NE(p, nullptr);
   // Wait for the dump node to attach before sending (it only sees later frames).
   bool attached = false;
-  for (const std::int64_t end = mono_ns() + 10'000'000'000; !attached && mono_ns() < end;) {
+  for (const std::int64_t end = rt::monotonic_ns() + 10'000'000'000; !attached && rt::monotonic_ns() < end;) {
     for (const auto& n : bus->stats().nodes)
       attached |= n.attached && std::string(n.name).rfind("dump-", 0) == 0;
     if (!attached) std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -121,13 +116,15 @@ TEST(TandemCanbus, InjectDropIsSeenAndCountedInStats) {
   std::size_t sent = 0;
   ASSERT_EQ(drive->send(f, sent), drivers::CanStatus::kOk);
   std::vector<drivers::CanFrame> got;
-  for (const std::int64_t end = mono_ns() + 2'000'000'000; mono_ns() < end && got.size() < 2;) {
+  for (const std::int64_t end = rt::monotonic_ns() + 2'000'000'000;
+       rt::monotonic_ns() < end && got.size() < 2;) {
     drivers::CanFrame buf[4];
     std::size_t n = 0;
     ASSERT_EQ(ctl->receive(buf, n), drivers::CanStatus::kOk);
     got.insert(got.end(), buf, buf + n);
     if (got.empty() && n == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
-    if (!got.empty() && mono_ns() > end - 1'500'000'000) break;  // the 2nd cannot come: 0.5 s is plenty
+    if (!got.empty() && rt::monotonic_ns() > end - 1'500'000'000)
+      break;  // the 2nd cannot come: 0.5 s is plenty
   }
   EXPECT_EQ(got.size(), 1U) << "one of the two frames dropped";
   r = run("stats " + name + " --interval 0");

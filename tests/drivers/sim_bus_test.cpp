@@ -6,6 +6,7 @@
 #include <ctime>
 #include <thread>
 
+#include "rt/periodic_clock.hpp"
 #include "tests/drivers/sim_bus_fixture.hpp"
 
 namespace tandem::drivers {
@@ -15,12 +16,6 @@ using testing::drain;
 using testing::make_frame;
 using testing::send_one;
 using testing::SimBusTest;
-
-std::int64_t wall_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
 
 TEST_F(SimBusTest, FrameTakesItsExactBitTimeOnTheWire) {
   auto a = bus_->attach("a");
@@ -139,8 +134,8 @@ TEST_F(SimBusTest, SharedBetweenProcesses) {
       auto bus = SimBus::open(name);
       auto plant = bus->attach("plant");
       int echoed = 0;
-      const std::int64_t deadline = wall_ns() + 10'000'000'000;
-      while (echoed < 3 && wall_ns() < deadline) {
+      const std::int64_t deadline = rt::monotonic_ns() + 10'000'000'000;
+      while (echoed < 3 && rt::monotonic_ns() < deadline) {
         CanFrame buf[4];
         std::size_t n = 0;
         if (plant->receive(buf, n) != CanStatus::kOk) break;
@@ -155,7 +150,7 @@ TEST_F(SimBusTest, SharedBetweenProcesses) {
       auto transmitted = [&] {
         return bus->stats().nodes.at(static_cast<std::size_t>(plant->slot())).tx_frames;
       };
-      while (transmitted() < 3 && wall_ns() < deadline) std::this_thread::yield();
+      while (transmitted() < 3 && rt::monotonic_ns() < deadline) std::this_thread::yield();
       rc = echoed == 3 && transmitted() == 3 ? 0 : 2;
     } catch (...) {
       rc = 3;
@@ -169,8 +164,8 @@ TEST_F(SimBusTest, SharedBetweenProcesses) {
   std::vector<CanFrame> got;
   for (std::uint32_t k = 0; k < 3; ++k) {
     send_one(*ctl, make_frame(0x200 + k, 4));
-    const std::int64_t deadline = wall_ns() + 10'000'000'000;
-    while (got.size() <= k && wall_ns() < deadline) {
+    const std::int64_t deadline = rt::monotonic_ns() + 10'000'000'000;
+    while (got.size() <= k && rt::monotonic_ns() < deadline) {
       t += 10'000;
       bus_->set_time_ns(t);
       auto f = drain(*ctl);

@@ -11,15 +11,10 @@
 #include <vector>
 
 #include "drivers/can/sim_bus.hpp"
+#include "rt/periodic_clock.hpp"
 
 namespace tandem::drivers {
 namespace {
-
-std::int64_t mono_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
 
 TEST(SimBusThreads, SenderReceiverAndToolConcurrently) {
   constexpr std::uint32_t kFrames = 2000;
@@ -48,9 +43,9 @@ TEST(SimBusThreads, SenderReceiverAndToolConcurrently) {
   });
   std::vector<std::uint32_t> seq;
   std::thread receiver([&] {
-    const std::int64_t deadline = mono_ns() + 60'000'000'000;
+    const std::int64_t deadline = rt::monotonic_ns() + 60'000'000'000;
     CanFrame buf[32];
-    while (seq.size() < kFrames && mono_ns() < deadline) {
+    while (seq.size() < kFrames && rt::monotonic_ns() < deadline) {
       std::size_t n = 0;
       ASSERT_EQ(rx->receive(buf, n), CanStatus::kOk);
       for (std::size_t i = 0; i < n; ++i)

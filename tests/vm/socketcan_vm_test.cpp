@@ -1,6 +1,7 @@
 // SocketCanBus on real SocketCAN (vcan0, vcan1). Runs inside the VM of
 // scripts/vcan-vm (or directly on a host with vcan), see tests/vm/CMakeLists.txt.
 #include "drivers/can/socket_can_bus.hpp"
+#include "rt/periodic_clock.hpp"
 
 #include <gtest/gtest.h>
 #include <linux/can.h>
@@ -19,12 +20,6 @@
 namespace tandem::drivers {
 namespace {
 
-std::int64_t mono_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
-
 std::unique_ptr<SocketCanBus> open_bus(const char* ifn, std::vector<CanFilter> filters = {}, int rcvbuf = 0) {
   SocketCanConfig c;
   c.interface = ifn;
@@ -39,9 +34,9 @@ std::unique_ptr<SocketCanBus> open_bus(const char* ifn, std::vector<CanFilter> f
 // the deadline only guards against a hang).
 std::vector<CanFrame> receive_n(CanBus& bus, std::size_t want) {
   std::vector<CanFrame> got;
-  const std::int64_t deadline = mono_ns() + 1'000'000'000;
+  const std::int64_t deadline = rt::monotonic_ns() + 1'000'000'000;
   CanFrame buf[16];
-  while (got.size() < want && mono_ns() < deadline) {
+  while (got.size() < want && rt::monotonic_ns() < deadline) {
     std::size_t n = 0;
     EXPECT_EQ(bus.receive(buf, n), CanStatus::kOk);
     got.insert(got.end(), buf, buf + n);
@@ -65,7 +60,7 @@ TEST(SocketCanVm, ClassicalFdAndExtendedRoundTrip) {
   auto rx = open_bus("vcan0");
   const CanFrame sent[] = {frame(0x123, 8), frame(0x1ABCDE, 5), frame(0x181, 64, true, true),
                            frame(0x7FF, 12, true)};
-  const std::int64_t t0 = mono_ns();
+  const std::int64_t t0 = rt::monotonic_ns();
   std::size_t n = 0;
   ASSERT_EQ(tx->send(sent, n), CanStatus::kOk);
   ASSERT_EQ(n, 4U);
@@ -81,7 +76,7 @@ TEST(SocketCanVm, ClassicalFdAndExtendedRoundTrip) {
     // Kernel receive stamp, moved to CLOCK_MONOTONIC: between send and now
     // (10 ms of slack for the realtime->monotonic offset and TCG jitter).
     EXPECT_GE(got[i].stamp_ns, t0 - 10'000'000);
-    EXPECT_LE(got[i].stamp_ns, mono_ns() + 10'000'000);
+    EXPECT_LE(got[i].stamp_ns, rt::monotonic_ns() + 10'000'000);
   }
   EXPECT_EQ(rx->health().state, BusState::kErrorActive);
 }
@@ -109,8 +104,8 @@ TEST(SocketCanVm, BatchedSendAndReceivePreserveOrder) {
   ASSERT_EQ(n, 100U);
   std::vector<CanFrame> got(100);
   std::size_t total = 0;
-  const std::int64_t deadline = mono_ns() + 1'000'000'000;
-  while (total < 100 && mono_ns() < deadline) {
+  const std::int64_t deadline = rt::monotonic_ns() + 1'000'000'000;
+  while (total < 100 && rt::monotonic_ns() < deadline) {
     std::size_t k = 0;
     ASSERT_EQ(rx->receive(std::span<CanFrame>(got).subspan(total), k), CanStatus::kOk);
     total += k;
@@ -123,10 +118,10 @@ TEST(SocketCanVm, EmptyReceiveDoesNotWait) {
   auto rx = open_bus("vcan1");
   CanFrame buf[8];
   std::size_t n = 99;
-  const std::int64_t t0 = mono_ns();
+  const std::int64_t t0 = rt::monotonic_ns();
   ASSERT_EQ(rx->receive(buf, n), CanStatus::kOk);
   EXPECT_EQ(n, 0U);
-  EXPECT_LT(mono_ns() - t0, 50'000'000) << "non-blocking (50 ms allows for emulation)";
+  EXPECT_LT(rt::monotonic_ns() - t0, 50'000'000) << "non-blocking (50 ms allows for emulation)";
 }
 
 TEST(SocketCanVm, InterfacesAreSeparateBuses) {
@@ -228,12 +223,13 @@ TEST(SocketCanVm, RoundTripLatencyFigure) {
     CanFrame f = frame(0x321, 64, true, true);
     f.data[0] = static_cast<std::uint8_t>(i);
     std::size_t n = 0;
-    const std::int64_t t = mono_ns();
+    const std::int64_t t = rt::monotonic_ns();
     ASSERT_EQ(tx->send({&f, 1}, n), CanStatus::kOk);
     CanFrame r;
     std::size_t k = 0;
-    while (k == 0 && mono_ns() - t < 1'000'000'000) ASSERT_EQ(rx->receive({&r, 1}, k), CanStatus::kOk);
-    us.push_back(static_cast<double>(mono_ns() - t) / 1000.0);
+    while (k == 0 && rt::monotonic_ns() - t < 1'000'000'000)
+      ASSERT_EQ(rx->receive({&r, 1}, k), CanStatus::kOk);
+    us.push_back(static_cast<double>(rt::monotonic_ns() - t) / 1000.0);
     if (k != 1 || r.len != 64 || r.data[0] != f.data[0]) ++bad;
   }
   std::sort(us.begin(), us.end());
