@@ -151,6 +151,33 @@ TEST_F(DriveOverSimBus, StartEnableCommandFaultAndReset) {
   EXPECT_EQ(drive.node().state(), Cia402State::kOperationEnabled);
 }
 
+TEST_F(DriveOverSimBus, SilencedDriveIsNoticedByTheController) {
+  node_cfg_.heartbeat_timeout_ns = 30'000'000;
+  CstDrive drive(node_cfg_, scaling_);
+  SimulatedCia402Node dev(node_cfg_);
+  send_one(*ctl_port_, encode_nmt(NmtCommand::kStart, 2));
+  drive.node().start_heartbeat_watch(t_);
+  for (int i = 0; i < 5; ++i) {
+    cycle(drive, dev, 0.0);
+    send_one(*drv_port_, dev.heartbeat());
+  }
+  EXPECT_TRUE(drive.node().feedback_complete());
+  EXPECT_FALSE(drive.node().heartbeat_expired(t_));
+  FaultSpec f;
+  f.kind = FaultKind::kSilence;
+  f.node = drv_port_->slot();
+  ASSERT_GE(bus_->inject(f), 0);
+  int stale_cycles = 0;
+  for (int i = 0; i < 40; ++i) {
+    cycle(drive, dev, 0.0);
+    send_one(*drv_port_, dev.heartbeat());
+    stale_cycles += drive.node().feedback_complete() ? 0 : 1;
+  }
+  EXPECT_EQ(stale_cycles, 40) << "no TPDO reaches the controller";
+  EXPECT_TRUE(drive.node().heartbeat_expired(t_)) << "40 ms without heartbeat, consumer time 30 ms";
+  EXPECT_GT(bus_->stats().nodes[static_cast<std::size_t>(drv_port_->slot())].dropped, 40U);
+}
+
 TEST_F(DriveOverSimBus, HeartbeatConsumerExpires) {
   node_cfg_.heartbeat_timeout_ns = 50'000'000;
   Cia402Node node(node_cfg_);
