@@ -37,8 +37,9 @@ Mat6 motion_selection(const Mat3& R_world_task, const Vec6& motion_axes) noexcep
 }
 
 Vec6 force_command(const Vec6& f_desired, const Vec6& f_sensed, const Vec6& xdot,
-                   const Eigen::Ref<const Mat6>& Lambda, const ForceGains& gains) noexcept {
-  return f_desired + gains.kf * (f_desired - f_sensed) - gains.kvf_1_s * (Lambda * xdot);
+                   const Eigen::Ref<const Mat6>& Lambda, const Mat6& Omega_bar,
+                   const ForceGains& gains) noexcept {
+  return f_desired + gains.kf * (f_desired - f_sensed) - gains.kvf_1_s * (Lambda * (Omega_bar * xdot));
 }
 
 Vec6 unified_task_force(const Eigen::Ref<const Mat6>& Lambda, const Vec6& mu, const Vec6& p,

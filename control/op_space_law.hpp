@@ -57,10 +57,16 @@ struct TaskTarget {
 /// linear x,y,z in that frame; 1 = motion, 0 = force). Ω̄ = I - Ω. RT-safe.
 [[nodiscard]] Mat6 motion_selection(const Mat3& R_world_task, const Vec6& motion_axes) noexcept;
 
-/// F_force' = f_d + K_f (f_d - f_s) - Λ K_vf ẋ (THEORY 4.3); only its Ω̄ part
-/// is used by unified_task_force. RT-safe.
+/// F_force' = f_d + K_f (f_d - f_s) - Λ K_vf Ω̄ ẋ (THEORY 4.3/4.4, in the
+/// "Λ̂ Ω̄ K_vf ẋ" form): only the velocity along the force-controlled axes is
+/// damped. The plain Λ K_vf ẋ would turn the tangential velocity of a wipe
+/// (0.25 m/s) into a normal force through Λ's off-diagonal terms, tens of
+/// newtons with K_vf = 100; measured in MuJoCo it drove the contact into a
+/// bouncing limit cycle. Only the Ω̄ part of the result is used by
+/// unified_task_force. RT-safe.
 [[nodiscard]] Vec6 force_command(const Vec6& f_desired, const Vec6& f_sensed, const Vec6& xdot,
-                                 const Eigen::Ref<const Mat6>& Lambda, const ForceGains& gains) noexcept;
+                                 const Eigen::Ref<const Mat6>& Lambda, const Mat6& Omega_bar,
+                                 const ForceGains& gains) noexcept;
 
 /// F = Λ Ω f* + Ω̄ F_force' + μ + p (THEORY 4.4). With Ω = I this is the pure
 /// motion law F = Λ f* + μ + p of 4.1. RT-safe.

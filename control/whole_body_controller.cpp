@@ -96,7 +96,10 @@ dynamics::Status WholeBodyController::update(const RobotState& s, const TaskTarg
     out_.wrench_at_P = filter_.update(w);
   }
   const Mat6 Lambda = t.Lambda;
-  if (force_task_) F_force = force_command(f_desired_, out_.wrench_at_P, out_.xdot, Lambda, config_.force);
+  if (force_task_) {
+    const Mat6 Omega_bar = Mat6::Identity() - Omega_;
+    F_force = force_command(f_desired_, out_.wrench_at_P, out_.xdot, Lambda, Omega_bar, config_.force);
+  }
   const Vec6 mu = t.mu, p = t.p;
   out_.F_task = unified_task_force(Lambda, mu, p, Omega_, out_.f_star, F_force);
 

@@ -115,14 +115,24 @@ TEST(OpSpaceLaw, ForceLoopSteadyStateAndDamping) {
   fd(4) = 10.0;
   const ForceGains gains;
   // At rest with the desired force sensed, the command is exactly f_d.
-  EXPECT_LT((force_command(fd, fd, Vec6::Zero(), Lambda, gains) - fd).norm(), 1e-15);
+  EXPECT_LT((force_command(fd, fd, Vec6::Zero(), Lambda, Mat6::Identity(), gains) - fd).norm(), 1e-15);
   // Under-pushing raises the command by K_f times the error.
   Vec6 fs = fd * 0.5;
-  EXPECT_NEAR(force_command(fd, fs, Vec6::Zero(), Lambda, gains)(4), 10.0 + 0.2 * 5.0, 1e-12);
+  EXPECT_NEAR(force_command(fd, fs, Vec6::Zero(), Lambda, Mat6::Identity(), gains)(4), 10.0 + 0.2 * 5.0,
+              1e-12);
   // Velocity along the axis is damped by Λ K_vf.
   Vec6 v = Vec6::Zero();
   v(4) = 0.01;
-  EXPECT_NEAR(force_command(fd, fd, v, Lambda, gains)(4), 10.0 - 100.0 * 5.0 * 0.01, 1e-12);
+  EXPECT_NEAR(force_command(fd, fd, v, Lambda, Mat6::Identity(), gains)(4), 10.0 - 100.0 * 5.0 * 0.01, 1e-12);
+  // Only the force-axis velocity is damped: a coupled Λ and motion along a
+  // motion axis (world x) leave the force axis (world y) command at f_d.
+  Mat6 L = Lambda;
+  L(3, 4) = L(4, 3) = 2.0;
+  Mat6 Omega_bar = Mat6::Zero();
+  Omega_bar(4, 4) = 1.0;
+  Vec6 v_tangent = Vec6::Zero();
+  v_tangent(3) = 0.25;
+  EXPECT_NEAR(force_command(fd, fd, v_tangent, L, Omega_bar, gains)(4), 10.0, 1e-12);
 }
 
 TEST(OpSpaceLaw, PostureAccelerationFollowsTheory) {
