@@ -20,6 +20,7 @@
 #include "apps/common/gains_auth.hpp"
 #include "apps/common/parse.hpp"
 #include "apps/side_common/channels.hpp"
+#include "apps/side_common/clock.hpp"
 #include "apps/side_common/gains_codec.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
 
@@ -29,12 +30,6 @@ using namespace tandem::apps;
 
 constexpr int kExitRejected = 2;
 constexpr int kExitTimeout = 3;
-
-std::int64_t realtime_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 std::filesystem::path default_key_path(const std::string& vehicle) {
   const char* home = std::getenv("HOME");

@@ -26,6 +26,7 @@
 #include "apps/common/gains_auth.hpp"
 #include "apps/common/vehicle_config.hpp"
 #include "apps/side_common/channels.hpp"
+#include "apps/side_common/clock.hpp"
 #include "apps/tandem-side/shm_rt_link.hpp"
 #include "apps/tandem-side/side_core.hpp"
 
@@ -39,16 +40,6 @@ void on_signal(int) {
   g_stop.store(true);
 }
 
-std::int64_t realtime_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-std::int64_t mono_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 std::int64_t cpu_us() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -58,7 +49,7 @@ std::int64_t cpu_us() {
 struct GainsHandler {
   SideCore* core = nullptr;
   void on(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    core->on_gains(rbuf->data, rbuf->data_size, realtime_us(), mono_us());
+    core->on_gains(rbuf->data, rbuf->data_size, realtime_us(), monotonic_us());
   }
 };
 
@@ -118,13 +109,13 @@ int main(int argc, char** argv) {
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    const std::int64_t start = mono_us();
+    const std::int64_t start = monotonic_us();
     const auto out_of_time = [&](std::int64_t now) {
       return duration_s > 0.0 && static_cast<double>(now - start) > duration_s * 1e6;
     };
 
     // One pass per tandem-rt lifetime: when it goes away, wait for the next.
-    while (!g_stop.load() && !out_of_time(mono_us())) {
+    while (!g_stop.load() && !out_of_time(monotonic_us())) {
       std::unique_ptr<RtLink> rt = attach_rt(vehicle.name, vehicle.gains, attach_wait_s);
       SideCore core(cfg, *rt, lcm, GainsGate(gc, SequenceStore(seq_file)));
       GainsHandler handler{&core};
@@ -133,7 +124,7 @@ int main(int argc, char** argv) {
                    vehicle.name.c_str(), url.c_str(), cfg.decimation);
 
       std::int64_t cpu_mark = cpu_us();
-      std::int64_t wall_mark = mono_us();
+      std::int64_t wall_mark = monotonic_us();
       pollfd pfd{lcm.getFileno(), POLLIN, 0};
       bool rt_gone = false;
       while (!g_stop.load() && !rt_gone) {
@@ -142,7 +133,7 @@ int main(int argc, char** argv) {
         if (::poll(&pfd, 1, 1) > 0 && (pfd.revents & POLLIN) != 0) {
           lcm.handle();
         }
-        const std::int64_t now_mono = mono_us();
+        const std::int64_t now_mono = monotonic_us();
         core.step(realtime_us(), now_mono);
         if (now_mono - wall_mark >= 1'000'000) {
           const std::int64_t cpu = cpu_us();
@@ -156,7 +147,7 @@ int main(int argc, char** argv) {
           break;
         }
       }
-      core.step(realtime_us(), mono_us());  // what is left in the ring
+      core.step(realtime_us(), monotonic_us());  // what is left in the ring
       lcm.unsubscribe(sub);
       const SideCounters& c = core.counters();
       std::fprintf(stderr,

@@ -20,15 +20,12 @@
 #include <vector>
 
 #include "apps/side_common/channels.hpp"
+#include "apps/side_common/clock.hpp"
 #include "tandem/lcmt_state.hpp"
 
 namespace {
 
-std::int64_t realtime_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
+using tandem::apps::realtime_us;
 
 struct Latencies {
   std::vector<double> us;

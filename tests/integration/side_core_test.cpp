@@ -18,34 +18,13 @@
 #include "apps/tandem-side/side_core.hpp"
 #include "tandem/lcmt_fault.hpp"
 #include "tests/integration/side_fake_rt.hpp"
+#include "tests/integration/side_test_util.hpp"
 
 namespace tandem::apps {
 namespace {
 
-std::int64_t realtime_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-struct Inbox {
-  std::vector<tandem::lcmt_gains_ack> acks;
-  std::vector<tandem::lcmt_state> states;
-  std::vector<tandem::lcmt_fault> faults;
-  std::vector<tandem::lcmt_timing> timings;
-  void ack(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_gains_ack* m) {
-    acks.push_back(*m);
-  }
-  void state(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_state* m) {
-    states.push_back(*m);
-  }
-  void fault(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_fault* m) {
-    faults.push_back(*m);
-  }
-  void timing(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_timing* m) {
-    timings.push_back(*m);
-  }
-};
+using testing::bytes_of;
+using testing::Inbox;
 
 class SideCoreTest : public ::testing::Test {
  protected:
@@ -112,18 +91,8 @@ class SideCoreTest : public ::testing::Test {
   }
 
   GainsRequest request(std::vector<std::string> names, std::vector<double> values, bool sign = true) {
-    GainsRequest r;
-    r.stamp_us = realtime_us();
-    r.seq = ++seq_;
-    r.vehicle = "romeo";
-    r.names = std::move(names);
-    r.values = std::move(values);
-    if (sign) {
-      sign_request(r, key_);
-    }
-    return r;
+    return testing::set_request(std::move(names), std::move(values), ++seq_, sign ? &key_ : nullptr);
   }
-  static std::vector<std::uint8_t> bytes_of(const GainsRequest& r) { return encode_lcm(to_lcm(r)); }
 
   lcm::LCM side_lcm_{std::string(kDefaultLcmUrl)};
   lcm::LCM client_{std::string(kDefaultLcmUrl)};

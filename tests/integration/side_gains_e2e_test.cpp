@@ -29,6 +29,7 @@
 #include "apps/side_common/gains_codec.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
 #include "tandem/lcmt_state.hpp"
+#include "tests/integration/side_test_util.hpp"
 
 extern char** environ;
 
@@ -37,11 +38,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::int64_t realtime_us() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
+using testing::bytes_of;
+using testing::Inbox;
 
 pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
   posix_spawn_file_actions_t fa;
@@ -75,17 +73,6 @@ std::pair<int, std::string> run(const std::vector<std::string>& argv, const fs::
   ::waitpid(pid, &status, 0);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(log)};
 }
-
-struct Inbox {
-  std::vector<tandem::lcmt_gains_ack> acks;
-  std::vector<tandem::lcmt_state> states;
-  void ack(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_gains_ack* m) {
-    acks.push_back(*m);
-  }
-  void state(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_state* m) {
-    states.push_back(*m);
-  }
-};
 
 class SideGainsE2E : public ::testing::Test {
  protected:
@@ -153,18 +140,9 @@ class SideGainsE2E : public ::testing::Test {
   }
 
   GainsRequest request(std::vector<std::string> names, std::vector<double> values, bool sign = true) {
-    GainsRequest r;
-    r.stamp_us = realtime_us();
-    r.seq = r.stamp_us;
-    r.vehicle = "romeo";
-    r.names = std::move(names);
-    r.values = std::move(values);
-    if (sign) {
-      sign_request(r, key_);
-    }
-    return r;
+    const std::int64_t now = realtime_us();
+    return testing::set_request(std::move(names), std::move(values), now, sign ? &key_ : nullptr);
   }
-  static std::vector<std::uint8_t> bytes_of(const GainsRequest& r) { return encode_lcm(to_lcm(r)); }
 
   static inline fs::path dir_;
   static inline fs::path key_path_;
