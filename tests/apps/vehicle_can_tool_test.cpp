@@ -102,6 +102,19 @@ TEST(TandemCanbus, DumpWritesCandumpLogLines) {
   EXPECT_EQ(l1.front(), '(') << r.out;
   EXPECT_NE(l1.find(") " + name + " 123#0102"), std::string::npos) << r.out;
   EXPECT_NE(l2.find(") " + name + " 080#"), std::string::npos) << r.out;
+  // can-utils (scripts/setup-deps) reads the log: log2asc turns it into Vector ASC.
+  const std::string log = ::testing::TempDir() + name + ".log";
+  FILE* out = std::fopen(log.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  std::fputs(r.out.c_str(), out);
+  std::fclose(out);
+  FILE* conv = popen(("log2asc -I " + log + " " + name + " 2>&1").c_str(), "r");
+  ASSERT_NE(conv, nullptr);
+  const ToolRun asc = finish(conv);
+  EXPECT_EQ(asc.status, 0) << asc.out;
+  EXPECT_NE(asc.out.find("123             Rx   d 2 01 02"), std::string::npos) << asc.out;
+  EXPECT_NE(asc.out.find("80              Rx   d 0"), std::string::npos) << asc.out;
+  std::remove(log.c_str());
 }
 
 TEST(TandemCanbus, InjectDropIsSeenAndCountedInStats) {
