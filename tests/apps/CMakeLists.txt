@@ -3,7 +3,7 @@ tandem_gtest(vehicle_config_test SOURCES vehicle_config_test.cpp vehicle_schema_
 # GCC 12 -O3 false positive -Wrestrict on `"literal" + std::string` (GCC bug 105329).
 target_compile_options(vehicle_config_test PRIVATE -Wno-restrict)
 # [buses]/[nodes] loader and tandem-canbus (issue 5).
-tandem_gtest(vehicle_can_test SOURCES vehicle_can_test.cpp vehicle_can_tool_test.cpp
+tandem_gtest(vehicle_can_test SOURCES vehicle_can_test.cpp vehicle_can_tool_test.cpp vehicle_can_sim_test.cpp
   LIBS tandem::apps_common tandem::drivers)
 target_compile_definitions(vehicle_can_test PRIVATE TANDEM_CANBUS_BIN="$<TARGET_FILE:tandem-canbus>")
 add_dependencies(vehicle_can_test tandem-canbus)
