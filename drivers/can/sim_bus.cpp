@@ -379,10 +379,13 @@ void auto_restart(Region& r, std::int64_t now) noexcept {
 // Runs arbitration and delivery up to `now`. Caller holds the lock.
 void run_wire(Region& r, std::int64_t now) noexcept {
   auto_restart(r, now);
-  for (;;) {
+  // Bounded work per call (an RT caller must not pay for a long idle gap of a
+  // babbling bus at once); the next call continues where this one stopped.
+  for (std::size_t finished = 0; finished < SimBus::kMaxFramesPerAdvance;) {
     if (r.in_flight != 0) {
       if (r.flight_end_ns > now) return;
       finish_flight(r);
+      ++finished;
       continue;
     }
     std::int64_t earliest = std::numeric_limits<std::int64_t>::max();

@@ -83,6 +83,8 @@ class SimBus {
   static constexpr std::size_t kRxDepth = 1024;
   static constexpr std::size_t kMaxFilters = 16;
   static constexpr std::size_t kMaxFaults = 16;
+  /// Frames one advance() finishes at most (bounds the time an RT caller spends).
+  static constexpr std::size_t kMaxFramesPerAdvance = 256;
 
   /// Creates (or replaces) /dev/shm/tandem-canbus-<name>; unlinked when the
   /// returned object is destroyed. @throws std::runtime_error on OS errors

@@ -141,6 +141,20 @@ TEST_F(SimFaultTest, BabblingNodeStarvesLowerPriorityTraffic) {
   EXPECT_EQ(count_data(got, 0x181), 1U);
 }
 
+TEST_F(SimFaultTest, LongBabbleGapIsWorkedOffInBoundedSteps) {
+  auto babbler = bus_->attach("babbler");
+  FaultSpec f;
+  f.kind = FaultKind::kBabble;
+  f.node = babbler->slot();
+  f.id = 0x001;
+  ASSERT_GE(bus_->inject(f), 0);
+  bus_->set_time_ns(1'000'000'000);  // one call: a whole second of babble is due
+  EXPECT_EQ(bus_->stats().frames, SimBus::kMaxFramesPerAdvance) << "one advance does bounded work";
+  for (int i = 0; i < 100; ++i) (void)bus_->advance();
+  // 126-bit frames back to back at 1 Mbit/s: 7936 complete in 1 s.
+  EXPECT_EQ(bus_->stats().frames, 1'000'000'000 / 126'000);
+}
+
 TEST_F(SimFaultTest, ForcedErrorPassiveAndBusOffAreVisible) {
   FaultSpec f;
   f.kind = FaultKind::kErrorPassive;
