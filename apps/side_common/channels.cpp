@@ -1,6 +1,7 @@
 #include "apps/side_common/channels.hpp"
 
 #include <cctype>
+#include <cstdlib>
 
 namespace tandem::apps {
 
@@ -12,6 +13,11 @@ std::string channel(std::string_view vehicle, std::string_view suffix) {
   out += '_';
   out += suffix;
   return out;
+}
+
+std::string default_gains_key_path(std::string_view vehicle) {
+  const char* home = std::getenv("HOME");
+  return std::string(home != nullptr ? home : ".") + "/.config/tandem/keys/" + std::string(vehicle) + ".key";
 }
 
 }  // namespace tandem::apps

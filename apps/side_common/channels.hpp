@@ -14,4 +14,9 @@ inline constexpr std::string_view kDefaultLcmUrl = "udpm://239.255.76.67:7667?tt
 
 inline constexpr std::string_view kTeamTaskChannel = "TANDEM_TEAM_TASK";
 
+/// Where tandem-gains keygen puts a vehicle's key and where tandem-gains and
+/// tandem-side look for it without --key / --gains-key:
+/// $HOME/.config/tandem/keys/<vehicle>.key.
+[[nodiscard]] std::string default_gains_key_path(std::string_view vehicle);
+
 }  // namespace tandem::apps

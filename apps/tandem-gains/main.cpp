@@ -31,12 +31,6 @@ using namespace tandem::apps;
 constexpr int kExitRejected = 2;
 constexpr int kExitTimeout = 3;
 
-std::filesystem::path default_key_path(const std::string& vehicle) {
-  const char* home = std::getenv("HOME");
-  return std::filesystem::path(home != nullptr ? home : ".") / ".config" / "tandem" / "keys" /
-         (vehicle + ".key");
-}
-
 void parse_assignment(const std::string& text, GainsRequest& req) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -141,7 +135,7 @@ int main(int argc, char** argv) {
 
   try {
     const std::filesystem::path key_path =
-        key_file.empty() ? default_key_path(vehicle) : std::filesystem::path(key_file);
+        std::filesystem::path(key_file.empty() ? default_gains_key_path(vehicle) : key_file);
     if (keygen->parsed()) {
       std::filesystem::create_directories(key_path.parent_path().empty() ? "." : key_path.parent_path());
       write_gains_key(key_path, generate_gains_key());

@@ -71,7 +71,9 @@ int main(int argc, char** argv) {
   app.add_option("--lcm-url", url, "LCM URL (default: [lcm] url of the vehicle file)");
   app.add_option("--decimation", decimation, "publish every N-th cycle (default: [lcm] telemetry_decimation)")
       ->check(CLI::Range(1, 1000));
-  app.add_option("--gains-key", key_file, "the vehicle's gains key file (tandem-gains keygen)");
+  app.add_option(
+      "--gains-key", key_file,
+      "the vehicle's gains key file (default ~/.config/tandem/keys/<name>.key; tandem-gains keygen)");
   app.add_flag("--allow-unsigned-gains", allow_unsigned, "LAB BENCH ONLY: accept unsigned gains requests");
   app.add_option("--seq-file", seq_file,
                  "where the last accepted sequence number is kept (default: <gains-key>.seq)");
@@ -93,6 +95,9 @@ int main(int argc, char** argv) {
     GainsGateConfig gc;
     gc.vehicle = vehicle.name;
     gc.allow_unsigned = allow_unsigned;
+    if (key_file.empty() && !allow_unsigned) {
+      key_file = default_gains_key_path(vehicle.name);  // read_gains_key names it if missing
+    }
     if (!key_file.empty()) {
       gc.key = read_gains_key(key_file);
     }
