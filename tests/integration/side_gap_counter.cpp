@@ -132,8 +132,10 @@ int main(int argc, char** argv) {
       const double win_s = static_cast<double>(hi->stamp_us - lo->stamp_us) * 1e-6;
       const std::int64_t n = hi->overruns - lo->overruns;
       // Generous: a side-process event may not add overruns beyond noise,
-      // i.e. at most 2 + 5x what the overall rate predicts for the window.
-      const double allowed = 2.0 + 5.0 * rate * win_s;
+      // i.e. at most 5 + 5x what the overall rate predicts for the window.
+      // One VM stall costs tandem-rt one overrun (missed periods are skipped,
+      // not replayed), so 5 is several unrelated stalls inside one window.
+      const double allowed = 5.0 + 5.0 * rate * win_s;
       std::printf("RESULT event %lld: %lld overruns in %.2f s around it (allowed %.1f)\n", t,
                   static_cast<long long>(n), win_s, allowed);
       if (static_cast<double>(n) > allowed) {
