@@ -106,6 +106,7 @@ class SideGainsE2E : public ::testing::Test {
     ASSERT_GT(side_pid_, 0);
     ASSERT_TRUE(lcm_.good()) << "no multicast route (run under side_netns_run.sh)";
     lcm_.subscribe(channel("romeo", "GAINS_ACK"), &Inbox::ack, &in_);
+    lcm_.subscribe(channel("romeo", "TIMING"), &Inbox::timing, &in_);
     lcm::Subscription* s = lcm_.subscribe(channel("romeo", "STATE"), &Inbox::state, &in_);
     s->setQueueCapacity(100000);
     // Telemetry flowing = both processes are up.
@@ -271,6 +272,29 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   auto [rc_to, out_to] =
       run({TANDEM_GAINS_BIN, "get", "-v", "juliet", "--timeout-ms", "300"}, dir_ / "g5.log");
   EXPECT_EQ(rc_to, 3) << out_to;  // nobody answers for juliet
+}
+
+TEST_F(SideGainsE2E, TimingAt10HzWithRtPercentilesAndCounters) {
+  const std::size_t before = in_.timings.size();
+  pump(1000);
+  const std::size_t n = in_.timings.size() - before;
+  EXPECT_GE(n, 8u);  // 10 Hz over 1 s, minus scheduling noise
+  EXPECT_LE(n, 12u);
+  ASSERT_FALSE(in_.timings.empty());
+  const tandem::lcmt_timing& t = in_.timings.back();
+  EXPECT_EQ(t.vehicle, "romeo");
+  ASSERT_EQ(t.num_phases, 7);  // wakeup, receive, dynamics, control, send, ipc, cycle
+  EXPECT_EQ(t.phase[0], "wakeup");
+  for (int i = 0; i < t.num_phases; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_LE(t.p50_us[k], t.p99_us[k]) << t.phase[k];
+    EXPECT_LE(t.p99_us[k], t.p999_us[k]) << t.phase[k];
+    EXPECT_LE(t.p999_us[k], t.max_us[k] + 1e-3F) << t.phase[k];
+  }
+  EXPECT_EQ(t.rt_allocations, 0);
+  EXPECT_EQ(t.rt_locks, 0);
+  EXPECT_GT(t.side_published, 1000);
+  EXPECT_GT(t.cycle, 1000);
 }
 
 }  // namespace
