@@ -1,6 +1,6 @@
 // tandem-gains: read, change or secure a vehicle's gains over LCM.
 //   tandem-gains keygen --vehicle romeo [--key FILE]
-//   tandem-gains get    --vehicle romeo
+//   tandem-gains get    --vehicle romeo            (or --vehicle-file FILE: name + [lcm] url)
 //   tandem-gains set    --vehicle romeo [--key FILE | --unsigned] name=value ...
 // get/set wait for the vehicle's ack; exit 0 = accepted, 2 = rejected (the
 // reason is printed), 3 = no ack before the timeout, 1 = usage or setup error.
@@ -19,6 +19,7 @@
 #include "apps/common/config_error.hpp"
 #include "apps/common/gains_auth.hpp"
 #include "apps/common/parse.hpp"
+#include "apps/common/vehicle_config.hpp"
 #include "apps/side_common/channels.hpp"
 #include "apps/side_common/clock.hpp"
 #include "apps/side_common/gains_codec.hpp"
@@ -111,7 +112,8 @@ int main(int argc, char** argv) {
   CLI::App app{"tandem-gains: read, change or secure a vehicle's gains over LCM"};
   app.require_subcommand(1);
   std::string vehicle;
-  std::string url(kDefaultLcmUrl);
+  std::string vehicle_file;
+  std::string url;
   std::string key_file;
   int timeout_ms = 2000;
   bool unsigned_req = false;
@@ -122,18 +124,36 @@ int main(int argc, char** argv) {
   auto* get = app.add_subcommand("get", "print the running gains");
   auto* set = app.add_subcommand("set", "change gains: name=value ...");
   for (CLI::App* sub : {keygen, get, set}) {
-    sub->add_option("--vehicle,-v", vehicle, "vehicle name")->required();
+    auto* v = sub->add_option("--vehicle,-v", vehicle, "vehicle name");
+    auto* f = sub->add_option("--vehicle-file,-c", vehicle_file, "vehicle file: its name and [lcm] url");
+    v->excludes(f);
+    f->excludes(v);
     sub->add_option("--key,-k", key_file, "key file (default ~/.config/tandem/keys/<vehicle>.key)");
   }
   for (CLI::App* sub : {get, set}) {
-    sub->add_option("--lcm-url", url, "LCM URL")->capture_default_str();
+    sub->add_option("--lcm-url", url,
+                    "LCM URL (default: the vehicle file's, else " + std::string(kDefaultLcmUrl) + ")");
     sub->add_option("--timeout-ms", timeout_ms, "how long to wait for the ack")->capture_default_str();
   }
   set->add_flag("--unsigned", unsigned_req, "send without a MAC (accepted only by a lab-bench vehicle)");
   set->add_option("assignments", assignments, "name=value ...")->required();
   CLI11_PARSE(app, argc, argv);
+  if (vehicle.empty() && vehicle_file.empty()) {
+    std::fprintf(stderr, "tandem-gains: give --vehicle NAME or --vehicle-file FILE\n");
+    return 1;
+  }
 
   try {
+    if (!vehicle_file.empty()) {
+      const VehicleConfig vc = load_vehicle(vehicle_file);
+      vehicle = vc.name;
+      if (url.empty()) {
+        url = vc.lcm.url;
+      }
+    }
+    if (url.empty()) {
+      url = std::string(kDefaultLcmUrl);
+    }
     const std::filesystem::path key_path =
         std::filesystem::path(key_file.empty() ? default_gains_key_path(vehicle) : key_file);
     if (keygen->parsed()) {

@@ -269,6 +269,9 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   auto [rc_get, out_get] = run({TANDEM_GAINS_BIN, "get", "-v", "romeo"}, dir_ / "g4.log");
   EXPECT_EQ(rc_get, 0) << out_get;
   EXPECT_NE(out_get.find("task_kp_lin_1_s2       = 500"), std::string::npos) << out_get;
+  auto [rc_file, out_file] =
+      run({TANDEM_GAINS_BIN, "get", "-c", TANDEM_SOURCE_DIR "/config/vehicles/romeo.toml"}, dir_ / "g6.log");
+  EXPECT_EQ(rc_file, 0) << out_file;  // name and URL from the vehicle file
   auto [rc_to, out_to] =
       run({TANDEM_GAINS_BIN, "get", "-v", "juliet", "--timeout-ms", "300"}, dir_ / "g5.log");
   EXPECT_EQ(rc_to, 3) << out_to;  // nobody answers for juliet
