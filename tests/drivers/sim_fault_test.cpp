@@ -28,6 +28,15 @@ class SimFaultTest : public SimBusTest {
     for (const auto& f : v) n += (!f.error && f.id == id) ? 1 : 0;
     return n;
   }
+  // A third node that floods the bus with frames of `id`.
+  std::unique_ptr<SimBusPort> start_babbler(std::uint32_t id) {
+    auto babbler = bus_->attach("babbler");
+    FaultSpec f;
+    f.kind = FaultKind::kBabble;
+    f.node = babbler->slot();
+    f.id = id;
+    return bus_->inject(f) >= 0 ? std::move(babbler) : nullptr;
+  }
   std::unique_ptr<SimBusPort> ctl_, drive_;
   std::int64_t t_ = 0;
 };
@@ -123,12 +132,8 @@ TEST_F(SimFaultTest, SilenceNode) {
 }
 
 TEST_F(SimFaultTest, BabblingNodeStarvesLowerPriorityTraffic) {
-  auto babbler = bus_->attach("babbler");
-  FaultSpec f;
-  f.kind = FaultKind::kBabble;
-  f.node = babbler->slot();
-  f.id = 0x001;
-  ASSERT_GE(bus_->inject(f), 0);
+  auto babbler = start_babbler(0x001);
+  ASSERT_NE(babbler, nullptr);
   send_one(*drive_, make_frame(0x181, 8));
   auto got = step_and_drain(1'000'000);
   EXPECT_EQ(count_data(got, 0x181), 0U) << "the drive never wins arbitration";
@@ -142,12 +147,8 @@ TEST_F(SimFaultTest, BabblingNodeStarvesLowerPriorityTraffic) {
 }
 
 TEST_F(SimFaultTest, LongBabbleGapIsWorkedOffInBoundedSteps) {
-  auto babbler = bus_->attach("babbler");
-  FaultSpec f;
-  f.kind = FaultKind::kBabble;
-  f.node = babbler->slot();
-  f.id = 0x001;
-  ASSERT_GE(bus_->inject(f), 0);
+  auto babbler = start_babbler(0x001);
+  ASSERT_NE(babbler, nullptr);
   bus_->set_time_ns(1'000'000'000);  // one call: a whole second of babble is due
   EXPECT_EQ(bus_->stats().frames, SimBus::kMaxFramesPerAdvance) << "one advance does bounded work";
   for (int i = 0; i < 100; ++i) (void)bus_->advance();
