@@ -45,8 +45,9 @@ control::ControllerConfig default_config(const dynamics::Model& model) {
   c.ee = model.frame("tool");
   c.sensor = model.frame("ft_sensor");
   c.wrist = model.frame("link6");
-  c.tool_mass_kg = 0.2;
-  c.tool_com_sensor_m = {0.0, 0.0, 0.05};
+  // Everything beyond the plant's sensor: sensor body + tool (see wipe_test.cpp).
+  c.tool_mass_kg = 0.55;
+  c.tool_com_sensor_m = {0.0, 0.0, (0.35 * -0.015 + 0.2 * 0.05) / 0.55};
   return c;
 }
 
