@@ -19,7 +19,14 @@ void kinematics_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
     const auto k = static_cast<std::size_t>(i);
     const Transform& X_T = model.T_parent_joint[k];
     Transform& T = ws.T_parent_body[k];
-    if (model.type[k] == JointType::kRevolute) {
+    if (model.type[k] == JointType::kRevolute && model.axis_is_z[k]) {
+      // X_T.R * Rz(q) column by column (most URDF joints turn about z).
+      const double c = std::cos(q[i]), s = std::sin(q[i]);
+      T.R.col(0) = c * X_T.R.col(0) + s * X_T.R.col(1);
+      T.R.col(1) = c * X_T.R.col(1) - s * X_T.R.col(0);
+      T.R.col(2) = X_T.R.col(2);
+      T.p = X_T.p;
+    } else if (model.type[k] == JointType::kRevolute) {
       T.R = X_T.R * Eigen::AngleAxisd(q[i], model.axis[k]).toRotationMatrix();
       T.p = X_T.p;
     } else {

@@ -62,6 +62,7 @@ void ModelBuilder::add_joint(const std::string& joint_name, JointType type, cons
   model_.parent[i] = parent.body;
   model_.type[i] = type;
   model_.axis[i] = axis / axis_norm;
+  model_.axis_is_z[i] = model_.axis[i] == Vec3::UnitZ();
   model_.T_parent_joint[i] = parent.T_body_link * T_parent_joint;
   model_.inertia[i] = inertia_child;
   model_.q_min[i] = q_min;

@@ -54,6 +54,7 @@ struct Model {
   std::array<int, kMaxDof> parent{};  ///< parent body, -1 = world (root link)
   std::array<JointType, kMaxDof> type{};
   std::array<Vec3, kMaxDof> axis{};                 ///< unit joint axis in the joint (= child body) frame
+  std::array<bool, kMaxDof> axis_is_z{};            ///< axis == (0, 0, 1): cheaper joint transform
   std::array<Transform, kMaxDof> T_parent_joint{};  ///< X_T: joint frame at q = 0 in the parent body frame
   std::array<Inertia, kMaxDof> inertia{};           ///< body inertia incl. merged fixed links, body frame
   std::array<double, kMaxDof> armature{};           ///< added to A_ii

@@ -16,8 +16,16 @@ void scale_rows(MatT& M, double l) noexcept {
 void scaled_spectrum(TaskSpace& t, double l) noexcept {
   t.M_scaled = t.Lambda_inv;
   scale_rows(t.M_scaled, l);
-  t.eig.compute(t.M_scaled);
-  t.m_min = t.eig.eigenvalues()[0];
+  if (t.m == 6) {
+    t.eig6.compute(Mat6(t.M_scaled));
+    t.U = t.eig6.eigenvectors();
+    t.m_k = t.eig6.eigenvalues();
+  } else {
+    t.eig3.compute(Eigen::Matrix3d(t.M_scaled));  // iterative QR (computeDirect is less accurate)
+    t.U = t.eig3.eigenvectors();
+    t.m_k = t.eig3.eigenvalues();
+  }
+  t.m_min = t.m_k[0];
 }
 
 }  // namespace
@@ -35,11 +43,11 @@ Status task_quantities(const Eigen::LLT<MatX>& llt, const VecX& b, const VecX& g
   VecT h(out.m);
   out.damped = false;
   for (int k = 0; k < out.m; ++k) {
-    const double mk = out.eig.eigenvalues()[k];
+    const double mk = out.m_k[k];
     out.damped = out.damped || mk < eps;
     h[k] = damped_inverse(mk, eps);
   }
-  const auto& U = out.eig.eigenvectors();
+  const MatT& U = out.U;
   out.Lambda.noalias() = U * h.asDiagonal() * U.transpose();
   scale_rows(out.Lambda, l);
   // J̄ = L⁻ᵀ (Y Λ); μ = J̄ᵀ b − Λ J̇q̇; p = J̄ᵀ g; N = I − J̄ J.

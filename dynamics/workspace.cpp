@@ -14,6 +14,8 @@ void TaskSpace::resize(int task_dim, int n) {
   p.setZero(m);
   Y.setZero(n, m);
   M_scaled.setZero(m, m);
+  U.setZero(m, m);
+  m_k.setZero(m);
 }
 
 Workspace::Workspace(const Model& model) : n(model.n), llt(model.n), llt_arm(model.n) {

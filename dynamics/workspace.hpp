@@ -27,7 +27,11 @@ struct TaskSpace {
   // scratch
   MatXT Y;
   MatT M_scaled;
-  Eigen::SelfAdjointEigenSolver<MatT> eig;
+  MatT U;    ///< eigenvectors of M_scaled (columns)
+  VecT m_k;  ///< eigenvalues of M_scaled, ascending (1/kg)
+  // Fixed-size solvers are markedly faster than the dynamic-size one.
+  Eigen::SelfAdjointEigenSolver<Mat6> eig6;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig3;
   void resize(int task_dim, int n);
 };
 

@@ -66,6 +66,14 @@ void MujocoOracle::mass_matrix(const double* q, double* A) {
           impl_->qadr[static_cast<std::size_t>(r)] * nv + impl_->qadr[static_cast<std::size_t>(c)])];
 }
 
+void MujocoOracle::mass_matrix_crb(const double* q, double* A) {
+  impl_->set_state(q, nullptr);
+  mj_kinematics(impl_->m, impl_->d);
+  mj_comPos(impl_->m, impl_->d);
+  mj_crb(impl_->m, impl_->d);
+  mj_fullM(impl_->m, A, impl_->d->qM);  // MuJoCo dof order (= tandem's for serial chains)
+}
+
 void MujocoOracle::bias(const double* q, const double* qd, double* bg) {
   impl_->set_state(q, qd);
   mj_forward(impl_->m, impl_->d);

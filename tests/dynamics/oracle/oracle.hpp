@@ -54,6 +54,9 @@ class MujocoOracle {
   void bias(const double* q, const double* qd, double* bg);        ///< qfrc_bias = b + g
   void jacobian(const double* q, double* J);                       ///< 6×n at the tip body origin
   void jdot_qdot(const double* q, const double* qd, double* out);  ///< 6, classical
+  /// Mass matrix the way MuJoCo's own pipeline computes it (mj_kinematics,
+  /// mj_comPos, mj_crb, mj_fullM), without the rest of mj_forward: for benchmarks.
+  void mass_matrix_crb(const double* q, double* A);
   /// One mj_rne call (inverse dynamics incl. qfrc_bias) for benchmarks: tau = A q̈ + b + g.
   void inverse_dynamics(const double* q, const double* qd, const double* qdd, double* tau);
 
