@@ -14,6 +14,7 @@
 
 #include "apps/common/config_error.hpp"
 #include "apps/common/shm_layout.hpp"
+#include "apps/common/vehicle_can.hpp"
 #include "apps/common/vehicle_config.hpp"
 #include "apps/tandem-rt/control_loop.hpp"
 #include "apps/tandem-rt/exit_codes.hpp"
@@ -68,6 +69,9 @@ int run(const Options& opt) {
   VehicleConfig vehicle;
   try {
     vehicle = load_vehicle(opt.vehicle);
+    // DESIGN.md "CAN bus budget": a layout whose worst-case load exceeds a
+    // bus's limit is refused here, with the per-bus, per-node table.
+    require_bus_load_within_limits(load_vehicle_can(vehicle), vehicle.file);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
     return rt_exit::kConfig;

@@ -224,5 +224,25 @@ TEST(TandemRt, BadVehicleFileExits3WithEveryProblem) {
   EXPECT_TRUE(contains(r.err, path + ":11: rt.period_ms: unknown key")) << r.err;
 }
 
+// DESIGN.md "CAN bus budget": the CAN FD arm buses slowed to a 1 Mbit/s
+// data phase no longer fit; tandem-rt refuses before anything starts and
+// prints the per-bus, per-node table.
+TEST(TandemRt, OverloadedBusLayoutIsRefusedWithTheTable) {
+  testing::VehicleDir dir;
+  std::string text = testing::read_text("config/vehicles/romeo.toml");
+  for (auto pos = text.find("data_bitrate = 5000000"); pos != std::string::npos;
+       pos = text.find("data_bitrate = 5000000")) {
+    text.replace(pos, 22, "data_bitrate = 1000000");
+  }
+  const std::string path = dir.write("overloaded.toml", text);
+  const Result r = run({"--vehicle", path, "--seconds", "1", "--rights", "best_effort"});
+  EXPECT_EQ(r.code, ex::kConfig);
+  EXPECT_TRUE(contains(r.err, path + ": buses: worst-case bus load above the limit, refusing to start"))
+      << r.err;
+  EXPECT_TRUE(contains(r.err, "bus arm_b: cycle 1000 us")) << r.err;
+  EXPECT_TRUE(contains(r.err, "OVERLOADED")) << r.err;
+  EXPECT_FALSE(contains(r.out, "RT section after start")) << "the loop must not have run";
+}
+
 }  // namespace
 }  // namespace tandem::apps
