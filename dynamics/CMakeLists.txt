@@ -14,3 +14,10 @@ if(NOT TANDEM_PURE_ONLY)
     SOURCES urdf/urdf_model.cpp
     DEPS tandem::dynamics PkgConfig::URDFDOM)
 endif()
+
+if(TANDEM_NATIVE)
+  # GCC 12 with -march=native (AVX-512) reports a false "may be used
+  # uninitialized" inside avx512fintrin.h for Eigen's vectorized 6×6 code, in
+  # every file that inlines it (so PUBLIC). Native is a benchmark-only preset.
+  target_compile_options(tandem_dynamics PUBLIC -Wno-maybe-uninitialized)
+endif()
