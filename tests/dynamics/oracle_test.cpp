@@ -82,19 +82,21 @@ TEST_P(Oracle, MatchesMujocoWithArmature) {
   const OpFrame frame = model.frame(GetParam().tip);
   testing::StateSampler s(model, 12);
   const int n = model.n;
-  double worst[5] = {0, 0, 0, 0, 0};
+  double worst[6] = {0, 0, 0, 0, 0, 0};
   for (int k = 0; k < kSamples; ++k) {
     const Eigen::VectorXd q = s.q(), qd = s.qd(), qdd = s.qdd();
     RowMat A(n, n), J(6, n);
-    Eigen::VectorXd bg(n), jd(6);
+    Eigen::VectorXd bg(n), g(n), jd(6);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
     mj.mass_matrix(q.data(), A.data());
     mj.bias(q.data(), qd.data(), bg.data());
+    mj.bias(q.data(), zero.data(), g.data());  // q̇ = 0: gravity alone
     mj.jacobian(q.data(), J.data());
     mj.jdot_qdot(q.data(), qd.data(), jd.data());
     ASSERT_EQ(crba(model, ws, q), Status::kOk);
     const double e_A = rel(ws.A, A);
     ASSERT_EQ(bias_and_gravity(model, ws, q, qd), Status::kOk);
-    const double e_b = rel(ws.bg, bg);
+    const double e_b = rel(ws.bg, bg), e_g = rel(ws.g, g);
     ASSERT_EQ(rnea(model, ws, q, qd, qdd), Status::kOk);
     const Eigen::VectorXd tau_mj = A * qdd + bg;
     const double e_t = rel(ws.tau, tau_mj);
@@ -102,12 +104,12 @@ TEST_P(Oracle, MatchesMujocoWithArmature) {
     const double e_J = rel(ws.J, J);
     ASSERT_EQ(frame_jdot_qdot(model, ws, frame, q, qd), Status::kOk);
     const double e_jd = rel(ws.Jdot_qdot, jd);
-    const double e[5] = {e_A, e_b, e_t, e_J, e_jd};
-    for (int i = 0; i < 5; ++i) worst[i] = std::max(worst[i], e[i]);
+    const double e[6] = {e_A, e_b, e_g, e_t, e_J, e_jd};
+    for (int i = 0; i < 6; ++i) worst[i] = std::max(worst[i], e[i]);
   }
-  const char* names[5] = {"A", "b+g", "tau", "J", "Jdot_qdot"};
+  const char* names[6] = {"A", "b+g", "g", "tau", "J", "Jdot_qdot"};
   // MuJoCo re-expresses each inertia in principal axes (~1e-10..1e-9 rel).
-  for (int i = 0; i < 5; ++i) {
+  for (int i = 0; i < 6; ++i) {
     std::printf("%s: worst rel error vs MuJoCo %-10s %.2e\n", GetParam().file, names[i], worst[i]);
     EXPECT_LE(worst[i], 1e-7) << names[i] << " vs MuJoCo";
   }
