@@ -100,8 +100,14 @@ void ControlLoop::run() noexcept {
 
   poll_gains();  // adopt the gains written before start (version 1) for cycle 0
   st.running.store(1, std::memory_order_release);
+  // The seccomp filter goes on before the section; its own setup calls
+  // (prctl, seccomp, the string of a refusal) are outside it.
+  const bool counting_syscalls =
+      monitor_ != nullptr &&
+      monitor_->attach_to_this_thread(rt::SyscallMonitor::rt_allowlist(), monitor_error_);
   const rt::ThreadUsage usage_start = rt::thread_usage();  // a syscall: only at the section boundaries
-  base_ = rt::thread_guard_counts();                       // everything after this line is the RT section
+  const std::uint64_t syscalls_start = counting_syscalls ? monitor_->total() : 0;
+  base_ = rt::thread_guard_counts();  // everything after this line is the RT section
   clock_.start();
   while (true) {
     const rt::Tick tick = clock_.wait();
@@ -155,6 +161,7 @@ void ControlLoop::run() noexcept {
     st.fault_bits.store(faults_, std::memory_order_relaxed);
     if (safe && --safe_left <= 0) break;
   }
+  if (counting_syscalls) syscalls_ = static_cast<std::int64_t>(monitor_->total() - syscalls_start);
   usage_ = rt::thread_usage() - usage_start;
   st.running.store(0, std::memory_order_release);
   end_.store(why, std::memory_order_release);

@@ -5,12 +5,14 @@
 // is built before the RT thread starts; run() is the RT thread's body.
 #include <atomic>
 #include <cstdint>
+#include <string>
 
 #include "apps/common/shm_layout.hpp"
 #include "apps/common/vehicle_config.hpp"
 #include "apps/tandem-rt/robot_io.hpp"
 #include "rt/guard.hpp"
 #include "rt/periodic_clock.hpp"
+#include "rt/syscall_monitor.hpp"
 #include "rt/thread_usage.hpp"
 
 namespace tandem::apps {
@@ -41,6 +43,15 @@ class ControlLoop {
   [[nodiscard]] rt::ThreadUsage rt_usage() const noexcept { return usage_; }
   [[nodiscard]] const rt::PeriodicClock& clock() const noexcept { return clock_; }
 
+  /// --check-rt: count the RT section's system calls with `monitor` (its
+  /// supervisor already started). Set before the thread starts.
+  void set_syscall_monitor(rt::SyscallMonitor* monitor) noexcept { monitor_ = monitor; }
+  /// System calls outside the allowlist in the RT section (valid once
+  /// finished()); -1 when not counted (no monitor, or the kernel refused:
+  /// syscall_monitor_error() says why).
+  [[nodiscard]] std::int64_t rt_syscalls() const noexcept { return syscalls_; }
+  [[nodiscard]] const std::string& syscall_monitor_error() const noexcept { return monitor_error_; }
+
   static constexpr int kSafeCycles = 20;  ///< cycles of safe command sent before the thread ends
 
  private:
@@ -63,6 +74,9 @@ class ControlLoop {
   rt::GuardCounts base_{};
   rt::GuardCounts counts_{};
   rt::ThreadUsage usage_{};
+  rt::SyscallMonitor* monitor_ = nullptr;
+  std::string monitor_error_;
+  std::int64_t syscalls_ = -1;
   std::atomic<bool> stop_{false};
   std::atomic<LoopEnd> end_{LoopEnd::kRunning};
 };

@@ -116,6 +116,14 @@ int run(const Options& opt) {
   sigaddset(&set, SIGTERM);
   ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
 
+  // --check-rt also counts the RT section's system calls; the supervisor is
+  // a normal thread started here (signals blocked, default scheduling).
+  rt::SyscallMonitor syscall_monitor;
+  if (opt.check_rt) {
+    syscall_monitor.start_supervisor();
+    loop.set_syscall_monitor(&syscall_monitor);
+  }
+
   RunFacts facts;
   facts.vehicle = vehicle.name;
   rt::RtThread thread;
@@ -151,6 +159,14 @@ int run(const Options& opt) {
     std::cout << "check-rt: " << (ok ? "OK" : "FAILED") << ": " << g.allocations << " allocations, "
               << g.locks << " locks in the RT section after start\n";
     if (!ok) code = rt_exit::kCheckRtFailed;
+    const std::int64_t calls = loop.rt_syscalls();
+    if (calls < 0) {
+      std::cout << "check-rt: WARNING: system calls not counted: " << loop.syscall_monitor_error() << "\n";
+    } else {
+      std::cout << "check-rt: " << (calls == 0 ? "OK" : "FAILED") << ": " << calls
+                << " system calls in the RT section besides clock_nanosleep, clock_gettime and the CAN I/O\n";
+      if (calls != 0) code = rt_exit::kCheckRtFailed;
+    }
   }
   return code;
 }
@@ -165,7 +181,9 @@ int main(int argc, char** argv) {
   app.add_option("--vehicle", opt.vehicle, "vehicle file")->capture_default_str();
   app.add_option("--seconds", opt.seconds,
                  "run this long, then stop (0 = until SIGINT/SIGTERM; --check-rt: 10)");
-  app.add_flag("--check-rt", opt.check_rt, "fail (exit 6) if the RT section allocates or locks");
+  app.add_flag("--check-rt", opt.check_rt,
+               "fail (exit 6) if the RT section allocates, locks or makes system calls other than the sleep "
+               "and CAN I/O");
   app.add_option("--rights", opt.rights, "override rt.rights")
       ->check(CLI::IsMember({"enforce", "best_effort"}));
   app.add_option("--core", opt.core, "override rt.core")->check(CLI::Range(0, 1023));

@@ -163,3 +163,40 @@ TEST(ControlLoop, ConsecutiveOverrunsRaiseTheFault) {
 
 }  // namespace
 }  // namespace tandem::apps
+
+namespace tandem::apps {
+namespace {
+
+// --check-rt's system-call count: the real loop makes none besides its
+// allowlist; a controller that calls getpid() every cycle is counted.
+class SyscallingController final : public Controller {
+ public:
+  Command update(const RobotState&, const GainValues&, double) noexcept override {
+    (void)::getppid();  // a system call the cycle must not make
+    return {};
+  }
+};
+
+std::int64_t run_with_monitor(Controller& controller) {
+  const VehicleConfig v = test_vehicle(1000);
+  Harness h(v, controller);
+  rt::SyscallMonitor monitor;
+  monitor.start_supervisor();
+  h.loop.set_syscall_monitor(&monitor);
+  h.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  h.loop.request_stop();
+  h.wait_finished();
+  EXPECT_EQ(h.loop.syscall_monitor_error(), "");
+  return h.loop.rt_syscalls();
+}
+
+TEST(ControlLoop, SystemCallsInTheRtSectionAreCounted) {
+  ZeroTorqueController quiet;
+  EXPECT_EQ(run_with_monitor(quiet), 0);
+  SyscallingController noisy;
+  EXPECT_GE(run_with_monitor(noisy), 50) << "one getppid per cycle, ~200 cycles + safe cycles";
+}
+
+}  // namespace
+}  // namespace tandem::apps

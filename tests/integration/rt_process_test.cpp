@@ -126,6 +126,8 @@ TEST(TandemRt, CheckRtTenSecondsCountsZero) {
   const Result r = run({"--check-rt", "--vehicle", v.path, "--rights", "best_effort"});
   EXPECT_EQ(r.code, ex::kOk) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "check-rt: OK: 0 allocations, 0 locks in the RT section after start")) << r.out;
+  EXPECT_TRUE(contains(r.out, "check-rt: OK: 0 system calls in the RT section besides clock_nanosleep"))
+      << r.out;
   EXPECT_TRUE(contains(r.out, "RT section after start: 0 allocations, 0 frees, 0 locks")) << r.out;
   // One cycle per period, against the run time tandem-rt reports: never more
   // than the periods elapsed (+ the safe-state cycles and one of slack), and

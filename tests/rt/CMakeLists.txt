@@ -1,5 +1,5 @@
 tandem_gtest(rt_test SOURCES timespec_test.cpp histogram_test.cpp periodic_clock_test.cpp shm_region_test.cpp
-  rt_thread_test.cpp thread_usage_test.cpp LIBS tandem::rt)
+  rt_thread_test.cpp thread_usage_test.cpp syscall_monitor_test.cpp LIBS tandem::rt)
 # Two-thread stress of the lock-free structures; also built and run by the tsan preset.
 tandem_gtest(rt_lockfree_test SOURCES spsc_ring_test.cpp seqlock_mailbox_test.cpp LIBS tandem::rt
   LABELS "unit;tsan" TIMEOUT 120)
