@@ -13,42 +13,15 @@
 #include "dynamics/kinematics.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
 #include "sim/plant.hpp"
+#include "tests/sim/vehicle_fixture.hpp"
 
 namespace tandem {
 namespace {
 
-const char* kUrdf = "config/robots/xr4000_puma560.urdf";
-// THEORY 8.3 reflected armature; the base has none.
-const std::vector<double> kArmature{0.0, 0.0, 0.0, 0.7840, 2.3248, 0.5769, 0.1908, 0.1707, 0.1941};
-
-dynamics::VecX vec9(std::initializer_list<double> v) {
-  dynamics::VecX x(9);
-  int i = 0;
-  for (double e : v) x(i++) = e;
-  return x;
-}
-
+using testing::kArmature;
+const char* const kUrdf = testing::kVehicleUrdf;
 control::ControllerConfig default_config(const dynamics::Model& model) {
-  control::ControllerConfig c;
-  c.q_nominal = vec9({0, 0, 0, 0, std::numbers::pi / 4, -std::numbers::pi, 0, std::numbers::pi / 4, 0});
-  // THEORY 6.1 defaults: arm 25/10, base x/y damping 4, yaw 1/2.
-  c.posture_kp = vec9({0, 0, 1, 25, 25, 25, 25, 25, 25});
-  c.posture_kv = vec9({4, 4, 2, 10, 10, 10, 10, 10, 10});
-  c.limits.q_min = Eigen::VectorXd(9);
-  c.limits.q_max = Eigen::VectorXd(9);
-  for (int i = 0; i < 9; ++i) {
-    c.limits.q_min(i) = std::max(model.q_min[static_cast<std::size_t>(i)], -50.0);
-    c.limits.q_max(i) = std::min(model.q_max[static_cast<std::size_t>(i)], 50.0);
-  }
-  c.limits.qd_max = vec9({1, 1, 1.5, 3, 3, 3, 5, 5, 5});
-  c.limits.tau_max = vec9({300, 300, 100, 97.6, 186.4, 89.4, 24.2, 20.1, 21.3});
-  c.ee = model.frame("tool");
-  c.sensor = model.frame("ft_sensor");
-  c.wrist = model.frame("link6");
-  // Everything beyond the plant's sensor: sensor body + tool (see wipe_test.cpp).
-  c.tool_mass_kg = 0.55;
-  c.tool_com_sensor_m = {0.0, 0.0, (0.35 * -0.015 + 0.2 * 0.05) / 0.55};
-  return c;
+  return testing::vehicle_controller_config(model);
 }
 
 struct RunStats {
@@ -100,27 +73,45 @@ control::Pose pose_of(const dynamics::Model& model, const dynamics::VecX& q) {
   return control::Pose{T.R, T.p};
 }
 
+/// Model (our dynamics), plant (MuJoCo) at q_n, controller and start pose.
+struct Rig {
+  explicit Rig(const sim::Mismatch& mismatch = {})
+      : model(dynamics::load_urdf_model(kUrdf, options())),
+        plant(scene(mismatch)),
+        ctl(model, default_config(model)) {
+    const dynamics::VecX q0 = default_config(model).q_nominal;
+    plant.set_state(Eigen::VectorXd(q0), Eigen::VectorXd::Zero(9));
+    start = pose_of(model, q0);
+  }
+  static dynamics::ModelOptions options() {
+    dynamics::ModelOptions opt;
+    opt.armature = kArmature;
+    return opt;
+  }
+  static sim::SceneSpec scene(const sim::Mismatch& mismatch) {
+    sim::SceneSpec s;
+    s.robot_urdf = kUrdf;
+    s.armature = kArmature;
+    s.mismatch = mismatch;
+    return s;
+  }
+  dynamics::Model model;
+  sim::Plant plant;
+  control::WholeBodyController ctl;
+  control::Pose start;
+};
+
 // Issue 7 "reach": point-to-point in free space; RMS position error <= 2 mm
 // and orientation <= 0.5 deg after settling, no limit violated.
 TEST(ClosedLoop, ReachInFreeSpace) {
-  dynamics::ModelOptions opt;
-  opt.armature = kArmature;
-  const dynamics::Model model = dynamics::load_urdf_model(kUrdf, opt);
-  sim::SceneSpec scene;
-  scene.robot_urdf = kUrdf;
-  scene.armature = kArmature;
-  sim::Plant plant(scene);
-  const dynamics::VecX q0 = default_config(model).q_nominal;
-  plant.set_state(Eigen::VectorXd(q0), Eigen::VectorXd::Zero(9));
-
-  control::WholeBodyController ctl(model, default_config(model));
-  const control::Pose start = pose_of(model, q0);
+  Rig rig;
+  const control::Pose start = rig.start;
   control::Pose goal = start;
   goal.p_world = start.p_world + Eigen::Vector3d(0.25, 0.30, -0.15);
   goal.R_world = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix() * start.R_world;
   control::Trajectory traj(start);
   traj.move_to(goal, 2.5);
-  const RunStats r = run(model, plant, ctl, traj, 2.0, traj.duration_s() + 0.5);
+  const RunStats r = run(rig.model, rig.plant, rig.ctl, traj, 2.0, traj.duration_s() + 0.5);
   EXPECT_LE(r.rms_pos_m, 2e-3);
   EXPECT_LE(r.rms_ang_rad, 0.5 * std::numbers::pi / 180.0);
   EXPECT_FALSE(r.limit_fault);
@@ -132,23 +123,14 @@ TEST(ClosedLoop, ReachInFreeSpace) {
 // THEORY test 28 flavour: the hand moves 1.5 m sideways; the base follows
 // and the arm stays near its nominal posture.
 TEST(ClosedLoop, BaseFollowsHandSideways) {
-  dynamics::ModelOptions opt;
-  opt.armature = kArmature;
-  const dynamics::Model model = dynamics::load_urdf_model(kUrdf, opt);
-  sim::SceneSpec scene;
-  scene.robot_urdf = kUrdf;
-  scene.armature = kArmature;
-  sim::Plant plant(scene);
-  const dynamics::VecX q0 = default_config(model).q_nominal;
-  plant.set_state(Eigen::VectorXd(q0), Eigen::VectorXd::Zero(9));
-  control::WholeBodyController ctl(model, default_config(model));
-  const control::Pose start = pose_of(model, q0);
+  Rig rig;
+  const control::Pose start = rig.start;
   control::Pose goal = start;
   goal.p_world.y() += 1.5;
   control::Trajectory traj(start);
   traj.move_to(goal, 9.4);  // peak 0.3 m/s
-  const RunStats r = run(model, plant, ctl, traj, 2.0, 0.0);
-  const Eigen::VectorXd q = plant.q();
+  const RunStats r = run(rig.model, rig.plant, rig.ctl, traj, 2.0, 0.0);
+  const Eigen::VectorXd q = rig.plant.q();
   std::printf("sideways: base y %.4f m, hand rms %.3f mm max %.3f mm, max posture dev %.4f rad\n", q(1),
               r.rms_pos_m * 1e3, r.max_pos_m * 1e3, r.max_posture);
   EXPECT_NEAR(q(1), 1.5, 0.01);
@@ -172,24 +154,16 @@ namespace {
 // task law has no integral action to remove it (THEORY 10 test 26 accepts
 // 5 mm for ±10 %; this case is twice that).
 TEST(ClosedLoop, ReachWithUnknownPayloadStaysBounded) {
-  dynamics::ModelOptions opt;
-  opt.armature = kArmature;
-  const dynamics::Model model = dynamics::load_urdf_model(kUrdf, opt);
-  sim::SceneSpec scene;
-  scene.robot_urdf = kUrdf;
-  scene.armature = kArmature;
-  scene.mismatch.payload_kg = 0.5;
-  scene.mismatch.link_mass_scale = 1.2;
-  sim::Plant plant(scene);
-  const dynamics::VecX q0 = default_config(model).q_nominal;
-  plant.set_state(Eigen::VectorXd(q0), Eigen::VectorXd::Zero(9));
-  control::WholeBodyController ctl(model, default_config(model));
-  const control::Pose start = pose_of(model, q0);
+  sim::Mismatch mismatch;
+  mismatch.payload_kg = 0.5;
+  mismatch.link_mass_scale = 1.2;
+  Rig rig(mismatch);
+  const control::Pose start = rig.start;
   control::Pose goal = start;
   goal.p_world = start.p_world + Eigen::Vector3d(0.25, 0.30, -0.15);
   control::Trajectory traj(start);
   traj.move_to(goal, 2.5);
-  const RunStats r = run(model, plant, ctl, traj, 3.0, 0.0);
+  const RunStats r = run(rig.model, rig.plant, rig.ctl, traj, 3.0, 0.0);
   std::printf("mismatch: rms pos %.3f mm (max %.3f), rms ang %.4f deg, max posture dev %.3f rad\n",
               r.rms_pos_m * 1e3, r.max_pos_m * 1e3, r.rms_ang_rad * 180 / std::numbers::pi, r.max_posture);
   EXPECT_LE(r.max_pos_m, 10e-3);

@@ -16,44 +16,17 @@
 #include "dynamics/kinematics.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
 #include "sim/plant.hpp"
+#include "tests/sim/vehicle_fixture.hpp"
 
 namespace tandem {
 namespace {
 
 using control::Mat3;
 using control::Vec6;
-const char* kUrdf = "config/robots/xr4000_puma560.urdf";
-const std::vector<double> kArmature{0.0, 0.0, 0.0, 0.7840, 2.3248, 0.5769, 0.1908, 0.1707, 0.1941};
-
-dynamics::VecX vec9(std::initializer_list<double> v) {
-  dynamics::VecX x(9);
-  int i = 0;
-  for (double e : v) x(i++) = e;
-  return x;
-}
-
+using testing::kArmature;
+const char* const kUrdf = testing::kVehicleUrdf;
 control::ControllerConfig make_config(const dynamics::Model& model) {
-  control::ControllerConfig c;
-  c.q_nominal = vec9({0, 0, 0, 0, std::numbers::pi / 4, -std::numbers::pi, 0, std::numbers::pi / 4, 0});
-  c.posture_kp = vec9({0, 0, 1, 25, 25, 25, 25, 25, 25});
-  c.posture_kv = vec9({4, 4, 2, 10, 10, 10, 10, 10, 10});
-  c.limits.q_min = Eigen::VectorXd(9);
-  c.limits.q_max = Eigen::VectorXd(9);
-  for (int i = 0; i < 9; ++i) {
-    c.limits.q_min(i) = std::max(model.q_min[static_cast<std::size_t>(i)], -50.0);
-    c.limits.q_max(i) = std::min(model.q_max[static_cast<std::size_t>(i)], 50.0);
-  }
-  c.limits.qd_max = vec9({1, 1, 1.5, 3, 3, 3, 5, 5, 5});
-  c.limits.tau_max = vec9({300, 300, 100, 97.6, 186.4, 89.4, 24.2, 20.1, 21.3});
-  c.ee = model.frame("tool");
-  c.sensor = model.frame("ft_sensor");
-  c.wrist = model.frame("link6");
-  // The plant's sensor measures between the flange and the sensor body, so
-  // everything beyond it is the sensor body (0.35 kg, COM -0.015 m) plus the
-  // tool (0.2 kg, COM +0.05 m): 0.55 kg at +0.00864 m on the sensor z axis.
-  c.tool_mass_kg = 0.55;
-  c.tool_com_sensor_m = {0.0, 0.0, (0.35 * -0.015 + 0.2 * 0.05) / 0.55};
-  return c;
+  return testing::vehicle_controller_config(model);
 }
 
 struct WipeSetup {
