@@ -5,6 +5,11 @@ tandem_library(apps_common
           common/gains_table.cpp common/gains_request.cpp common/gains_auth.cpp common/gains_gate.cpp
           common/vehicle_can.cpp
   DEPS PkgConfig::SODIUM tomlplusplus::tomlplusplus tandem::drivers)
+# Scene files (config/scenes/): plain data for tandem-sim (sim::SceneSpec) and
+# the task for tandem-rt (control::TaskPlan); MuJoCo is not linked here.
+tandem_library(apps_scene
+  SOURCES common/scene_file.cpp
+  DEPS tandem::apps_common tandem::control)
 # LCM glue of tandem-side and tandem-gains (issue 6).
 add_subdirectory(side_common)
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dynamics/spatial/types.hpp"
+
 namespace tandem::control {
 
 LimitReport apply_joint_limits(const JointLimits& limits, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -10,7 +12,8 @@ LimitReport apply_joint_limits(const JointLimits& limits, const Eigen::Ref<const
                                const Eigen::Ref<const Eigen::VectorXd>& A_diag,
                                Eigen::Ref<Eigen::VectorXd> tau) noexcept {
   LimitReport r;
-  const auto n = std::min<Eigen::Index>(tau.size(), 32);
+  static_assert(dynamics::kMaxDof <= 32, "LimitReport masks hold one bit per joint");
+  const auto n = std::min<Eigen::Index>(tau.size(), dynamics::kMaxDof);
   for (Eigen::Index j = 0; j < n; ++j) {
     const auto bit = std::uint32_t{1} << static_cast<unsigned>(j);
     const double lo = limits.q_min(j), hi = limits.q_max(j);

@@ -57,6 +57,12 @@ class Trajectory {
 
   /// Starts at rest at `start`.
   explicit Trajectory(const Pose& start) noexcept : end_(start) {}
+  /// Empties the chain and starts again at rest at `start`. RT-safe.
+  void reset(const Pose& start) noexcept {
+    count_ = 0;
+    total_s_ = 0.0;
+    end_ = start;
+  }
 
   /// Appends a move to `to`, timed by `limits`; returns its duration.
   /// @throws std::length_error when kMaxSegments is reached.

@@ -89,6 +89,11 @@ class WholeBodyController {
   /// Replace the gains between cycles (from the gains mailbox). RT-safe.
   void set_motion_gains(const MotionGains& g) noexcept { config_.motion = g; }
   void set_force_gains(const ForceGains& g) noexcept { config_.force = g; }
+  /// Null-space posture gains K_p0, K_v0 (n entries each). RT-safe.
+  void set_posture_gains(const VecX& kp, const VecX& kv) noexcept {
+    config_.posture_kp = kp;
+    config_.posture_kv = kv;
+  }
 
   /// One cycle: Γ into `tau_out` (n). Returns the status of the dynamics;
   /// on error tau_out is zero. RT-safe.

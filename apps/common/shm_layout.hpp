@@ -38,6 +38,12 @@ inline constexpr std::size_t kTelemetryCapacity = 4096;  ///< 4 s at 1 kHz
 enum FaultBit : std::uint32_t {
   kFaultOverrun = 1U << 0,       ///< rt.overrun_limit consecutive overruns
   kFaultRtAllocation = 1U << 1,  ///< heap allocation or lock seen in the RT section
+  kFaultDriveSilent = 1U << 2,   ///< a drive's feedback or heartbeat stopped (watchdog)
+  kFaultDrive = 1U << 3,         ///< a drive reported a fault (EMCY or CiA 402 fault state)
+  kFaultBusOff = 1U << 4,        ///< a bus went bus-off
+  kFaultFtSensor = 1U << 5,      ///< the F/T sensor is stale, saturated or faulty during a force task
+  kFaultDynamics = 1U << 6,      ///< the dynamics failed (non-finite state, singular A)
+  kFaultLimits = 1U << 7,        ///< a hard joint position or velocity limit was crossed
   kFaultSafeStop = 1U << 31,     ///< the robot is in (or driving to) its safe state
 };
 
@@ -56,7 +62,11 @@ struct TelemetrySample {
   std::array<double, 3> p_world_ee_d_m{};
   std::array<double, 4> quat_world_ee_d{};
   std::array<double, 6> wrench_sensor_N_Nm{};
-  double sigma_w = 0.0;
+  double sigma_w = 0.0;      ///< vehicle+arm along the motion
+  double sigma_w_arm = 0.0;  ///< arm alone (base locked), same direction
+  std::array<double, 6>
+      wrench_at_P_N_Nm{};       ///< filtered, gravity-compensated, robot on environment, world, at P
+  std::int32_t task_phase = 0;  ///< control::TaskPhase
   std::uint32_t fault_bits = 0;
   std::uint32_t consecutive_overruns = 0;
   std::uint64_t gains_version = 0;  ///< mailbox version the cycle ran with (1 = vehicle-file gains)
@@ -98,7 +108,7 @@ struct GainsRegion {
   rt::SeqlockMailbox<GainsMessage> mailbox;
 };
 
-inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 1, sizeof(TelemetryRegion)};
+inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 2, sizeof(TelemetryRegion)};
 inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 1, sizeof(GainsRegion)};
 
 [[nodiscard]] inline std::string telemetry_shm_name(const std::string& vehicle) {

@@ -82,6 +82,12 @@ std::vector<FieldSpec> drive_fields(bool arm) {
        .description = "heartbeat consumer time: no heartbeat for this long = node fault; 0 = not watched"},
   };
   if (arm) {
+    f.push_back({.key = "joint",
+                 .type = Type::kInt,
+                 .def = std::int64_t{0},
+                 .min = 0,
+                 .max = 6,
+                 .description = "arm joint the drive moves (1..6 = q1..q6); 0 = its node id"});
     f.push_back({.key = "counts_per_rev",
                  .type = Type::kFloat,
                  .unit = "counts",
@@ -305,6 +311,8 @@ struct Parser {
                 : drivers::default_base_drive_config(n.node_id);
     n.pdo.heartbeat_timeout_ns = v.integer(p + ".heartbeat_timeout_ms") * 1'000'000;
     if (arm) {
+      const auto joint = v.integer(p + ".joint");
+      n.joint = static_cast<int>(joint != 0 ? joint : static_cast<std::int64_t>(n.node_id));
       n.scaling.counts_per_rev = v.real(p + ".counts_per_rev");
       n.scaling.gear_ratio = v.real(p + ".gear_ratio");
       n.scaling.torque_constant_Nm_A = v.real(p + ".torque_constant_Nm_A");

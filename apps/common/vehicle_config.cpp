@@ -84,6 +84,7 @@ VehicleConfig load_vehicle(const std::string& path) {
   c.rt.priority = static_cast<int>(v.integer("rt.priority"));
   c.rt.period_ns = v.integer("rt.period_us") * 1000;
   c.rt.overrun_limit = static_cast<int>(v.integer("rt.overrun_limit"));
+  c.rt.feedback_timeout_ms = static_cast<int>(v.integer("rt.feedback_timeout_ms"));
   c.rt.rights = v.text("rt.rights") == "enforce" ? RightsPolicy::kEnforce : RightsPolicy::kBestEffort;
   c.rt.cpu_dma_latency_us = static_cast<int>(v.integer("rt.cpu_dma_latency_us"));
 
@@ -93,6 +94,10 @@ VehicleConfig load_vehicle(const std::string& path) {
   c.robot.effective_mass_cap_kg = v.real("robot.effective_mass_cap_kg");
   c.robot.char_length_m = v.real("robot.char_length_m");
   c.robot.q_nominal = to_array<kVehicleDof>(v.reals("robot.q_nominal"));
+  c.robot.sensor_frame = v.text("robot.sensor_frame");
+  c.robot.wrist_frame = v.text("robot.wrist_frame");
+  c.robot.tool_mass_kg = v.real("robot.tool_mass_kg");
+  c.robot.tool_com_sensor_m = to_array<3>(v.reals("robot.tool_com_sensor_m"));
 
   c.limits.q_min = to_array<kVehicleDof>(v.reals("limits.q_min"));
   c.limits.q_max = to_array<kVehicleDof>(v.reals("limits.q_max"));

@@ -27,7 +27,8 @@ struct RtSettings {
   int core = 1;
   int priority = 80;
   std::int64_t period_ns = 1'000'000;
-  int overrun_limit = 5;  ///< consecutive overruns that raise the fault
+  int overrun_limit = 5;         ///< consecutive overruns that raise the fault
+  int feedback_timeout_ms = 20;  ///< drive feedback watchdog
   RightsPolicy rights = RightsPolicy::kEnforce;
   int cpu_dma_latency_us = 0;  ///< value held on /dev/cpu_dma_latency; -1 = do not hold
 };
@@ -39,6 +40,10 @@ struct RobotSettings {
   double effective_mass_cap_kg = 0.0;           ///< 0 = 10 x total robot mass (THEORY 3.3)
   double char_length_m = 0.5;                   ///< unit scaling length of THEORY 3.3
   std::array<double, kVehicleDof> q_nominal{};  ///< posture q_0, rad (m for x_b, y_b: unused)
+  std::string sensor_frame;                     ///< URDF link of the F/T sensor frame
+  std::string wrist_frame;                      ///< URDF link at the wrist centre
+  double tool_mass_kg = 0.0;                    ///< load beyond the F/T sensor
+  std::array<double, 3> tool_com_sensor_m{};    ///< its centre of mass, sensor frame
 };
 
 struct Limits {

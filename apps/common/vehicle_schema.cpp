@@ -15,6 +15,7 @@ using schema::Type;
 // Armature J_m G^2 of THEORY 8.3 (base joints: none).
 constexpr std::array<double, kVehicleDof> kArmature{0, 0, 0, 0.7840, 2.3248, 0.5769, 0.1908, 0.1707, 0.1941};
 // Corke's nominal pose q_n = (0, 45 deg, -180 deg, 0, 45 deg, 0) (THEORY 6.1).
+constexpr std::array<double, 3> kZero3{0.0, 0.0, 0.0};
 constexpr std::array<double, kVehicleDof> kQNominal{
     0, 0, 0, 0, 0.785398163397, -3.14159265359, 0, 0.785398163397, 0};
 
@@ -50,6 +51,14 @@ const std::vector<FieldSpec> kRt{
      .min = 1,
      .max = 1000,
      .description = "consecutive overruns that raise the overrun fault (safe stop)"},
+    {.key = "feedback_timeout_ms",
+     .type = Type::kInt,
+     .unit = "ms",
+     .def = std::int64_t{20},
+     .min = 2,
+     .max = 1000,
+     .description =
+         "a drive whose feedback is missing this long (consecutive cycles) fires the watchdog: safe stop"},
     {.key = "rights",
      .type = Type::kEnum,
      .def = std::string_view("enforce"),
@@ -101,6 +110,31 @@ const std::vector<FieldSpec> kRobot{
      .max = 10,
      .description = "nominal posture q_0 of the null-space task (base x, y: unused)",
      .length = kVehicleDof},
+    {.key = "sensor_frame",
+     .type = Type::kString,
+     .def = std::string_view("ft_sensor"),
+     .description = "URDF link of the wrist F/T sensor frame"},
+    {.key = "wrist_frame",
+     .type = Type::kString,
+     .def = std::string_view("link6"),
+     .description = "URDF link at the wrist centre (base heading, THEORY 6.1)"},
+    {.key = "tool_mass_kg",
+     .type = Type::kFloat,
+     .unit = "kg",
+     .def = 0.0,
+     .min = 0,
+     .max = 50,
+     .description =
+         "mass the F/T sensor carries (sensor body beyond the gauge + tool): its weight is removed "
+         "from the reading"},
+    {.key = "tool_com_sensor_m",
+     .type = Type::kFloats,
+     .unit = "m",
+     .def = std::span<const double>(kZero3),
+     .min = -1,
+     .max = 1,
+     .description = "centre of mass of that load in the sensor frame",
+     .length = 3},
 };
 
 const std::vector<FieldSpec> kLimits{

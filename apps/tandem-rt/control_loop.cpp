@@ -74,6 +74,7 @@ void ControlLoop::publish(const RobotState& s, const Command& cmd, const rt::Tic
   x.wrench_sensor_N_Nm = s.wrench_sensor_N_Nm;
   x.quat_world_ee = {1, 0, 0, 0};
   x.quat_world_ee_d = {1, 0, 0, 0};
+  controller_.fill_telemetry(x);
   x.fault_bits = faults_ | s.fault_bits;
   x.consecutive_overruns = static_cast<std::uint32_t>(clock_.consecutive_overruns());
   x.gains_version = gains_version_;
@@ -116,7 +117,8 @@ void ControlLoop::run() noexcept {
 
     const IoStatus rx = bus_.read(state);
     const std::int64_t t1 = rt::monotonic_ns();
-    // Dynamics (issue 3) plugs in here; the phase is timed already.
+    // The controller's dynamics run inside update() (timed as "control");
+    // the phase stays for controllers that split them.
     const std::int64_t t2 = rt::monotonic_ns();
 
     if (clock_.overrun_fault()) faults_ |= shm::kFaultOverrun;
@@ -130,6 +132,7 @@ void ControlLoop::run() noexcept {
       cmd = safe_command(state);
     } else {
       cmd = controller_.update(state, gains_, dt_s);
+      faults_ |= cmd.fault_bits;  // the safe state takes over from the next cycle
       clamp(cmd);
     }
     const std::int64_t t3 = rt::monotonic_ns();

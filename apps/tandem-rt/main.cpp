@@ -13,13 +13,17 @@
 #include <string>
 
 #include "apps/common/config_error.hpp"
+#include "apps/common/scene_file.hpp"
 #include "apps/common/shm_layout.hpp"
 #include "apps/common/vehicle_can.hpp"
 #include "apps/common/vehicle_config.hpp"
+#include "apps/tandem-rt/can_robot_bus.hpp"
 #include "apps/tandem-rt/control_loop.hpp"
 #include "apps/tandem-rt/exit_codes.hpp"
 #include "apps/tandem-rt/robot_io.hpp"
 #include "apps/tandem-rt/summary.hpp"
+#include "apps/tandem-rt/task_report.hpp"
+#include "apps/tandem-rt/wbc_controller.hpp"
 #include "rt/guard.hpp"
 #include "rt/periodic_clock.hpp"
 #include "rt/rt_thread.hpp"
@@ -35,7 +39,12 @@ struct Options {
   std::optional<std::string> rights;
   std::optional<int> core;
   std::optional<int> priority;
+  std::optional<int> overrun_limit;
   std::string timing_json;
+  std::string io = "can";
+  std::string scene;
+  std::string task_json;
+  bool exit_when_done = false;
   bool print_schema = false;
 };
 
@@ -50,7 +59,7 @@ rt::RtSetup rt_setup(const RtSettings& s) {
 
 /// Waits for SIGINT/SIGTERM (blocked in every thread), the duration, or the
 /// loop ending on its own; returns the signal number or 0.
-int wait_for_end(const ControlLoop& loop, double seconds) {
+int wait_for_end(const ControlLoop& loop, double seconds, const WbcController* done_when) {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
@@ -58,6 +67,7 @@ int wait_for_end(const ControlLoop& loop, double seconds) {
   const std::int64_t end_ns = seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
   while (!loop.finished()) {
     if (end_ns != 0 && rt::monotonic_ns() >= end_ns) return 0;
+    if (done_when != nullptr && done_when->task_done()) return 0;
     const timespec poll{0, 50'000'000};
     const int sig = ::sigtimedwait(&set, nullptr, &poll);
     if (sig > 0) return sig;
@@ -65,21 +75,44 @@ int wait_for_end(const ControlLoop& loop, double seconds) {
   return 0;
 }
 
+std::string fault_names(std::uint32_t bits) {
+  static const std::pair<std::uint32_t, const char*> kNames[] = {
+      {shm::kFaultOverrun, "overrun"},          {shm::kFaultRtAllocation, "rt-allocation"},
+      {shm::kFaultDriveSilent, "drive-silent"}, {shm::kFaultDrive, "drive-fault"},
+      {shm::kFaultBusOff, "bus-off"},           {shm::kFaultFtSensor, "ft-sensor"},
+      {shm::kFaultDynamics, "dynamics"},        {shm::kFaultLimits, "joint-limit"},
+      {shm::kFaultSafeStop, "safe-stop"}};
+  std::string s;
+  for (const auto& [bit, name] : kNames) {
+    if ((bits & bit) != 0) s += (s.empty() ? "" : ", ") + std::string(name);
+  }
+  return s;
+}
+
 int run(const Options& opt) {
   VehicleConfig vehicle;
+  drivers::BusLayout layout;
+  std::optional<SceneFile> scene;
   try {
     vehicle = load_vehicle(opt.vehicle);
     // DESIGN.md "CAN bus budget": a layout whose worst-case load exceeds a
     // bus's limit is refused here, with the per-bus, per-node table.
-    require_bus_load_within_limits(load_vehicle_can(vehicle), vehicle.file);
+    layout = load_vehicle_can(vehicle);
+    require_bus_load_within_limits(layout, vehicle.file);
+    if (!opt.scene.empty()) scene = load_scene(opt.scene);
   } catch (const ConfigError& e) {
     std::cerr << e.what() << "\n";
     return rt_exit::kConfig;
+  }
+  if (opt.io == "null" && scene) {
+    std::cerr << "tandem-rt: --scene needs --io can (the null bus has no robot to run a task on)\n";
+    return rt_exit::kUsage;
   }
   if (opt.rights)
     vehicle.rt.rights = *opt.rights == "enforce" ? RightsPolicy::kEnforce : RightsPolicy::kBestEffort;
   if (opt.core) vehicle.rt.core = *opt.core;
   if (opt.priority) vehicle.rt.priority = *opt.priority;
+  if (opt.overrun_limit) vehicle.rt.overrun_limit = *opt.overrun_limit;
 
   // Everything the loop touches exists before the thread starts.
   std::optional<rt::ShmRegion> tele_shm;
@@ -104,9 +137,35 @@ int run(const Options& opt) {
   tele_shm->publish();
   gains_shm->publish();
 
-  NullBus bus;
-  ZeroTorqueController controller;
-  ControlLoop loop(vehicle, bus, controller, *telemetry, *gains, *tele_shm);
+  // --io null: the executive alone (no drives, zero torque). --io can: the
+  // vehicle's buses (SocketCAN or tandem-sim's simulated buses) and the
+  // whole-body controller running the scene's task (or holding the pose).
+  std::unique_ptr<Bus> bus;
+  std::unique_ptr<Controller> controller;
+  CanRobotBus* can = nullptr;
+  WbcController* wbc = nullptr;
+  try {
+    if (opt.io == "null") {
+      bus = std::make_unique<NullBus>();
+      controller = std::make_unique<ZeroTorqueController>();
+    } else {
+      const int timeout_cycles = static_cast<int>(
+          std::max<std::int64_t>(1, vehicle.rt.feedback_timeout_ms * 1'000'000LL / vehicle.rt.period_ns));
+      auto c = std::make_unique<CanRobotBus>(layout, timeout_cycles);
+      can = c.get();
+      bus = std::move(c);
+      auto w = std::make_unique<WbcController>(vehicle, scene);
+      wbc = w.get();
+      controller = std::move(w);
+    }
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return rt_exit::kConfig;
+  } catch (const std::exception& e) {
+    std::cerr << "tandem-rt: " << vehicle.name << ": " << e.what() << "\n";
+    return rt_exit::kIo;
+  }
+  ControlLoop loop(vehicle, *bus, *controller, *telemetry, *gains, *tele_shm);
 
   // Signals are handled by sigtimedwait in this thread only; the RT thread
   // inherits the blocked mask and is never interrupted.
@@ -128,6 +187,14 @@ int run(const Options& opt) {
   facts.vehicle = vehicle.name;
   rt::RtThread thread;
   const double seconds = opt.check_rt && opt.seconds <= 0 ? 10.0 : opt.seconds;
+  if (can != nullptr) {
+    try {
+      can->start();  // NMT start; the drives' heartbeat watchdogs run from here
+    } catch (const std::exception& e) {
+      std::cerr << "tandem-rt: " << e.what() << "\n";
+      return rt_exit::kIo;
+    }
+  }
   const std::int64_t t0 = rt::monotonic_ns();  // before start: the loop's whole life is inside [t0, t1]
   try {
     facts.rights = thread.start(rt_setup(vehicle.rt), &ControlLoop::run_thunk, &loop);
@@ -138,7 +205,7 @@ int run(const Options& opt) {
     return rt_exit::kRights;
   }
   std::cout << "tandem-rt " << vehicle.name << ": " << facts.rights.summary() << "\n" << std::flush;
-  const int sig = wait_for_end(loop, seconds);
+  const int sig = wait_for_end(loop, seconds, opt.exit_when_done ? wbc : nullptr);
   if (sig != 0) std::cout << "tandem-rt: " << ::strsignal(sig) << ": driving to the safe state\n";
   loop.request_stop();
   thread.join();
@@ -147,10 +214,19 @@ int run(const Options& opt) {
   std::cout << timing_summary(facts, *telemetry, loop) << std::flush;
   if (!opt.timing_json.empty()) std::ofstream(opt.timing_json) << timing_json(facts, *telemetry, loop);
 
+  if (wbc != nullptr) {
+    const nlohmann::json task = task_json(scene ? scene->name : std::string("hold"), *wbc, can->stats());
+    std::cout << task_summary(task) << std::flush;
+    if (!opt.task_json.empty()) std::ofstream(opt.task_json) << task.dump(2) << "\n";
+  }
+
   int code = rt_exit::kOk;
   if (loop.end() == LoopEnd::kFault) {
-    std::cerr << "tandem-rt: stopped on fault bits 0x" << std::hex << telemetry->status.fault_bits.load()
-              << std::dec << " (safe state reached)\n";
+    const std::uint32_t bits = telemetry->status.fault_bits.load();
+    std::cerr << "tandem-rt: stopped on fault bits 0x" << std::hex << bits << std::dec << " ("
+              << fault_names(bits) << "; safe state reached)\n";
+    if (can != nullptr && !can->stats().silent_node.empty())
+      std::cerr << "tandem-rt: watchdog: node " << can->stats().silent_node << " stopped answering\n";
     code = rt_exit::kFault;
   }
   if (opt.check_rt) {
@@ -188,7 +264,21 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"enforce", "best_effort"}));
   app.add_option("--core", opt.core, "override rt.core")->check(CLI::Range(0, 1023));
   app.add_option("--priority", opt.priority, "override rt.priority")->check(CLI::Range(1, 99));
+  app.add_option("--overrun-limit", opt.overrun_limit,
+                 "override rt.overrun_limit (tests and demos on a shared machine, where a VM stall is not a "
+                 "controller fault)")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--timing-json", opt.timing_json, "write the timing summary as JSON to this file");
+  app.add_option("--io", opt.io,
+                 "can: the vehicle file's buses (SocketCAN or tandem-sim) with the whole-body controller; "
+                 "null: no drives, zero torque (executive bring-up)")
+      ->check(CLI::IsMember({"can", "null"}))
+      ->capture_default_str();
+  app.add_option("--scene", opt.scene, "task to run (config/scenes/*.toml); default: hold the start pose");
+  app.add_flag("--exit-when-done", opt.exit_when_done,
+               "stop (safe state, exit 0) when the scene's task has ended");
+  app.add_option("--task-json", opt.task_json,
+                 "write the task summary (errors, force, sigma_w, CAN) as JSON");
   app.add_flag("--print-schema", opt.print_schema, "print the vehicle-file schema (Markdown) and exit");
   try {
     app.parse(argc, argv);

@@ -1,7 +1,7 @@
 #pragma once
-// The seams of the control cycle that later issues fill: a bus (issue 5:
-// CAN drives and F/T sensor) and a controller (issue 7: operational-space
-// law). For now tandem-rt runs a NullBus and a ZeroTorqueController.
+// The seams of the control cycle: a bus (CanRobotBus: CAN drives and F/T
+// sensor; NullBus without hardware) and a controller (WbcController: the
+// operational-space law; ZeroTorqueController for bring-up).
 // Everything here is called from the RT thread: noexcept, no allocation.
 #include <array>
 #include <cstdint>
@@ -19,12 +19,15 @@ struct RobotState {
   std::array<double, shm::kDof> dq_rad_s{};
   std::array<double, shm::kDof> tau_meas_Nm{};
   std::array<double, 6> wrench_sensor_N_Nm{};
+  bool wrench_valid = false;  ///< a fresh, unsaturated F/T sample
+  bool ready = false;         ///< every drive operation-enabled: torque is applied
   std::uint32_t fault_bits = 0;
 };
 
 struct Command {
   std::array<double, shm::kDof> tau_Nm{};
-  bool brakes = false;  ///< engage brakes (safe state)
+  bool brakes = false;           ///< engage brakes (safe state)
+  std::uint32_t fault_bits = 0;  ///< controller faults (shm::FaultBit): the loop goes to the safe state
 };
 
 class Bus {
@@ -42,12 +45,17 @@ class Controller {
   /// One control step. RT-safe.
   [[nodiscard]] virtual Command update(const RobotState& state, const GainValues& gains,
                                        double dt_s) noexcept = 0;
+  /// Adds the controller's part of the cycle's telemetry (poses, σ_w). RT-safe.
+  virtual void fill_telemetry(shm::TelemetrySample& /*sample*/) const noexcept {}
 };
 
 /// No hardware: the state stays at rest, commands go nowhere (counted).
 class NullBus final : public Bus {
  public:
-  [[nodiscard]] IoStatus read(RobotState&) noexcept override { return IoStatus::kOk; }
+  [[nodiscard]] IoStatus read(RobotState& s) noexcept override {
+    s.ready = true;
+    return IoStatus::kOk;
+  }
   [[nodiscard]] IoStatus write(const Command&) noexcept override {
     ++writes_;
     return IoStatus::kOk;

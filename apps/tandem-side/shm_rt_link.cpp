@@ -41,6 +41,9 @@ bool ShmRtLink::pop_state(tandem::lcmt_state& out) {
   copy(x.quat_world_ee_d, out.quat_world_ee_d);
   copy(x.wrench_sensor_N_Nm, out.wrench_sensor_N_Nm);
   out.sigma_w = x.sigma_w;
+  out.sigma_w_arm = x.sigma_w_arm;
+  copy(x.wrench_at_P_N_Nm, out.wrench_at_P_N_Nm);
+  out.task_phase = static_cast<std::int8_t>(x.task_phase);
   out.fault_bits = static_cast<std::int64_t>(x.fault_bits);
   out.gains_version = static_cast<std::int64_t>(x.gains_version);
   out.ring_dropped = static_cast<std::int64_t>(x.ring_dropped);

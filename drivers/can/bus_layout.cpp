@@ -218,7 +218,15 @@ std::vector<LayoutIssue> validate_layout(const BusLayout& layout) {
       }
     }
   }
+  std::map<int, std::string> drive_of_joint;
   for (const NodeConfig& n : layout.nodes) {
+    if (n.kind == NodeKind::kCia402Cst && n.joint != 0) {
+      if (auto [it, fresh] = drive_of_joint.emplace(n.joint, n.name); !fresh) {
+        issues.push_back({"nodes." + n.name + ".joint",
+                          "joint " + std::to_string(n.joint) + " is also driven by " + it->second,
+                          "one drive per joint"});
+      }
+    }
     if (bus_of_node.count(n.name) == 0) {
       issues.push_back({"nodes." + n.name, "node is on no bus", "listed in one buses.<name>.nodes"});
     }

@@ -30,6 +30,7 @@ struct NodeConfig {
   std::string name;
   NodeKind kind = NodeKind::kCia402Cst;
   std::uint8_t node_id = 1;                 ///< CANopen node id (drives)
+  int joint = 0;                            ///< arm drives: arm joint 1..6 it moves
   Cia402NodeConfig pdo;                     ///< drives: PDO mapping, heartbeat consumer time
   DriveScaling scaling;                     ///< arm drives
   std::uint32_t heartbeat_period_ms = 100;  ///< producer heartbeat time of the node

@@ -67,8 +67,8 @@ inline constexpr double kForcePerCount_N = 0.1;
 inline constexpr double kMomentPerCount_Nm = 0.01;
 inline constexpr double kPositionPerCount_m = 1e-4;
 inline constexpr double kAnglePerCount_rad = 1e-6;
-inline constexpr double kVelocityPerCount_m_s = 1e-3;
-inline constexpr double kRatePerCount_rad_s = 1e-3;
+inline constexpr double kVelocityPerCount_m_s = 1e-4;
+inline constexpr double kRatePerCount_rad_s = 1e-4;
 }  // namespace base_units
 
 /// Default mappings (docs/can.md) for a node id, used when the vehicle file

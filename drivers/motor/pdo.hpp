@@ -26,9 +26,9 @@ enum class PdoObject : std::uint8_t {
   kBaseX,           ///< 0x2110:01 i32, 0.1 mm
   kBaseY,           ///< 0x2110:02 i32, 0.1 mm
   kBaseTheta,       ///< 0x2110:03 i32, 1 µrad
-  kBaseVx,          ///< 0x2111:01 i16, 1 mm/s
-  kBaseVy,          ///< 0x2111:02 i16, 1 mm/s
-  kBaseWz,          ///< 0x2111:03 i16, 1 mrad/s
+  kBaseVx,          ///< 0x2111:01 i16, 0.1 mm/s
+  kBaseVy,          ///< 0x2111:02 i16, 0.1 mm/s
+  kBaseWz,          ///< 0x2111:03 i16, 0.1 mrad/s
   kCount,
 };
 inline constexpr std::size_t kPdoObjectCount = static_cast<std::size_t>(PdoObject::kCount);

@@ -7,3 +7,6 @@ tandem_gtest(vehicle_can_test SOURCES vehicle_can_test.cpp vehicle_can_tool_test
   LIBS tandem::apps_common tandem::drivers)
 target_compile_definitions(vehicle_can_test PRIVATE TANDEM_CANBUS_BIN="$<TARGET_FILE:tandem-canbus>")
 add_dependencies(vehicle_can_test tandem-canbus)
+# Scene files (issue 7).
+tandem_gtest(scene_file_test SOURCES scene_file_test.cpp LIBS tandem::apps_scene)
+target_compile_options(scene_file_test PRIVATE -Wno-restrict)

@@ -263,9 +263,9 @@ TEST(BaseDrive, WrenchAndOdometryUnits) {
   v[PdoObject::kBaseY] = -20000;  // -2 m
   v[PdoObject::kBaseTheta] = 1'570'796;
   v[PdoObject::kStatusword] = 0x0237;
-  v[PdoObject::kBaseVx] = 250;
-  v[PdoObject::kBaseVy] = -100;
-  v[PdoObject::kBaseWz] = 300;
+  v[PdoObject::kBaseVx] = 2500;  // 0.1 mm/s
+  v[PdoObject::kBaseVy] = -1000;
+  v[PdoObject::kBaseWz] = 3000;  // 0.1 mrad/s
   for (std::uint8_t i = 0; i < c.tpdo_count; ++i)
     ASSERT_TRUE(base.node().on_frame(encode_pdo(c.tpdo[i], v), 0));
   const PlanarOdometry o = base.odometry();

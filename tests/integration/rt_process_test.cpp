@@ -34,9 +34,6 @@ struct TestVehicle {
     std::string text = testing::read_text("config/vehicles/romeo.toml");
     const std::string from = "name = \"romeo\"";
     text.replace(text.find(from), from.size(), "name = \"" + name + "\"");
-    // Machine noise must not end these runs: a high overrun limit.
-    const std::string ov = "overrun_limit = 5";
-    text.replace(text.find(ov), ov.size(), "overrun_limit = 1000");
     path = dir.write(name + ".toml", text);
   }
   testing::VehicleDir dir;
@@ -66,6 +63,10 @@ class Proc {
       std::vector<char*> argv;
       std::string bin = TANDEM_RT_BIN;
       argv.push_back(bin.data());
+      // The executive alone: no drives, zero torque (the CAN path is tests/integration/scenario_*).
+      // Machine noise must not end these runs: a high overrun limit.
+      std::string io = "--io", null_io = "null", ov = "--overrun-limit", ov_n = "1000";
+      for (std::string* a : {&io, &null_io, &ov, &ov_n}) argv.push_back(a->data());
       std::vector<std::string> copy = args;
       for (auto& a : copy) argv.push_back(a.data());
       argv.push_back(nullptr);

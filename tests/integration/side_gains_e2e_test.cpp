@@ -84,7 +84,7 @@ class SideGainsE2E : public ::testing::Test {
     key_ = generate_gains_key();
     write_gains_key(key_path_, key_);
     rt_pid_ = spawn({TANDEM_RT_BIN, "--vehicle", TANDEM_SOURCE_DIR "/config/vehicles/romeo.toml", "--rights",
-                     "best_effort", "--seconds", "60"},
+                     "best_effort", "--io", "null", "--seconds", "60"},
                     dir_ / "rt.log");
     side_pid_ = spawn({TANDEM_SIDE_BIN, "-c", TANDEM_SOURCE_DIR "/config/vehicles/romeo.toml", "--gains-key",
                        key_path_.string()},

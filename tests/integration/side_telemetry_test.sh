@@ -20,14 +20,12 @@ fail() { echo "FAIL: $*"; for l in "$TMP"/*.log; do echo "--- $l"; tail -n 30 "$
 now_us() { date +%s%6N; }
 cd "$ROOT"
 
-# romeo with a high overrun limit: a VM stall (10 consecutive overruns were
-# seen in CI) must not end tandem-rt's 66 s run and fail this test on noise.
-VEH="$TMP/romeo.toml"
-sed -e 's/^overrun_limit = 5$/overrun_limit = 1000/' -e "s|^urdf = \"\.\./robots/|urdf = \"$ROOT/config/robots/|" \
-  config/vehicles/romeo.toml >"$VEH"
-grep -q '^overrun_limit = 1000$' "$VEH" || fail "could not raise overrun_limit in $VEH"
+VEH=config/vehicles/romeo.toml
 "$APPS/tandem-gains/tandem-gains" keygen -v romeo --key "$TMP/romeo.key" >/dev/null || fail keygen
-"$APPS/tandem-rt/tandem-rt" --vehicle "$VEH" --rights best_effort --seconds 66 >"$TMP/rt.log" 2>&1 &
+"$APPS/tandem-rt/tandem-rt" --vehicle "$VEH" --rights best_effort --io null --seconds 66 \
+  --overrun-limit 1000 >"$TMP/rt.log" 2>&1 &
+# (--overrun-limit: a VM stall, 10 consecutive overruns were seen in CI, must
+# not end tandem-rt's 66 s run and fail this test on noise.)
 RT_PID=$!
 start_side() {
   "$APPS/tandem-side/tandem-side" -c "$VEH" --gains-key "$TMP/romeo.key" >>"$TMP/side.log" 2>&1 &

@@ -49,8 +49,9 @@ TEST(LcmMessages, StateHasFixedSizeAndRoundTrips) {
   out.gains_version = 7;
   const auto buf = encode(out);
   // Fixed-size arrays: the encoded size does not depend on the values, so
-  // 1 kHz publishing never reallocates (8 hash + 4+7 name + 102 doubles + 10 int64).
-  EXPECT_EQ(buf.size(), 8u + 4u + 7u + 8u * (3 + 4 * 9 + 3 + 4 + 3 + 4 + 6 + 1 + 6));
+  // 1 kHz publishing never reallocates (8 hash + 4+7 name + 109 doubles + 10
+  // int64 + the int8 task phase).
+  EXPECT_EQ(buf.size(), 8u + 4u + 7u + 1u + 8u * (3 + 4 * 9 + 3 + 4 + 3 + 4 + 6 + 1 + 1 + 6 + 6));
   tandem::lcmt_state in{};
   ASSERT_EQ(in.decode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
   EXPECT_EQ(in.cycle, 42);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "control/task_plan.hpp"
 #include "control/trajectory.hpp"
 #include "control/whole_body_controller.hpp"
 #include "dynamics/kinematics.hpp"
@@ -44,11 +45,7 @@ RunStats run(const dynamics::Model& model, sim::Plant& plant, control::WholeBody
     s.q = plant.q();  // measured at the start of the cycle ...
     s.qd = plant.qd();
     const control::TaskReference ref = traj.evaluate(t);
-    control::TaskTarget target;
-    target.R_world = ref.pose.R_world;
-    target.p_world_m = ref.pose.p_world;
-    target.xdot << ref.omega_rad_s, ref.v_m_s;
-    target.xddot << ref.domega_rad_s2, ref.a_m_s2;
+    const control::TaskTarget target = control::to_target(ref);
     plant.step(tau, dt);  // ... while the previous command acts for this cycle
     EXPECT_EQ(ctl.update(s, target, tau), dynamics::Status::kOk);
     const auto& out = ctl.output();

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "control/task_plan.hpp"
 #include "control/trajectory.hpp"
 #include "control/whole_body_controller.hpp"
 #include "dynamics/kinematics.hpp"
@@ -130,11 +131,7 @@ WipeResult run_wipe(const WipeSetup& w, double force_N) {
       pressing = true;
     }
     const control::TaskReference ref = pressing ? wipe.evaluate(t - t_press) : approach.evaluate(t);
-    control::TaskTarget target;
-    target.R_world = ref.pose.R_world;
-    target.p_world_m = ref.pose.p_world;
-    target.xdot << ref.omega_rad_s, ref.v_m_s;
-    target.xddot << ref.domega_rad_s2, ref.a_m_s2;
+    const control::TaskTarget target = control::to_target(ref);
     plant.step(tau, dt);
     EXPECT_EQ(ctl.update(s, target, tau), dynamics::Status::kOk);
     const auto& out = ctl.output();

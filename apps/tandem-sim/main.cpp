@@ -1,0 +1,178 @@
+// tandem-sim: the simulated vehicle (MuJoCo plant + CiA 402 drives, base
+// drive and F/T sensor) on the simulated CAN buses of a vehicle file, so
+// tandem-rt drives it exactly as it drives the real one (docs/sim.md).
+#include <sched.h>
+#include <signal.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "apps/common/config_error.hpp"
+#include "apps/common/scene_file.hpp"
+#include "apps/common/vehicle_can.hpp"
+#include "apps/common/vehicle_config.hpp"
+#include "apps/tandem-sim/sim_vehicle.hpp"
+#include "sim/mujoco_model.hpp"
+
+namespace {
+
+volatile bool g_stop = false;
+void on_signal(int) {
+  g_stop = true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace tandem::apps;
+  std::string vehicle_path = "config/vehicles/romeo.toml";
+  std::string scene_path = "config/scenes/whiteboard.toml";
+  std::string clock = "lockstep";
+  std::string silence;
+  std::string report_json;
+  std::string ready_file;
+  double idle_s = 2.0;
+  CLI::App app{"tandem-sim: a simulated vehicle on the simulated CAN bus"};
+  app.add_option("--vehicle", vehicle_path, "vehicle file")->capture_default_str();
+  app.add_option("--scene", scene_path, "scene file (config/scenes/)")->capture_default_str();
+  app.add_option("--clock", clock, "lockstep: one plant step per SYNC; realtime: own 1 kHz wall clock")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_option("--silence", silence,
+                 "NODE@SECONDS: the node stops answering at that simulated time (tests)");
+  app.add_option("--idle-exit", idle_s, "exit this long after the last SYNC (once one was seen)")
+      ->capture_default_str();
+  app.add_option("--report-json", report_json, "write the ground-truth report as JSON");
+  app.add_option("--ready-file", ready_file, "touch this file once the buses exist (for scripts)");
+  bool print_schema = false;
+  int rt_priority = 0;
+  int core = -1;
+  app.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority for the plant loop (0: normal scheduling); below tandem-rt's, so the "
+                 "controller still wins, but above builds and tests that would starve the simulated drives")
+      ->check(CLI::Range(0, 98));
+  app.add_option("--core", core, "pin the plant loop to this CPU (-1: any)");
+  app.add_flag("--print-schema", print_schema, "print the scene-file schema (Markdown) and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (print_schema) {
+    std::cout << scene_schema::markdown();
+    return 0;
+  }
+  SimOptions opt;
+  opt.clock = clock == "realtime" ? SimClock::kRealTime : SimClock::kLockStep;
+  if (!silence.empty()) {
+    const auto at = silence.find('@');
+    try {
+      if (at == std::string::npos) throw std::invalid_argument("no @");
+      opt.silence_node = silence.substr(0, at);
+      opt.silence_at_s = std::stod(silence.substr(at + 1));
+    } catch (const std::exception&) {
+      std::cerr << "tandem-sim: --silence: expected NODE@SECONDS, got \"" << silence << "\"\n";
+      return 2;
+    }
+  }
+  try {
+    const VehicleConfig vehicle = load_vehicle(vehicle_path);
+    const tandem::drivers::BusLayout layout = load_vehicle_can(vehicle);
+    const SceneFile scene = load_scene(scene_path);
+    if (!opt.silence_node.empty() && layout.node(opt.silence_node) == nullptr) {
+      std::cerr << "tandem-sim: --silence: " << vehicle.file << " has no node \"" << opt.silence_node
+                << "\"\n";
+      return 2;
+    }
+    SimVehicle sim(vehicle, layout, scene, opt);
+    if (core >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(static_cast<std::size_t>(core), &set);
+      if (::sched_setaffinity(0, sizeof set, &set) != 0)
+        std::fprintf(stderr, "tandem-sim: WARNING: cannot pin to core %d: %s\n", core, std::strerror(errno));
+    }
+    if (rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = rt_priority;
+      if (::sched_setscheduler(0, SCHED_FIFO, &sp) != 0 || ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+        std::fprintf(
+            stderr,
+            "tandem-sim: WARNING: no SCHED_FIFO %d / mlockall (%s): the simulated drives may answer late "
+            "under load and trip tandem-rt's feedback watchdog\n",
+            rt_priority, std::strerror(errno));
+    }
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+    std::printf("tandem-sim %s: scene %s, %s clock, %zu buses served\n", vehicle.name.c_str(),
+                scene.name.c_str(), clock.c_str(), layout.buses.size());
+    std::fflush(stdout);
+    if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
+    const SimReport r = sim.run(g_stop, idle_s);
+    std::printf(
+        "tandem-sim %s: %llu steps (%.3f s simulated), %llu SYNC rounds; drives enabled at %.3f s; "
+        "base travel %.3f m; contact %llu samples, mean %.2f N, max %.2f N\n",
+        vehicle.name.c_str(), static_cast<unsigned long long>(r.steps), r.sim_time_s,
+        static_cast<unsigned long long>(r.syncs), r.first_enabled_s, r.base_travel_m,
+        static_cast<unsigned long long>(r.contact_samples),
+        r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0, r.max_contact_N);
+    if (r.truth_samples > 0) {
+      const double n = static_cast<double>(r.truth_samples);
+      std::printf(
+          "tandem-sim: ground truth over %llu samples: position RMS %.3f mm (max %.3f), orientation RMS %.3f "
+          "deg, "
+          "normal force error RMS %.3f N (max %.3f, mean force %.3f N)\n",
+          static_cast<unsigned long long>(r.truth_samples), std::sqrt(r.sum_pos2_m2 / n) * 1e3,
+          r.max_pos_m * 1e3, std::sqrt(r.sum_ang2_rad2 / n) * 180.0 / std::numbers::pi,
+          std::sqrt(r.sum_force_err2_N2 / n), r.max_force_err_N, r.sum_force_N / n);
+    }
+    if (r.silenced_at_s >= 0.0)
+      std::printf("tandem-sim: %s silenced at %.3f s; safe stop (drives disabled) seen at %.3f s\n",
+                  opt.silence_node.c_str(), r.silenced_at_s, r.safe_stop_seen_s);
+    if (!report_json.empty()) {
+      nlohmann::json j{{"steps", r.steps},
+                       {"syncs", r.syncs},
+                       {"sim_time_s", r.sim_time_s},
+                       {"first_enabled_s", r.first_enabled_s},
+                       {"silenced_at_s", r.silenced_at_s},
+                       {"safe_stop_seen_s", r.safe_stop_seen_s},
+                       {"contact_samples", r.contact_samples},
+                       {"mean_contact_N",
+                        r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0},
+                       {"max_contact_N", r.max_contact_N},
+                       {"base_travel_m", r.base_travel_m},
+                       {"max_joint_speed_rad_s", r.max_joint_speed}};
+      const double n = r.truth_samples ? static_cast<double>(r.truth_samples) : 1.0;
+      j["truth"] = {{"samples", r.truth_samples},
+                    {"rms_pos_mm", std::sqrt(r.sum_pos2_m2 / n) * 1e3},
+                    {"max_pos_mm", r.max_pos_m * 1e3},
+                    {"rms_ang_deg", std::sqrt(r.sum_ang2_rad2 / n) * 180.0 / std::numbers::pi},
+                    {"max_ang_deg", r.max_ang_rad * 180.0 / std::numbers::pi},
+                    {"rms_force_err_N", std::sqrt(r.sum_force_err2_N2 / n)},
+                    {"max_force_err_N", r.max_force_err_N},
+                    {"mean_force_N", r.sum_force_N / n}};
+      std::ofstream(report_json) << j.dump(2) << "\n";
+    }
+    return 0;
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return 3;
+  } catch (const tandem::sim::SceneError& e) {
+    std::cerr << "tandem-sim: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "tandem-sim: " << e.what() << "\n";
+    return 1;
+  }
+}

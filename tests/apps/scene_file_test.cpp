@@ -1,0 +1,101 @@
+// config/scenes/*.toml: the shipped scenes load; every kind of bad input is
+// reported with file, line, field and the allowed range, all at once.
+#include "apps/common/scene_file.hpp"
+
+#include "apps/common/config_error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "tests/apps/vehicle_test_util.hpp"
+
+namespace tandem::apps {
+namespace {
+
+using testing::VehicleDir;
+
+std::string error_of(const std::string& text) {
+  VehicleDir dir;
+  const std::string path = dir.write("scene.toml", text);
+  try {
+    (void)load_scene(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+TEST(SceneFile, ShippedScenesLoad) {
+  for (const char* name : {"whiteboard", "desk", "reach", "reach_payload"}) {
+    const SceneFile s = load_scene(std::string("config/scenes/") + name + ".toml");
+    EXPECT_EQ(s.name, name);
+  }
+  const SceneFile wb = load_scene("config/scenes/whiteboard.toml");
+  EXPECT_EQ(wb.task.kind, control::TaskSpec::Kind::kWipe);
+  EXPECT_DOUBLE_EQ(wb.task.wipe.width_m, 1.5);
+  EXPECT_DOUBLE_EQ(wb.task.wipe.force_N, 10.0);
+  ASSERT_EQ(wb.plant.surfaces.size(), 1U);
+  EXPECT_EQ(wb.plant.surfaces[0].name, "board");
+  // Tool z = world x: 90 deg about y.
+  EXPECT_LT((wb.task.wipe.R_world_tool.col(2) - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  const SceneFile reach = load_scene("config/scenes/reach.toml");
+  EXPECT_TRUE(reach.task.waypoints_relative);
+  EXPECT_EQ(reach.task.waypoint_count, 2U);
+  const SceneFile pay = load_scene("config/scenes/reach_payload.toml");
+  EXPECT_DOUBLE_EQ(pay.plant.mismatch.payload_kg, 0.5);
+  EXPECT_DOUBLE_EQ(pay.plant.mismatch.link_mass_scale, 1.2);
+}
+
+TEST(SceneFile, UnknownKeyNamesFileLineAndField) {
+  const std::string e = error_of("name = \"s\"\n[plant]\nfrcition = 0.2\n");
+  EXPECT_TRUE(has(e, "scene.toml:3: plant.frcition")) << e;
+  EXPECT_TRUE(has(e, "unknown")) << e;
+}
+
+TEST(SceneFile, OutOfRangeGivesTheAllowedRange) {
+  const std::string e = error_of("name = \"s\"\n[plant]\ntimestep_s = 0.01\n");
+  EXPECT_TRUE(has(e, "scene.toml:3: plant.timestep_s")) << e;
+  EXPECT_TRUE(has(e, "allowed:")) << e;
+}
+
+TEST(SceneFile, WipeNeedsItsTableAndUnitDirections) {
+  EXPECT_TRUE(has(error_of("name = \"s\"\n[task]\nkind = \"wipe\"\n"), "task.wipe")) << "missing [task.wipe]";
+  const std::string e = error_of(
+      "name = \"s\"\n[task]\nkind = \"wipe\"\n[task.wipe]\ncontact_point_m = [0.8, 0, 1.5]\n"
+      "push_dir = [1.0, 1.0, 0.0]\n");
+  EXPECT_TRUE(has(e, "scene.toml:6: task.wipe.push_dir: not a unit vector")) << e;
+}
+
+TEST(SceneFile, ReachNeedsWaypointsAndOnlyReachTakesThem) {
+  EXPECT_TRUE(has(error_of("name = \"s\"\n[task]\nkind = \"reach\"\n"), "task.waypoints"));
+  const std::string e =
+      error_of("name = \"s\"\n[task]\nkind = \"hold\"\n[[task.waypoints]]\ndp_m = [0, 0, 0.1]\n");
+  EXPECT_TRUE(has(e, "only allowed with kind = \"reach\"")) << e;
+}
+
+TEST(SceneFile, EveryProblemIsReportedAtOnce) {
+  const std::string e = error_of(
+      "name = \"s\"\nbogus = 1\n[plant]\nfriction = 5.0\n[[surfaces]]\nname = \"b\"\nhalf_size_m = [1, 2]\n");
+  EXPECT_TRUE(has(e, ":2: bogus")) << e;
+  EXPECT_TRUE(has(e, ":4: plant.friction")) << e;
+  EXPECT_TRUE(has(e, ":7: surfaces[0].half_size_m")) << e;
+}
+
+TEST(SceneFile, SyntaxErrorHasItsLine) {
+  const std::string e = error_of("name = \"s\"\n[plant\n");
+  EXPECT_TRUE(has(e, "scene.toml:2")) << e;
+}
+
+TEST(SceneFile, DocsListEveryField) {
+  const std::string doc = testing::read_text("docs/scenes.md");
+  EXPECT_TRUE(has(doc, scene_schema::markdown())) << "docs/scenes.md is stale: regenerate its field tables "
+                                                     "with tandem-sim --print-schema";
+}
+
+}  // namespace
+}  // namespace tandem::apps

@@ -1,0 +1,144 @@
+#!/usr/bin/python3
+"""Issue 7 scenarios as processes: tandem-sim (MuJoCo behind simulated CiA 402
+drives on the simulated CAN buses, lock-step on SYNC) driven by tandem-rt
+(--io can, whole-body controller) through scripts/run-scene. Each case checks
+the controller's own task report (rt-task.json) and the plant's ground truth
+(sim.json: MuJoCo's tool pose and contact force), against the thresholds of
+issue 7. Usage: scenario_test.py SOURCE_DIR BUILD_DIR CASE
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+SRC, BUILD, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
+failures = []
+
+
+def check(what, ok, detail):
+    print(f"  {'ok  ' if ok else 'FAIL'} {what}: {detail}")
+    if not ok:
+        failures.append(what)
+
+
+def run(scene, tag, extra=()):
+    out = tempfile.mkdtemp(prefix=f"tandem-scenario-{tag}-")
+    # A VM stall on this shared machine is not a controller fault: the
+    # overrun limit is relaxed (the scenario checks the task, not the OS).
+    cmd = [os.path.join(SRC, "scripts/run-scene"), "--scene", scene, "--build", BUILD, "--out", out,
+           "--isolate", f"{tag}{os.getpid()}", "--overrun-limit", "1000", "--timeout", "150", *extra]
+    r = subprocess.run(cmd, cwd=SRC, capture_output=True, text=True)
+    print(r.stdout[-6000:])
+    print(r.stderr[-3000:], file=sys.stderr)
+    def load(name):
+        p = os.path.join(out, name)
+        return json.load(open(p)) if os.path.exists(p) else {}
+    return r.returncode, load("rt-task.json"), load("sim.json"), r.stdout + r.stderr
+
+
+def scene_path(name):
+    return os.path.join(SRC, "config/scenes", f"{name}.toml")
+
+
+def wipe(name):
+    rc, task, sim, _ = run(scene_path(name), name[:4])
+    truth = sim.get("truth", {})
+    check("exit 0 and task done", rc == 0 and task.get("done") is True, f"rc {rc}, done {task.get('done')}")
+    check("in-plane position RMS <= 2 mm (controller)", task.get("rms_pos_mm", 1e9) <= 2.0,
+          f"{task.get('rms_pos_mm')} mm")
+    check("in-plane position RMS <= 2 mm (MuJoCo tool pose)", truth.get("rms_pos_mm", 1e9) <= 2.0,
+          f"{truth.get('rms_pos_mm')} mm")
+    check("normal force RMS error <= 1 N (MuJoCo contact)", truth.get("rms_force_err_N", 1e9) <= 1.0,
+          f"{truth.get('rms_force_err_N')} N, mean {truth.get('mean_force_N')} N")
+    check("normal force RMS error <= 1 N (sensed, filtered)", task.get("rms_force_err_N", 1e9) <= 1.0,
+          f"{task.get('rms_force_err_N')} N")
+    check("base travel >= 0.5 m", sim.get("base_travel_m", 0) >= 0.5, f"{sim.get('base_travel_m')} m")
+    check("sigma_w(vehicle+arm) <= sigma_w(arm) at every sample",
+          task.get("sigma_violations", 1) == 0 and task.get("sigma_samples", 0) > 10000,
+          f"{task.get('sigma_violations')} violations in {task.get('sigma_samples')} samples")
+    check("no hard limit crossed", task.get("limit_fault_cycles", 1) == 0, f"{task.get('limit_fault_cycles')}")
+
+
+def reach():
+    rc, task, sim, _ = run(scene_path("reach"), "reach")
+    truth = sim.get("truth", {})
+    check("exit 0 and task done", rc == 0 and task.get("done") is True, f"rc {rc}")
+    check("position RMS after settling <= 2 mm (MuJoCo)", truth.get("rms_pos_mm", 1e9) <= 2.0,
+          f"{truth.get('rms_pos_mm')} mm, controller {task.get('rms_pos_mm')} mm")
+    check("orientation RMS after settling <= 0.5 deg (MuJoCo)", truth.get("rms_ang_deg", 1e9) <= 0.5,
+          f"{truth.get('rms_ang_deg')} deg, controller {task.get('rms_ang_deg')} deg")
+    check("settled samples measured", truth.get("samples", 0) > 1000, f"{truth.get('samples')}")
+    check("no hard limit crossed", task.get("limit_fault_cycles", 1) == 0, f"{task.get('limit_fault_cycles')}")
+
+
+def payload():
+    # +20 % on every arm link and a 0.5 kg payload the controller does not
+    # know. The PD task law has no integral action, so the hand settles where
+    # K_p Λ e balances the gravity model error at the hand: ~10-15 N against
+    # 400 s^-2 × 2.5-4 kg (Λ along the worst axis here) is 6-15 mm. Bound:
+    # max 15 mm over the whole task, orientation RMS 1.5 deg. Measured over
+    # CAN: max 10.6 mm, RMS 8.0 mm, 1.04 deg (in one process, tests/sim, at
+    # a slightly different timing: 8.0 mm max).
+    rc, task, sim, _ = run(scene_path("reach_payload"), "pay")
+    check("exit 0 and task done (stable)", rc == 0 and task.get("done") is True, f"rc {rc}")
+    check("max position error over the whole task <= 15 mm", task.get("max_pos_all_mm", 1e9) <= 15.0,
+          f"{task.get('max_pos_all_mm')} mm")
+    check("orientation RMS after settling <= 1.5 deg", task.get("rms_ang_deg", 1e9) <= 1.5,
+          f"{task.get('rms_ang_deg')} deg")
+    check("no hard limit crossed", task.get("limit_fault_cycles", 1) == 0, f"{task.get('limit_fault_cycles')}")
+
+
+def beyond_reach():
+    # 1.2 m straight up: the arm stretches out, the base cannot help in z.
+    d = tempfile.mkdtemp(prefix="tandem-scenario-beyond-")
+    scene = os.path.join(d, "beyond.toml")
+    with open(scene, "w") as f:
+        f.write('name = "beyond_reach"\n[task]\nkind = "reach"\nfinal_hold_s = 3.0\n'
+                '[[task.waypoints]]\ndp_m = [0.0, 0.0, 1.2]\n')
+    rc, task, sim, text = run(scene, "beyond")
+    check("exit 0: no fault, no safe stop", rc == 0 and "stopped on fault" not in text, f"rc {rc}")
+    check("no hard limit crossed (no fault storm)", task.get("limit_fault_cycles", 1) == 0,
+          f"{task.get('limit_fault_cycles')} cycles")
+    check("stopped short of the target", task.get("final_pos_err_mm", 0) > 100.0,
+          f"{task.get('final_pos_err_mm')} mm from it")
+    check("at rest at the end (hand speed < 5 mm/s)", task.get("final_speed_mm_s", 1e9) < 5.0,
+          f"{task.get('final_speed_mm_s')} mm/s")
+    check("joint speeds bounded (< 3 rad/s)", sim.get("max_joint_speed_rad_s", 1e9) < 3.0,
+          f"{sim.get('max_joint_speed_rad_s')} rad/s")
+
+
+def silent_drive():
+    # Drive j3 stops answering (no TPDO, no heartbeat) 2 s into the reach.
+    rc, task, sim, text = run(scene_path("reach"), "silent", ["--silence", "j3@2.0"])
+    check("tandem-rt stops on the fault (exit 7)", rc == 7, f"rc {rc}")
+    check("the watchdog names the node", "watchdog: node j3 stopped answering" in text, "")
+    check("fault bits name it", "drive-silent" in text, "")
+    silenced, stop = sim.get("silenced_at_s", -1), sim.get("safe_stop_seen_s", -1)
+    # romeo: rt.feedback_timeout_ms = 50; the drives see the disable one
+    # cycle after the fault (RPDO, then SYNC): 50 ms + 2 cycles.
+    check("safe stop (drives disabled) within the 50 ms watchdog + 2 cycles",
+          silenced >= 0 and stop >= silenced and stop - silenced <= 0.052, f"silenced {silenced} s, safe stop {stop} s")
+
+
+def no_sim():
+    # --io can with nothing serving the simulated buses: refused before the
+    # RT thread starts, naming the bus and what to do.
+    sys.path.insert(0, os.path.join(SRC, "scripts"))
+    out = tempfile.mkdtemp(prefix="tandem-scenario-nosim-")
+    import importlib.machinery
+    rs = importlib.machinery.SourceFileLoader("run_scene", os.path.join(SRC, "scripts/run-scene")).load_module()
+    veh = rs.isolated_copy(os.path.join(SRC, "config/vehicles/romeo.toml"), f"nosim{os.getpid()}", out)
+    r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", veh, "--rights", "best_effort",
+                        "--seconds", "1"], cwd=SRC, capture_output=True, text=True)
+    print(r.stderr)
+    check("exit 8 (bus not available)", r.returncode == 8, f"rc {r.returncode}")
+    check("names the bus and tandem-sim", "bus arm_a" in r.stderr and "is tandem-sim running" in r.stderr, "")
+
+
+{"no_sim": no_sim, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
+ "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive}[CASE]()
+if failures:
+    print(f"scenario {CASE}: {len(failures)} check(s) failed: {', '.join(failures)}")
+    sys.exit(1)
+print(f"scenario {CASE}: all checks passed")
