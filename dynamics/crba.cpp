@@ -6,19 +6,27 @@ namespace tandem::dynamics {
 namespace detail {
 
 void crba_pass(const Model& model, Workspace& ws) noexcept {
+  // THEORY.md 2.3 with every quantity in W (as Pinocchio does): the composite
+  // inertias then add without transforms, and A_ij = S_jᵀ Ic_i S_i is a 6-dot
+  // per entry instead of carrying F = Ic_i S_i through each joint transform
+  // up the chain.
   const int n = model.n;
-  for (int i = 0; i < n; ++i) ws.Ic[static_cast<std::size_t>(i)] = model.inertia[static_cast<std::size_t>(i)];
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    ws.Ic[k] = model.inertia[k].is_zero() ? Inertia{} : model.inertia[k].to_parent(ws.T_world_body[k]);
+    ws.S_world[k] = world_motion_subspace(model, ws, i);
+  }
   for (int i = n - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);
     const int par = model.parent[k];
-    if (par >= 0) ws.Ic[static_cast<std::size_t>(par)] += ws.Ic[k].to_parent(ws.T_parent_body[k]);
-    Vec6 F = ws.Ic[k] * motion_subspace(model, i);
-    ws.A(i, i) = motion_subspace(model, i).dot(F) + model.armature[k];
-    int j = i;
-    while (model.parent[static_cast<std::size_t>(j)] >= 0) {
-      F = ws.T_parent_body[static_cast<std::size_t>(j)].force_to_parent(F);
-      j = model.parent[static_cast<std::size_t>(j)];
-      ws.A(i, j) = F.dot(motion_subspace(model, j));
+    if (par >= 0) ws.Ic[static_cast<std::size_t>(par)] += ws.Ic[k];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Vec6 F = ws.Ic[k] * ws.S_world[k];
+    ws.A(i, i) = ws.S_world[k].dot(F) + model.armature[k];
+    for (int j = model.parent[k]; j >= 0; j = model.parent[static_cast<std::size_t>(j)]) {
+      ws.A(i, j) = ws.S_world[static_cast<std::size_t>(j)].dot(F);
       ws.A(j, i) = ws.A(i, j);
     }
   }

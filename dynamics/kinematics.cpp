@@ -14,7 +14,7 @@ Status check(const Model& model, VecXRef x) noexcept {
   return Status::kOk;
 }
 
-void kinematics_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
+void joint_transforms_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
   for (int i = 0; i < model.n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Transform& X_T = model.T_parent_joint[k];
@@ -33,9 +33,21 @@ void kinematics_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
       T.R = X_T.R;
       T.p = X_T.p + X_T.R * (q[i] * model.axis[k]);
     }
-    const int par = model.parent[k];
-    ws.T_world_body[k] = par < 0 ? T : ws.T_world_body[static_cast<std::size_t>(par)] * T;
   }
+}
+
+void world_poses_pass(const Model& model, Workspace& ws) noexcept {
+  for (int i = 0; i < model.n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const int par = model.parent[k];
+    ws.T_world_body[k] =
+        par < 0 ? ws.T_parent_body[k] : ws.T_world_body[static_cast<std::size_t>(par)] * ws.T_parent_body[k];
+  }
+}
+
+void kinematics_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
+  joint_transforms_pass(model, ws, q);
+  world_poses_pass(model, ws);
 }
 
 }  // namespace detail

@@ -7,33 +7,68 @@ namespace detail {
 
 void rnea_pass(const Model& model, Workspace& ws, const double* qd, const double* qdd, bool gravity,
                VecX& out) noexcept {
+  // Angular and linear halves as separate 3-vectors, and S q̇ added to the one
+  // half it touches: the generic 6-vector forms multiply by S's zeros.
   // Gravity as a fictitious base acceleration a_0 = [0; -g0] (THEORY.md 2.2).
-  Vec6 a0 = Vec6::Zero();
-  if (gravity) a0[5] = kGravity_m_s2;
+  const Vec3 a0_lin(0.0, 0.0, gravity ? kGravity_m_s2 : 0.0);
   for (int i = 0; i < model.n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Transform& T = ws.T_parent_body[k];
+    const auto Rt = T.R.transpose();
     const int par = model.parent[k];
-    const Vec6 S = motion_subspace(model, i);
+    const Vec3& u = model.axis[k];
     const double qdi = qd != nullptr ? qd[i] : 0.0;
     const double qddi = qdd != nullptr ? qdd[i] : 0.0;
+    Vec3 w, v, dw, dv;  // body velocity [w; v] and acceleration [dw; dv], body coordinates
     if (par < 0) {
-      ws.v[k] = S * qdi;
-      ws.a[k] = T.motion_to_child(a0) + S * qddi;
+      w.setZero();
+      v.setZero();
+      dw.setZero();
+      dv.noalias() = Rt * a0_lin;
     } else {
       const auto pk = static_cast<std::size_t>(par);
-      ws.v[k] = T.motion_to_child(ws.v[pk]) + S * qdi;
-      ws.a[k] = T.motion_to_child(ws.a[pk]) + S * qddi + cross_motion(ws.v[k], S * qdi);
+      const Vec3 wp = ws.v[pk].head<3>(), vp = ws.v[pk].tail<3>();
+      const Vec3 dwp = ws.a[pk].head<3>(), dvp = ws.a[pk].tail<3>();
+      w.noalias() = Rt * wp;
+      v.noalias() = Rt * (vp - T.p.cross(wp));
+      dw.noalias() = Rt * dwp;
+      dv.noalias() = Rt * (dvp - T.p.cross(dwp));
     }
+    // v_i = X v_λ + S q̇; a_i = X a_λ + S q̈ + v_i × S q̇ (u × u = 0 drops a term).
+    const Vec3 uqd = qdi * u;
+    if (model.type[k] == JointType::kRevolute) {
+      dw += qddi * u + w.cross(uqd);
+      dv += v.cross(uqd);
+      w += uqd;
+    } else {
+      dv += qddi * u + w.cross(uqd);
+      v += uqd;
+    }
+    ws.v[k] << w, v;
+    ws.a[k] << dw, dv;
+    // f = I a + v ×* (I v).
     const Inertia& I = model.inertia[k];
-    ws.f[k] = I * ws.a[k] + cross_force(ws.v[k], I * ws.v[k]);
+    if (I.is_zero()) {
+      ws.f[k].setZero();
+      continue;
+    }
+    const Vec3 nv = I.Ibar * w + I.h.cross(v), fv = I.m * v - I.h.cross(w);
+    const Vec3 na = I.Ibar * dw + I.h.cross(dv), fa = I.m * dv - I.h.cross(dw);
+    ws.f[k] << na + w.cross(nv) + v.cross(fv), fa + w.cross(fv);
   }
   for (int i = model.n - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);
     const double qddi = qdd != nullptr ? qdd[i] : 0.0;
-    out[i] = motion_subspace(model, i).dot(ws.f[k]) + model.armature[k] * qddi;
+    const Vec3 n = ws.f[k].head<3>(), f = ws.f[k].tail<3>();
+    const double s_f = model.type[k] == JointType::kRevolute ? model.axis[k].dot(n) : model.axis[k].dot(f);
+    out[i] = s_f + model.armature[k] * qddi;
     const int par = model.parent[k];
-    if (par >= 0) ws.f[static_cast<std::size_t>(par)] += ws.T_parent_body[k].force_to_parent(ws.f[k]);
+    if (par >= 0) {
+      const Transform& T = ws.T_parent_body[k];
+      const Vec3 Rf = T.R * f;
+      ws.f[static_cast<std::size_t>(par)].head<3>() += T.R * n + T.p.cross(Rf);
+      ws.f[static_cast<std::size_t>(par)].tail<3>() += Rf;
+    }
   }
 }
 
@@ -43,7 +78,7 @@ Status rnea(const Model& model, Workspace& ws, VecXRef q, VecXRef qd, VecXRef qd
   for (const VecXRef* x : {&q, &qd, &qdd}) {
     if (const Status s = detail::check(model, *x); s != Status::kOk) return s;
   }
-  detail::kinematics_pass(model, ws, q);
+  detail::joint_transforms_pass(model, ws, q);
   detail::rnea_pass(model, ws, qd.data(), qdd.data(), gravity == Gravity::kOn, ws.tau);
   return Status::kOk;
 }
@@ -52,7 +87,7 @@ Status bias_and_gravity(const Model& model, Workspace& ws, VecXRef q, VecXRef qd
   for (const VecXRef* x : {&q, &qd}) {
     if (const Status s = detail::check(model, *x); s != Status::kOk) return s;
   }
-  detail::kinematics_pass(model, ws, q);
+  detail::joint_transforms_pass(model, ws, q);
   detail::rnea_pass(model, ws, nullptr, nullptr, true, ws.g);
   detail::rnea_pass(model, ws, qd.data(), nullptr, false, ws.b);
   ws.bg = ws.b + ws.g;
@@ -61,7 +96,7 @@ Status bias_and_gravity(const Model& model, Workspace& ws, VecXRef q, VecXRef qd
 
 Status gravity_forces(const Model& model, Workspace& ws, VecXRef q) noexcept {
   if (const Status s = detail::check(model, q); s != Status::kOk) return s;
-  detail::kinematics_pass(model, ws, q);
+  detail::joint_transforms_pass(model, ws, q);
   detail::rnea_pass(model, ws, nullptr, nullptr, true, ws.g);
   return Status::kOk;
 }

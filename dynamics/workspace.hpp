@@ -44,10 +44,11 @@ struct Workspace {
   std::array<Transform, kMaxDof> T_world_body{};
   Transform T_world_frame;  ///< pose of the last operational frame used
   // recursive passes
-  std::array<Vec6, kMaxDof> v{};  ///< body spatial velocity, body coordinates
-  std::array<Vec6, kMaxDof> a{};  ///< body spatial acceleration
-  std::array<Vec6, kMaxDof> f{};  ///< body force
-  std::array<Inertia, kMaxDof> Ic{};
+  std::array<Vec6, kMaxDof> v{};        ///< body spatial velocity, body coordinates
+  std::array<Vec6, kMaxDof> a{};        ///< body spatial acceleration
+  std::array<Vec6, kMaxDof> f{};        ///< body force
+  std::array<Inertia, kMaxDof> Ic{};    ///< composite inertia of the subtree of i, in W (crba)
+  std::array<Vec6, kMaxDof> S_world{};  ///< motion subspace of joint i in W at the world origin (crba)
   // joint-space results
   VecX tau;              ///< rnea()
   VecX g;                ///< gravity forces

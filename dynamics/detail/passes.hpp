@@ -1,7 +1,8 @@
 #pragma once
 // Internal building blocks shared by the public algorithms; they assume the
-// inputs were checked and (except kinematics_pass) that ws.T_parent_body and
-// ws.T_world_body hold the kinematics of the current q. Not a public API.
+// inputs were checked and (except the kinematics passes) that ws.T_parent_body
+// holds the joint transforms of the current q, and ws.T_world_body the world
+// poses where a pass needs them (Jacobian, J̇q̇). Not a public API.
 #include "dynamics/status.hpp"
 #include "dynamics/workspace.hpp"
 
@@ -9,10 +10,16 @@ namespace tandem::dynamics::detail {
 
 /// kOk, kBadSize or kNotFinite.
 [[nodiscard]] Status check(const Model& model, VecXRef x) noexcept;
+/// ws.T_parent_body only: RNEA and CRBA need no world poses.
+void joint_transforms_pass(const Model& model, Workspace& ws, VecXRef q) noexcept;
+/// ws.T_world_body from ws.T_parent_body.
+void world_poses_pass(const Model& model, Workspace& ws) noexcept;
+/// Both of the above.
 void kinematics_pass(const Model& model, Workspace& ws, VecXRef q) noexcept;
 /// RNEA with q̇ = qd (nullptr: 0), q̈ = qdd (nullptr: 0); writes out; leaves ws.v, ws.a.
 void rnea_pass(const Model& model, Workspace& ws, const double* qd, const double* qdd, bool gravity,
                VecX& out) noexcept;
+/// Needs ws.T_world_body; leaves the composite inertias (W) in ws.Ic and ws.S_world.
 void crba_pass(const Model& model, Workspace& ws) noexcept;
 void jacobian_pass(const Model& model, Workspace& ws, const OpFrame& frame) noexcept;
 /// Uses ws.v, ws.a of a rnea_pass with q̈ = 0 and gravity off.
@@ -26,6 +33,21 @@ void jdot_qdot_pass(const Model& model, Workspace& ws, const OpFrame& frame) noe
     S.head<3>() = model.axis[k];
   } else {
     S.tail<3>() = model.axis[k];
+  }
+  return S;
+}
+
+/// S_i in W at the world origin: [z; o × z] (revolute, axis z through o) or
+/// [0; z] (prismatic), from ws.T_world_body.
+[[nodiscard]] inline Vec6 world_motion_subspace(const Model& model, const Workspace& ws, int i) noexcept {
+  const auto k = static_cast<std::size_t>(i);
+  const Transform& T = ws.T_world_body[k];
+  const Vec3 z = T.R * model.axis[k];
+  Vec6 S;
+  if (model.type[k] == JointType::kRevolute) {
+    S << z, T.p.cross(z);
+  } else {
+    S << Vec3::Zero(), z;
   }
   return S;
 }

@@ -34,12 +34,15 @@ struct Inertia {
   /// (B_X_A)^T I B_X_A. RT-safe.
   [[nodiscard]] Inertia to_parent(const Transform& T) const noexcept {
     const Vec3 hr = T.R * h;  // first moment about B's origin, A axes
-    const Mat3 P = skew(T.p);
-    const Mat3 H = skew(hr);
+    const Vec3& p = T.p;
     Inertia out;
     out.m = m;
-    out.h = m * T.p + hr;
-    out.Ibar = T.R * Ibar * T.R.transpose() - m * P * P - P * H - H * P;
+    out.h = m * p + hr;
+    // -m p̂p̂ - p̂ĥ - ĥp̂ with âb̂ = b aᵀ - (a·b) I: outer products, not 3×3 products.
+    out.Ibar.noalias() = T.R * Ibar * T.R.transpose();
+    out.Ibar.diagonal().array() += m * p.squaredNorm() + 2.0 * p.dot(hr);
+    out.Ibar.noalias() -= (m * p + hr) * p.transpose();
+    out.Ibar.noalias() -= p * hr.transpose();
     return out;
   }
   /// The 6×6 matrix. RT-safe.
@@ -50,6 +53,11 @@ struct Inertia {
     return M;
   }
   [[nodiscard]] Vec3 com() const noexcept { return m > 0.0 ? Vec3(h / m) : Vec3::Zero(); }
+  /// All zero (a virtual link such as the planar base's x and y stages): the
+  /// diagonal suffices because a valid Ibar is positive semi-definite. RT-safe.
+  [[nodiscard]] bool is_zero() const noexcept {
+    return m == 0.0 && Ibar(0, 0) == 0.0 && Ibar(1, 1) == 0.0 && Ibar(2, 2) == 0.0;
+  }
 };
 
 /// Spatial cross products (THEORY.md 1.2). RT-safe.
