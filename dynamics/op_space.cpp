@@ -1,6 +1,7 @@
 #include "dynamics/op_space.hpp"
 
 #include "dynamics/detail/passes.hpp"
+#include "dynamics/detail/task_fixed.hpp"
 
 namespace tandem::dynamics {
 namespace {
@@ -61,22 +62,39 @@ Status task_quantities(const Eigen::LLT<MatX>& llt, const VecX& b, const VecX& g
   return Status::kOk;
 }
 
+namespace {
+
+/// Fixed-size instantiations for the robots we run, fixed-maximum-size otherwise.
+Status dispatch_task_quantities(const Model& model, Workspace& ws) noexcept {
+  TaskSpace& t = ws.task;
+  const double l = model.length_scale_m, cap = model.effective_mass_cap_kg;
+  const int n = model.n;
+  if (n == 9 && t.m == 6) return detail::task_quantities_fixed<9, 6>(ws.A, ws.b, ws.g, l, cap, t);
+  if (n == 9 && t.m == 3) return detail::task_quantities_fixed<9, 3>(ws.A, ws.b, ws.g, l, cap, t);
+  if (n == 6 && t.m == 6) return detail::task_quantities_fixed<6, 6>(ws.A, ws.b, ws.g, l, cap, t);
+  if (n == 6 && t.m == 3) return detail::task_quantities_fixed<6, 3>(ws.A, ws.b, ws.g, l, cap, t);
+  ws.llt.compute(ws.A);
+  if (ws.llt.info() != Eigen::Success) return Status::kNotPositiveDefinite;
+  return task_quantities(ws.llt, ws.b, ws.g, l, cap, t);
+}
+
+}  // namespace
+
 Status operational_space(const Model& model, Workspace& ws, const OpFrame& frame, VecXRef q, VecXRef qd,
                          Task task) noexcept {
   for (const VecXRef* x : {&q, &qd}) {
     if (const Status s = detail::check(model, *x); s != Status::kOk) return s;
   }
   if (frame.body < 0) return Status::kNoBody;
+  // One kinematics pass for everything; b with q̈ = 0, gravity off, whose
+  // forward pass is exactly the J̇q̇ pass; g from CRBA's composite inertias.
   detail::kinematics_pass(model, ws, q);
-  detail::rnea_pass(model, ws, nullptr, nullptr, true, ws.g);
-  // b with q̈ = 0, gravity off: its forward pass is exactly the J̇q̇ pass.
   detail::rnea_pass(model, ws, qd.data(), nullptr, false, ws.b);
   detail::jdot_qdot_pass(model, ws, frame);
-  ws.bg = ws.b + ws.g;
   detail::crba_pass(model, ws);
+  detail::gravity_from_composites(model, ws, ws.g);
+  ws.bg = ws.b + ws.g;
   detail::jacobian_pass(model, ws, frame);
-  ws.llt.compute(ws.A);
-  if (ws.llt.info() != Eigen::Success) return Status::kNotPositiveDefinite;
   TaskSpace& t = ws.task;
   if (task == Task::kPose) {
     t.m = 6;
@@ -87,7 +105,7 @@ Status operational_space(const Model& model, Workspace& ws, const OpFrame& frame
     t.J = ws.J.bottomRows<3>();
     t.Jdot_qdot = ws.Jdot_qdot.tail<3>();
   }
-  return task_quantities(ws.llt, ws.b, ws.g, model.length_scale_m, model.effective_mass_cap_kg, t);
+  return dispatch_task_quantities(model, ws);
 }
 
 Status arm_inverse_inertia(const Model& model, Workspace& ws, int first_arm_joint) noexcept {

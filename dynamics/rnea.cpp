@@ -72,6 +72,18 @@ void rnea_pass(const Model& model, Workspace& ws, const double* qd, const double
   }
 }
 
+void gravity_from_composites(const Model& model, const Workspace& ws, VecX& out) noexcept {
+  // With q̇ = q̈ = 0 every body below joint i has the acceleration a_0 = [0; -g0],
+  // so g_i = S_iᵀ Ic_i a_0 with Ic_i a_0 = [h × (-g0); m (-g0)] (all in W).
+  const Vec3 a0(0.0, 0.0, kGravity_m_s2);
+  for (int i = 0; i < model.n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Inertia& Ic = ws.Ic[k];
+    const Vec6& S = ws.S_world[k];
+    out[i] = S.head<3>().dot(Ic.h.cross(a0)) + Ic.m * S.tail<3>().dot(a0);
+  }
+}
+
 }  // namespace detail
 
 Status rnea(const Model& model, Workspace& ws, VecXRef q, VecXRef qd, VecXRef qdd, Gravity gravity) noexcept {

@@ -27,6 +27,9 @@ struct TaskSpace {
   // scratch
   MatXT Y;
   MatT M_scaled;
+  // The full spectrum is computed only where it is used (THEORY.md 3.3 step 5
+  // with some m_k < ε, and arm_inverse_inertia); on the fixed-size 6/9-DOF path
+  // away from the cap only m_k[0] = m_min is set, the rest is NaN.
   MatT U;    ///< eigenvectors of M_scaled (columns)
   VecT m_k;  ///< eigenvalues of M_scaled, ascending (1/kg)
   // Fixed-size solvers are markedly faster than the dynamic-size one.
@@ -55,7 +58,7 @@ struct Workspace {
   VecX bg;               ///< b + g
   VecX b;                ///< Coriolis/centrifugal forces
   MatX A;                ///< joint-space inertia incl. armature
-  Eigen::LLT<MatX> llt;  ///< of A (op-space path)
+  Eigen::LLT<MatX> llt;  ///< of A, op-space path for n other than 6 and 9 only (those use fixed-size code)
   Mat6X J;               ///< 6×n frame Jacobian, world-aligned at P, angular rows first
   Vec6 Jdot_qdot;        ///< 6, classical
   // operational space

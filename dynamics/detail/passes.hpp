@@ -21,6 +21,8 @@ void rnea_pass(const Model& model, Workspace& ws, const double* qd, const double
                VecX& out) noexcept;
 /// Needs ws.T_world_body; leaves the composite inertias (W) in ws.Ic and ws.S_world.
 void crba_pass(const Model& model, Workspace& ws) noexcept;
+/// g(q) from the composite inertias and S_world of a crba_pass: O(n), no second RNEA.
+void gravity_from_composites(const Model& model, const Workspace& ws, VecX& out) noexcept;
 void jacobian_pass(const Model& model, Workspace& ws, const OpFrame& frame) noexcept;
 /// Uses ws.v, ws.a of a rnea_pass with q̈ = 0 and gravity off.
 void jdot_qdot_pass(const Model& model, Workspace& ws, const OpFrame& frame) noexcept;
