@@ -12,7 +12,8 @@ target_compile_definitions(dynamics_properties_test PRIVATE TANDEM_SOURCE_DIR="$
 tandem_gtest(dynamics_urdf_test SOURCES urdf_errors_test.cpp LIBS tandem::dynamics_urdf)
 target_compile_definitions(dynamics_urdf_test PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-tandem_gtest(dynamics_alloc_test SOURCES alloc_test.cpp LIBS tandem::dynamics_urdf)
+# Counts allocations with the project's guard (allocation interposition in this binary).
+tandem_gtest(dynamics_alloc_test SOURCES alloc_test.cpp LIBS tandem::dynamics_urdf tandem::rt_guard)
 target_compile_definitions(dynamics_alloc_test PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 tandem_gtest(dynamics_tandem_dyn_test SOURCES tandem_dyn_test.cpp LIBS tandem::dynamics_urdf nlohmann_json::nlohmann_json)

@@ -1,13 +1,11 @@
 // No heap allocation inside any dynamics algorithm after Workspace
-// construction (STYLE.md anti-pattern 2, THEORY.md 10 test 27): global
-// operator new/delete are replaced in this binary and counted. Eigen's dynamic
-// storage calls std::malloc directly, so malloc is counted too: through the
-// sanitizer allocator hooks under ASan, by wrapping glibc's __libc_malloc otherwise.
+// construction (STYLE.md anti-pattern 2, THEORY.md 10 test 27), counted by the
+// project's allocation guard (tandem::rt_guard: operator new/delete and
+// malloc & co. interposed, or the sanitizer's allocator hooks under ASan).
+// Eigen's dynamic storage calls std::malloc directly, so malloc must count.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cmath>
 #include <vector>
 
 #include "dynamics/crba.hpp"
@@ -18,85 +16,25 @@
 #include "dynamics/rnea.hpp"
 #include "dynamics/sigma.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
+#include "rt/guard.hpp"
 #include "tests/dynamics/support.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<long> g_mallocs{0};
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-// From the sanitizer runtime (its header is not installed on Debian).
-extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
-                                                                             std::size_t),
-                                                         void (*free_hook)(const volatile void*));
-namespace {
-void on_malloc(const volatile void*, std::size_t) {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-}
-void on_free(const volatile void*) {}
-const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
-}  // namespace
-#else
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void __libc_free(void*);
-void* malloc(std::size_t size) {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void free(void* p) {
-  __libc_free(p);
-}
-}
-namespace {
-const int g_hooks_installed = 1;
-}  // namespace
-#endif
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;  // counted again as a malloc: fine
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace tandem::dynamics {
 namespace {
 
+// Keeps the optimizer from removing an allocation whose result is unused.
+const void* volatile g_sink = nullptr;
+
 TEST(Allocation, CounterSeesAnAllocation) {
   // The guard itself works: a VectorXd of runtime size mallocs, a std::vector news.
-  ASSERT_EQ(g_hooks_installed, 1);
-  const long m0 = g_mallocs.load();
+  const rt::GuardCounts m0 = rt::thread_guard_counts();
   const Eigen::VectorXd v = Eigen::VectorXd::Ones(100);
-  EXPECT_GT(g_mallocs.load(), m0);
-  const long n0 = g_allocations.load();
+  g_sink = v.data();
+  EXPECT_GT((rt::thread_guard_counts() - m0).allocations, 0u);
+  const rt::GuardCounts n0 = rt::thread_guard_counts();
   const std::vector<double> x(100, 1.0);
-  EXPECT_GT(g_allocations.load(), n0);
+  g_sink = x.data();
+  EXPECT_GT((rt::thread_guard_counts() - n0).allocations, 0u);
   EXPECT_EQ(v.size(), static_cast<Eigen::Index>(x.size()));
 }
 
@@ -112,7 +50,7 @@ TEST(Allocation, NoAlgorithmAllocatesAfterWorkspaceConstruction) {
     const Eigen::VectorXd q = s.q(), qd = s.qd(), qdd = s.qdd();
     VecT w(6);
     w << 1, 0, 0, 0, 1, 1;
-    const long before = g_allocations.load(), mallocs_before = g_mallocs.load();
+    const rt::GuardCounts before = rt::thread_guard_counts();
     bool ok = true;
     double sink = 0;
     for (int k = 0; k < 10; ++k) {
@@ -129,12 +67,11 @@ TEST(Allocation, NoAlgorithmAllocatesAfterWorkspaceConstruction) {
       ok = ok && lambda_inv_recursive(model, ws, frame, q) == Status::kOk;
       sink += sigma_w(ws.task.M_scaled, w) + sigma_w(ws.arm.M_scaled, w) + frame_pose(ws, frame).p.x();
     }
-    const long during = g_allocations.load() - before;
-    const long mallocs = g_mallocs.load() - mallocs_before;
-    EXPECT_EQ(mallocs, 0) << file << ": malloc calls inside the algorithms";
+    const rt::GuardCounts during = rt::thread_guard_counts() - before;
     EXPECT_TRUE(ok) << file;
     EXPECT_TRUE(std::isfinite(sink));
-    EXPECT_EQ(during, 0) << file << ": heap allocations inside the algorithms";
+    EXPECT_EQ(during.allocations, 0u)
+        << file << ": heap allocations (malloc or operator new) inside the algorithms";
   }
 }
 

@@ -3,6 +3,7 @@
 // tandem's Model, so a model-builder bug shows up here.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 
 #include "dynamics/crba.hpp"
@@ -25,6 +26,43 @@ struct Robot {
 const Robot kRobots[] = {{"puma560.urdf", "flange"}, {"xr4000_puma560.urdf", "tool"}};
 constexpr int kSamples = 1000;
 
+/// One oracle's values at one state. `bias` is b (KDL) or b + g (MuJoCo), as `bias_includes_g` says.
+struct Reference {
+  explicit Reference(int n) : A(n, n), J(6, n), bias(n), g(n), tau(n), jdot_qdot(6) {}
+  RowMat A, J;
+  Eigen::VectorXd bias, g, tau, jdot_qdot;
+  bool bias_includes_g = false;
+};
+
+/// Quantities compared, in the order of Worst.
+using Worst = std::array<double, 6>;
+
+/// tandem at (q, q̇, q̈) against ref; raises the worst relative error of each quantity.
+void compare(const Model& model, Workspace& ws, const OpFrame& frame, const Eigen::VectorXd& q,
+             const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, const Reference& ref, Worst& worst) {
+  ASSERT_EQ(crba(model, ws, q), Status::kOk);
+  const double e_A = rel(ws.A, ref.A);
+  ASSERT_EQ(bias_and_gravity(model, ws, q, qd), Status::kOk);
+  const double e_b = ref.bias_includes_g ? rel(ws.bg, ref.bias) : rel(ws.b, ref.bias), e_g = rel(ws.g, ref.g);
+  ASSERT_EQ(rnea(model, ws, q, qd, qdd), Status::kOk);
+  const double e_t = rel(ws.tau, ref.tau);
+  ASSERT_EQ(frame_jacobian(model, ws, frame, q), Status::kOk);
+  const double e_J = rel(ws.J, ref.J);
+  ASSERT_EQ(frame_jdot_qdot(model, ws, frame, q, qd), Status::kOk);
+  const double e_jd = rel(ws.Jdot_qdot, ref.jdot_qdot);
+  const Worst e = {e_A, e_b, e_g, e_t, e_J, e_jd};
+  for (std::size_t i = 0; i < e.size(); ++i) worst[i] = std::max(worst[i], e[i]);
+}
+
+/// Prints the worst errors and checks them against the oracle's tolerance.
+void report(const char* file, const char* oracle, const std::array<const char*, 6>& names, const Worst& worst,
+            double tolerance) {
+  for (std::size_t i = 0; i < worst.size(); ++i) {
+    std::printf("%s: worst rel error vs %s %-10s %.2e\n", file, oracle, names[i], worst[i]);
+    EXPECT_LE(worst[i], tolerance) << names[i] << " vs " << oracle;
+  }
+}
+
 class Oracle : public ::testing::TestWithParam<Robot> {};
 
 TEST_P(Oracle, MatchesKdl) {
@@ -37,36 +75,19 @@ TEST_P(Oracle, MatchesKdl) {
     ASSERT_EQ(kdl.joint_names()[static_cast<std::size_t>(i)], model.joint_names[static_cast<std::size_t>(i)]);
   const OpFrame frame = model.frame(GetParam().tip);
   testing::StateSampler s(model, 11);
-  const int n = model.n;
-  double worst[6] = {0, 0, 0, 0, 0, 0};
+  Worst worst{};
   for (int k = 0; k < kSamples; ++k) {
     const Eigen::VectorXd q = s.q(), qd = s.qd(), qdd = s.qdd();
-    RowMat A(n, n), J(6, n);
-    Eigen::VectorXd c(n), g(n), tau(n), jd(6);
-    kdl.mass_matrix(q.data(), A.data());
-    kdl.coriolis(q.data(), qd.data(), c.data());
-    kdl.gravity(q.data(), g.data());
-    kdl.inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());
-    kdl.jacobian(q.data(), J.data());
-    kdl.jdot_qdot(q.data(), qd.data(), jd.data());
-    ASSERT_EQ(crba(model, ws, q), Status::kOk);
-    const double e_A = rel(ws.A, A);
-    ASSERT_EQ(bias_and_gravity(model, ws, q, qd), Status::kOk);
-    const double e_b = rel(ws.b, c), e_g = rel(ws.g, g);
-    ASSERT_EQ(rnea(model, ws, q, qd, qdd), Status::kOk);
-    const double e_t = rel(ws.tau, tau);
-    ASSERT_EQ(frame_jacobian(model, ws, frame, q), Status::kOk);
-    const double e_J = rel(ws.J, J);
-    ASSERT_EQ(frame_jdot_qdot(model, ws, frame, q, qd), Status::kOk);
-    const double e_jd = rel(ws.Jdot_qdot, jd);
-    const double e[6] = {e_A, e_b, e_g, e_t, e_J, e_jd};
-    for (int i = 0; i < 6; ++i) worst[i] = std::max(worst[i], e[i]);
+    Reference ref(model.n);
+    kdl.mass_matrix(q.data(), ref.A.data());
+    kdl.coriolis(q.data(), qd.data(), ref.bias.data());
+    kdl.gravity(q.data(), ref.g.data());
+    kdl.inverse_dynamics(q.data(), qd.data(), qdd.data(), ref.tau.data());
+    kdl.jacobian(q.data(), ref.J.data());
+    kdl.jdot_qdot(q.data(), qd.data(), ref.jdot_qdot.data());
+    ASSERT_NO_FATAL_FAILURE(compare(model, ws, frame, q, qd, qdd, ref, worst));
   }
-  const char* names[6] = {"A", "b", "g", "tau", "J", "Jdot_qdot"};
-  for (int i = 0; i < 6; ++i) {
-    std::printf("%s: worst rel error vs KDL %-10s %.2e\n", GetParam().file, names[i], worst[i]);
-    EXPECT_LE(worst[i], 1e-11) << names[i] << " vs KDL";
-  }
+  report(GetParam().file, "KDL", {"A", "b", "g", "tau", "J", "Jdot_qdot"}, worst, 1e-11);
 }
 
 TEST_P(Oracle, MatchesMujocoWithArmature) {
@@ -81,38 +102,22 @@ TEST_P(Oracle, MatchesMujocoWithArmature) {
   mj.set_armature(arm.data());
   const OpFrame frame = model.frame(GetParam().tip);
   testing::StateSampler s(model, 12);
-  const int n = model.n;
-  double worst[6] = {0, 0, 0, 0, 0, 0};
+  Worst worst{};
   for (int k = 0; k < kSamples; ++k) {
     const Eigen::VectorXd q = s.q(), qd = s.qd(), qdd = s.qdd();
-    RowMat A(n, n), J(6, n);
-    Eigen::VectorXd bg(n), g(n), jd(6);
-    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
-    mj.mass_matrix(q.data(), A.data());
-    mj.bias(q.data(), qd.data(), bg.data());
-    mj.bias(q.data(), zero.data(), g.data());  // q̇ = 0: gravity alone
-    mj.jacobian(q.data(), J.data());
-    mj.jdot_qdot(q.data(), qd.data(), jd.data());
-    ASSERT_EQ(crba(model, ws, q), Status::kOk);
-    const double e_A = rel(ws.A, A);
-    ASSERT_EQ(bias_and_gravity(model, ws, q, qd), Status::kOk);
-    const double e_b = rel(ws.bg, bg), e_g = rel(ws.g, g);
-    ASSERT_EQ(rnea(model, ws, q, qd, qdd), Status::kOk);
-    const Eigen::VectorXd tau_mj = A * qdd + bg;
-    const double e_t = rel(ws.tau, tau_mj);
-    ASSERT_EQ(frame_jacobian(model, ws, frame, q), Status::kOk);
-    const double e_J = rel(ws.J, J);
-    ASSERT_EQ(frame_jdot_qdot(model, ws, frame, q, qd), Status::kOk);
-    const double e_jd = rel(ws.Jdot_qdot, jd);
-    const double e[6] = {e_A, e_b, e_g, e_t, e_J, e_jd};
-    for (int i = 0; i < 6; ++i) worst[i] = std::max(worst[i], e[i]);
+    Reference ref(model.n);
+    ref.bias_includes_g = true;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.n);
+    mj.mass_matrix(q.data(), ref.A.data());
+    mj.bias(q.data(), qd.data(), ref.bias.data());
+    mj.bias(q.data(), zero.data(), ref.g.data());  // q̇ = 0: gravity alone
+    mj.jacobian(q.data(), ref.J.data());
+    mj.jdot_qdot(q.data(), qd.data(), ref.jdot_qdot.data());
+    ref.tau = ref.A * qdd + ref.bias;
+    ASSERT_NO_FATAL_FAILURE(compare(model, ws, frame, q, qd, qdd, ref, worst));
   }
-  const char* names[6] = {"A", "b+g", "g", "tau", "J", "Jdot_qdot"};
   // MuJoCo re-expresses each inertia in principal axes (~1e-10..1e-9 rel).
-  for (int i = 0; i < 6; ++i) {
-    std::printf("%s: worst rel error vs MuJoCo %-10s %.2e\n", GetParam().file, names[i], worst[i]);
-    EXPECT_LE(worst[i], 1e-7) << names[i] << " vs MuJoCo";
-  }
+  report(GetParam().file, "MuJoCo", {"A", "b+g", "g", "tau", "J", "Jdot_qdot"}, worst, 1e-7);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, Oracle, ::testing::ValuesIn(kRobots),
