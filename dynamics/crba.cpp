@@ -5,32 +5,66 @@
 namespace tandem::dynamics {
 namespace detail {
 
+namespace {
+
+/// A_ij = A_ji = S_j · F_i for every j on the path root..i (F_i = Ic_i S_i),
+/// zero elsewhere. With n fixed at compile time all n² dots are one unrolled
+/// product Sᵀ F, cheaper than 45 strided scalar dots even though it also forms
+/// the entries of joints on different branches (masked out).
+template <int N>
+void assemble_fixed(const Model& model, Workspace& ws, const std::array<Vec6, kMaxDof>& F) noexcept {
+  const Eigen::Map<const Eigen::Matrix<double, 6, N>> S(ws.S_world[0].data()), Fm(F[0].data());
+  const Eigen::Matrix<double, N, N> P = S.transpose().lazyProduct(Fm);  // P(j, i) = S_j · F_i
+  Eigen::Map<Eigen::Matrix<double, N, N>> A(ws.A.data());
+  for (int i = 0; i < N; ++i) {
+    const std::uint32_t path = model.support[static_cast<std::size_t>(i)];
+    for (int j = 0; j <= i; ++j) {
+      const double a = (path >> j) & 1u ? P(j, i) : 0.0;
+      A(i, j) = a;
+      A(j, i) = a;
+    }
+    A(i, i) += model.armature[static_cast<std::size_t>(i)];
+  }
+}
+
+void assemble_generic(const Model& model, Workspace& ws, const std::array<Vec6, kMaxDof>& F) noexcept {
+  ws.A.setZero(model.n, model.n);
+  for (int i = model.n - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    ws.A(i, i) = ws.S_world[k].dot(F[k]) + model.armature[k];
+    for (int j = model.parent[k]; j >= 0; j = model.parent[static_cast<std::size_t>(j)]) {
+      ws.A(i, j) = ws.S_world[static_cast<std::size_t>(j)].dot(F[k]);
+      ws.A(j, i) = ws.A(i, j);
+    }
+  }
+}
+
+}  // namespace
+
 void crba_pass(const Model& model, Workspace& ws) noexcept {
   // THEORY.md 2.3 with every quantity in W (as Pinocchio does): the composite
-  // inertias then add without transforms, and A_ij = S_jᵀ Ic_i S_i is a 6-dot
-  // per entry instead of carrying F = Ic_i S_i through each joint transform
-  // up the chain.
+  // inertias then add without transforms, and A_ij = S_jᵀ Ic_i S_i needs no
+  // transform of F = Ic_i S_i up the chain.
   const int n = model.n;
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     ws.Ic[k] = model.inertia[k].is_zero() ? Inertia{} : model.inertia[k].to_parent(ws.T_world_body[k]);
     ws.S_world[k] = world_motion_subspace(model, ws, i);
   }
+  std::array<Vec6, kMaxDof> F;
   for (int i = n - 1; i >= 0; --i) {
     const auto k = static_cast<std::size_t>(i);
     const int par = model.parent[k];
     if (par >= 0) ws.Ic[static_cast<std::size_t>(par)] += ws.Ic[k];
+    F[k] = ws.Ic[k] * ws.S_world[k];
   }
-  for (int i = n - 1; i >= 0; --i) {
-    const auto k = static_cast<std::size_t>(i);
-    const Vec6 F = ws.Ic[k] * ws.S_world[k];
-    ws.A(i, i) = ws.S_world[k].dot(F) + model.armature[k];
-    for (int j = model.parent[k]; j >= 0; j = model.parent[static_cast<std::size_t>(j)]) {
-      ws.A(i, j) = ws.S_world[static_cast<std::size_t>(j)].dot(F);
-      ws.A(j, i) = ws.A(i, j);
-    }
+  if (n == 9) {
+    assemble_fixed<9>(model, ws, F);
+  } else if (n == 6) {
+    assemble_fixed<6>(model, ws, F);
+  } else {
+    assemble_generic(model, ws, F);
   }
-  // Entries of joints on different branches stay zero.
 }
 
 }  // namespace detail
@@ -38,7 +72,6 @@ void crba_pass(const Model& model, Workspace& ws) noexcept {
 Status crba(const Model& model, Workspace& ws, VecXRef q) noexcept {
   if (const Status s = detail::check(model, q); s != Status::kOk) return s;
   detail::kinematics_pass(model, ws, q);
-  ws.A.setZero(model.n, model.n);
   detail::crba_pass(model, ws);
   return Status::kOk;
 }
