@@ -7,6 +7,26 @@ namespace detail {
 
 namespace {
 
+/// The body inertia I (body frame) in W, T = W_T_body: Inertia::to_parent with
+/// R Ī Rᵀ formed only in its lower triangle (it is symmetric) and inlined.
+inline void inertia_to_world(const Inertia& I, const Transform& T, Inertia& out) noexcept {
+  const Mat3& R = T.R;
+  const Vec3& p = T.p;
+  const Vec3 hr = R * I.h;
+  const Mat3 RI = R * I.Ibar;
+  out.m = I.m;
+  out.h = I.m * p + hr;
+  // -m p̂p̂ - p̂ĥ - ĥp̂ = (m|p|² + 2 p·h) I3 - (m p + h) pᵀ - p hᵀ, symmetric.
+  const double s = I.m * p.squaredNorm() + 2.0 * p.dot(hr);
+  for (int c = 0; c < 3; ++c) {
+    for (int r = c; r < 3; ++r) {
+      const double v = RI.row(r).dot(R.row(c)) - out.h[r] * p[c] - p[r] * hr[c] + (r == c ? s : 0.0);
+      out.Ibar(r, c) = v;
+      out.Ibar(c, r) = v;
+    }
+  }
+}
+
 /// A_ij = A_ji = S_j · F_i for every j on the path root..i (F_i = Ic_i S_i),
 /// zero elsewhere. With n fixed at compile time all n² dots are one unrolled
 /// product Sᵀ F, cheaper than 45 strided scalar dots even though it also forms
@@ -48,7 +68,11 @@ void crba_pass(const Model& model, Workspace& ws) noexcept {
   const int n = model.n;
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    ws.Ic[k] = model.inertia[k].is_zero() ? Inertia{} : model.inertia[k].to_parent(ws.T_world_body[k]);
+    if (model.inertia[k].is_zero()) {
+      ws.Ic[k] = Inertia{};
+    } else {
+      inertia_to_world(model.inertia[k], ws.T_world_body[k], ws.Ic[k]);
+    }
     ws.S_world[k] = world_motion_subspace(model, ws, i);
   }
   std::array<Vec6, kMaxDof> F;

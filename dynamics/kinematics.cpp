@@ -14,26 +14,33 @@ Status check(const Model& model, VecXRef x) noexcept {
   return Status::kOk;
 }
 
-void joint_transforms_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
-  for (int i = 0; i < model.n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const Transform& X_T = model.T_parent_joint[k];
-    Transform& T = ws.T_parent_body[k];
-    if (model.type[k] == JointType::kRevolute && model.axis_is_z[k]) {
-      // X_T.R * Rz(q) column by column (most URDF joints turn about z).
-      const double c = std::cos(q[i]), s = std::sin(q[i]);
-      T.R.col(0) = c * X_T.R.col(0) + s * X_T.R.col(1);
-      T.R.col(1) = c * X_T.R.col(1) - s * X_T.R.col(0);
-      T.R.col(2) = X_T.R.col(2);
-      T.p = X_T.p;
-    } else if (model.type[k] == JointType::kRevolute) {
-      T.R = X_T.R * Eigen::AngleAxisd(q[i], model.axis[k]).toRotationMatrix();
-      T.p = X_T.p;
-    } else {
-      T.R = X_T.R;
-      T.p = X_T.p + X_T.R * (q[i] * model.axis[k]);
-    }
+namespace {
+
+/// λ_T_i(q_i) = X_T · X_J(q_i).
+inline void joint_transform(const Model& model, int i, double qi, Transform& T) noexcept {
+  const auto k = static_cast<std::size_t>(i);
+  const Transform& X_T = model.T_parent_joint[k];
+  if (model.type[k] == JointType::kRevolute && model.axis_is_z[k]) {
+    // X_T.R * Rz(q) column by column (most URDF joints turn about z).
+    const double c = std::cos(qi), s = std::sin(qi);
+    T.R.col(0) = c * X_T.R.col(0) + s * X_T.R.col(1);
+    T.R.col(1) = c * X_T.R.col(1) - s * X_T.R.col(0);
+    T.R.col(2) = X_T.R.col(2);
+    T.p = X_T.p;
+  } else if (model.type[k] == JointType::kRevolute) {
+    T.R = X_T.R * Eigen::AngleAxisd(qi, model.axis[k]).toRotationMatrix();
+    T.p = X_T.p;
+  } else {
+    T.R = X_T.R;
+    T.p = X_T.p + X_T.R * (qi * model.axis[k]);
   }
+}
+
+}  // namespace
+
+void joint_transforms_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
+  for (int i = 0; i < model.n; ++i)
+    joint_transform(model, i, q[i], ws.T_parent_body[static_cast<std::size_t>(i)]);
 }
 
 void world_poses_pass(const Model& model, Workspace& ws) noexcept {
@@ -46,8 +53,14 @@ void world_poses_pass(const Model& model, Workspace& ws) noexcept {
 }
 
 void kinematics_pass(const Model& model, Workspace& ws, VecXRef q) noexcept {
-  joint_transforms_pass(model, ws, q);
-  world_poses_pass(model, ws);
+  // One loop: each world pose is formed while its joint transform is still in registers.
+  for (int i = 0; i < model.n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    Transform& T = ws.T_parent_body[k];
+    joint_transform(model, i, q[i], T);
+    const int par = model.parent[k];
+    ws.T_world_body[k] = par < 0 ? T : ws.T_world_body[static_cast<std::size_t>(par)] * T;
+  }
 }
 
 }  // namespace detail
