@@ -8,6 +8,7 @@
 
 #include "dynamics/crba.hpp"
 #include "dynamics/jacobian.hpp"
+#include "dynamics/op_space.hpp"
 #include "dynamics/rnea.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
 #include "tests/dynamics/oracle/oracle.hpp"
@@ -118,6 +119,40 @@ TEST_P(Oracle, MatchesMujocoWithArmature) {
   }
   // MuJoCo re-expresses each inertia in principal axes (~1e-10..1e-9 rel).
   report(GetParam().file, "MuJoCo", {"A", "b+g", "g", "tau", "J", "Jdot_qdot"}, worst, 1e-7);
+}
+
+// The whole 1 kHz bundle (Λ with the damped inverse of THEORY.md 3.3, μ, p)
+// against the same steps done with KDL's A, b, g, J, J̇q̇ and Eigen's dynamic-size
+// LLT and eigensolver: covers the fixed-size path and, on the states near a
+// singularity, the damped spectral path.
+TEST_P(Oracle, OperationalSpaceBundleMatchesKdl) {
+  const std::string path = testing::robot_path(GetParam().file);
+  const Model model = load_urdf_model(path);  // KDL has no armature
+  Workspace ws(model);
+  oracle::KdlOracle kdl(path, GetParam().tip);
+  const OpFrame frame = model.frame(GetParam().tip);
+  testing::StateSampler s(model, 13);
+  double worst_L = 0, worst_mu = 0, worst_p = 0;
+  int damped = 0;
+  for (int k = 0; k < kSamples; ++k) {
+    const Eigen::VectorXd q = s.q(), qd = s.qd();
+    RowMat Lambda(6, 6);
+    Eigen::VectorXd mu(6), p(6);
+    kdl.op_space_bundle(q.data(), qd.data(), model.length_scale_m, model.effective_mass_cap_kg, Lambda.data(),
+                        mu.data(), p.data());
+    ASSERT_EQ(operational_space(model, ws, frame, q, qd), Status::kOk);
+    damped += ws.task.damped ? 1 : 0;
+    worst_L = std::max(worst_L, rel(ws.task.Lambda, Lambda));
+    worst_mu = std::max(worst_mu, rel(ws.task.mu, mu));
+    worst_p = std::max(worst_p, rel(ws.task.p, p));
+  }
+  std::printf("%s: bundle vs KDL on %d states (%d damped): worst rel error Lambda %.2e, mu %.2e, p %.2e\n",
+              GetParam().file, kSamples, damped, worst_L, worst_mu, worst_p);
+  // Damped directions (168 of the arm's states without armature) amplify the
+  // rounding differences of A and J: measured worst 3.9e-10 (Λ), 6.7e-10 (μ).
+  EXPECT_LE(worst_L, 5e-9);
+  EXPECT_LE(worst_mu, 5e-9);
+  EXPECT_LE(worst_p, 5e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, Oracle, ::testing::ValuesIn(kRobots),
