@@ -16,8 +16,10 @@ Status check(const Model& model, VecXRef x) noexcept {
 
 namespace {
 
-/// λ_T_i(q_i) = X_T · X_J(q_i).
-inline void joint_transform(const Model& model, int i, double qi, Transform& T) noexcept {
+/// λ_T_i(q_i) = X_T · X_J(q_i). Forced inline: with two callers GCC kept it
+/// out of line, a call per joint inside the hot kinematics loops.
+[[gnu::always_inline]] inline void joint_transform(const Model& model, int i, double qi,
+                                                   Transform& T) noexcept {
   const auto k = static_cast<std::size_t>(i);
   const Transform& X_T = model.T_parent_joint[k];
   if (model.type[k] == JointType::kRevolute && model.axis_is_z[k]) {

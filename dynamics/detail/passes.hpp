@@ -10,7 +10,7 @@ namespace tandem::dynamics::detail {
 
 /// kOk, kBadSize or kNotFinite.
 [[nodiscard]] Status check(const Model& model, VecXRef x) noexcept;
-/// ws.T_parent_body only: RNEA and CRBA need no world poses.
+/// ws.T_parent_body only: RNEA needs no world poses.
 void joint_transforms_pass(const Model& model, Workspace& ws, VecXRef q) noexcept;
 /// ws.T_world_body from ws.T_parent_body.
 void world_poses_pass(const Model& model, Workspace& ws) noexcept;
