@@ -5,6 +5,7 @@
 #include <ctime>
 #include <stdexcept>
 
+#include <mujoco/mujoco.h>
 #include <Eigen/Geometry>
 
 #include "drivers/motor/canopen.hpp"
@@ -18,11 +19,11 @@ namespace {
 using drivers::CanFrame;
 using drivers::PdoObject;
 
-// Brake model of a drive that is not operation-enabled (per unit of the
-// joint's own units): stiff enough to hold the PUMA's shoulder against
-// gravity within a few mrad, damped so the 1 ms step stays stable.
-constexpr double kBrakeStiffness = 4000.0;  // N m/rad (N/m on the base)
-constexpr double kBrakeDamping = 400.0;     // N m s/rad
+// Brake model of a drive that is not operation-enabled: a critically damped
+// spring-damper at the joint's own inertia M_jj (ω_b = 40 rad/s), so it holds
+// every joint alike and stays stable with the torque held over a 1 ms step
+// (2 ω_b dt = 0.08; fixed gains of 400 N m s/rad went unstable on the wrist).
+constexpr double kBrakeOmega_rad_s = 40.0;
 constexpr std::int64_t kMaxTorquePermille = 1000;
 
 std::int64_t clamp_i16(double v) noexcept {
@@ -206,6 +207,13 @@ void SimVehicle::track_enable_state() {
   }
 }
 
+double SimVehicle::brake(Eigen::Index joint, double dq, double dqd) {
+  const mjModel* m = plant_->model();
+  const double M_jj =
+      plant_->data()->qM[m->dof_Madr[joint]];  // joint-space inertia diagonal, at the last step
+  return -M_jj * (kBrakeOmega_rad_s * kBrakeOmega_rad_s * dq + 2.0 * kBrakeOmega_rad_s * dqd);
+}
+
 void SimVehicle::step_plant() {
   track_enable_state();
   const Eigen::VectorXd q = plant_->q();
@@ -224,8 +232,7 @@ void SimVehicle::step_plant() {
         tau_(1) = s * fx + c * fy;
         tau_(2) = static_cast<double>(t[PdoObject::kBaseMomentZ]) * drivers::base_units::kMomentPerCount_Nm;
       } else {
-        for (int k = 0; k < 3; ++k)
-          tau_(k) = -kBrakeStiffness * (q(k) - d->hold[static_cast<std::size_t>(k)]) - kBrakeDamping * qd(k);
+        for (int k = 0; k < 3; ++k) tau_(k) = brake(k, q(k) - d->hold[static_cast<std::size_t>(k)], qd(k));
       }
     } else {
       const auto j = static_cast<Eigen::Index>(d->joint);
@@ -233,8 +240,8 @@ void SimVehicle::step_plant() {
       // the rated torque; the vehicle file sets rated = tau_max / gear).
       const std::int64_t permille =
           std::clamp<std::int64_t>(t[PdoObject::kTargetTorque], -kMaxTorquePermille, kMaxTorquePermille);
-      tau_(j) = d->enabled ? drivers::joint_torque_Nm(d->scaling, permille)
-                           : -kBrakeStiffness * (q(j) - d->hold[0]) - kBrakeDamping * qd(j);
+      tau_(j) =
+          d->enabled ? drivers::joint_torque_Nm(d->scaling, permille) : brake(j, q(j) - d->hold[0], qd(j));
     }
     d->targets_late = d->node.targets();
   }

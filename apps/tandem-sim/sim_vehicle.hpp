@@ -100,6 +100,7 @@ class SimVehicle {
   std::uint8_t ft_seq_ = 0;
   Eigen::VectorXd tau_, tau_prev_;
   void measure_truth();
+  [[nodiscard]] double brake(Eigen::Index joint, double dq, double dqd);
   SimReport report_;
   bool all_enabled_ = false;
   std::optional<control::TaskPlan> plan_;

@@ -38,7 +38,7 @@ endif()
 
 # --- issue 7: the closed loop as processes over the simulated CAN bus -----
 if(TARGET tandem-rt AND TARGET tandem-sim)
-  foreach(case no_sim reach whiteboard desk payload beyond_reach silent_drive)
+  foreach(case no_sim reach reach_realtime whiteboard desk payload beyond_reach silent_drive)
     add_test(NAME scenario.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
     set_tests_properties(scenario.${case} PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE)

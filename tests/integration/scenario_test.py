@@ -72,6 +72,20 @@ def reach():
     check("no hard limit crossed", task.get("limit_fault_cycles", 1) == 0, f"{task.get('limit_fault_cycles')}")
 
 
+def reach_realtime():
+    # tandem-sim on its own 1 kHz wall clock instead of lock-step: the same
+    # task must work when plant and controller run on separate clocks (the
+    # ground-truth replay is then only as aligned as the two clocks, so the
+    # controller's report is what is checked here).
+    rc, task, sim, _ = run(scene_path("reach"), "rtclk", ["--sim-clock", "realtime"])
+    check("exit 0 and task done", rc == 0 and task.get("done") is True, f"rc {rc}")
+    check("position RMS after settling <= 2 mm", task.get("rms_pos_mm", 1e9) <= 2.0, f"{task.get('rms_pos_mm')} mm")
+    check("orientation RMS after settling <= 0.5 deg", task.get("rms_ang_deg", 1e9) <= 0.5,
+          f"{task.get('rms_ang_deg')} deg")
+    check("the plant stepped on its own clock", sim.get("steps", 0) > 0 and sim.get("base_travel_m", 1e9) < 5.0,
+          f"{sim.get('steps')} steps, base travel {sim.get('base_travel_m')} m")
+
+
 def payload():
     # +20 % on every arm link and a 0.5 kg payload the controller does not
     # know. The PD task law has no integral action, so the hand settles where
@@ -136,7 +150,7 @@ def no_sim():
     check("names the bus and tandem-sim", "bus arm_a" in r.stderr and "is tandem-sim running" in r.stderr, "")
 
 
-{"no_sim": no_sim, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
+{"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
  "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive}[CASE]()
 if failures:
     print(f"scenario {CASE}: {len(failures)} check(s) failed: {', '.join(failures)}")
