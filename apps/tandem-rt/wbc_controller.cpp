@@ -90,7 +90,7 @@ double TaskMetrics::rms_force_err_N() const noexcept {
 }
 
 WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene)
-    : vehicle_(vehicle), scene_(scene), model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
+    : scene_(scene), model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
   apply_gains(vehicle.gains);
   ft_timeout_cycles_ = static_cast<std::uint32_t>(
       std::max<std::int64_t>(1, vehicle.rt.feedback_timeout_ms * 1'000'000LL / vehicle.rt.period_ns));

@@ -73,7 +73,6 @@ class WbcController final : public Controller {
   void apply_gains(const GainValues& g) noexcept;
   void measure(const control::TaskStep& step, const control::RobotState& s) noexcept;
 
-  const VehicleConfig& vehicle_;
   std::optional<SceneFile> scene_;
   dynamics::Model model_;
   control::ControllerConfig config_;

@@ -75,7 +75,6 @@ SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& l
     q0(static_cast<Eigen::Index>(i)) = scene.q_start ? (*scene.q_start)[i] : vehicle.robot.q_nominal[i];
   plant_->set_state(q0, Eigen::VectorXd::Zero(q0.size()));
   tau_ = Eigen::VectorXd::Zero(q0.size());
-  tau_prev_ = tau_;
   const Eigen::Isometry3d T0 = plant_->T_world_tool();
   plan_.emplace(scene.task, control::Pose{T0.rotation(), T0.translation()});
 

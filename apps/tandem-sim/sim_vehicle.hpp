@@ -98,7 +98,7 @@ class SimVehicle {
   std::size_t ft_bus_ = 0;
   std::string ft_name_;
   std::uint8_t ft_seq_ = 0;
-  Eigen::VectorXd tau_, tau_prev_;
+  Eigen::VectorXd tau_;
   void measure_truth();
   [[nodiscard]] double brake(Eigen::Index joint, double dq, double dqd);
   SimReport report_;
