@@ -42,9 +42,9 @@ Vec6 force_command(const Vec6& f_desired, const Vec6& f_sensed, const Vec6& xdot
   return f_desired + gains.kf * (f_desired - f_sensed) - gains.kvf_1_s * (Lambda * (Omega_bar * xdot));
 }
 
-Vec6 unified_task_force(const Eigen::Ref<const Mat6>& Lambda, const Vec6& mu, const Vec6& p,
-                        const Mat6& Omega, const Vec6& f_star, const Vec6& F_force) noexcept {
-  const Mat6 Omega_bar = Mat6::Identity() - Omega;
+Vec6 unified_task_force(const Eigen::Ref<const Mat6>& Lambda, const Eigen::Ref<const Vec6>& mu,
+                        const Eigen::Ref<const Vec6>& p, const Mat6& Omega, const Mat6& Omega_bar,
+                        const Vec6& f_star, const Vec6& F_force) noexcept {
   return Lambda * (Omega * f_star) + Omega_bar * F_force + mu + p;
 }
 

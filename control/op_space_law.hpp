@@ -68,10 +68,13 @@ struct TaskTarget {
                                  const Eigen::Ref<const Mat6>& Lambda, const Mat6& Omega_bar,
                                  const ForceGains& gains) noexcept;
 
-/// F = Λ Ω f* + Ω̄ F_force' + μ + p (THEORY 4.4). With Ω = I this is the pure
-/// motion law F = Λ f* + μ + p of 4.1. RT-safe.
-[[nodiscard]] Vec6 unified_task_force(const Eigen::Ref<const Mat6>& Lambda, const Vec6& mu, const Vec6& p,
-                                      const Mat6& Omega, const Vec6& f_star, const Vec6& F_force) noexcept;
+/// F = Λ Ω f* + Ω̄ F_force' + μ + p (THEORY 4.4). With Ω = I (Ω̄ = 0) this is
+/// the pure motion law F = Λ f* + μ + p of 4.1. Ω̄ = I − Ω is passed in, not
+/// recomputed: it changes only when the force task does. RT-safe.
+[[nodiscard]] Vec6 unified_task_force(const Eigen::Ref<const Mat6>& Lambda, const Eigen::Ref<const Vec6>& mu,
+                                      const Eigen::Ref<const Vec6>& p, const Mat6& Omega,
+                                      const Mat6& Omega_bar, const Vec6& f_star,
+                                      const Vec6& F_force) noexcept;
 
 /// Γ = Jᵀ F + Nᵀ Γ₀ (THEORY 3.2) with the null-space projector N = I - J̄J
 /// (passed untransposed, as the dynamics Workspace stores it, so no

@@ -45,12 +45,14 @@ WholeBodyController::WholeBodyController(const dynamics::Model& model, const Con
 void WholeBodyController::set_force_task(const Mat3& R_world_task, const Vec6& motion_axes,
                                          const Vec6& f_desired_world) noexcept {
   Omega_ = motion_selection(R_world_task, motion_axes);
+  Omega_bar_ = Mat6::Identity() - Omega_;
   f_desired_ = f_desired_world;
   force_task_ = true;
 }
 
 void WholeBodyController::clear_force_task() noexcept {
   Omega_.setIdentity();
+  Omega_bar_.setZero();
   f_desired_.setZero();
   force_task_ = false;
 }
@@ -95,13 +97,9 @@ dynamics::Status WholeBodyController::update(const RobotState& s, const TaskTarg
     w.tail<3>() = f;
     out_.wrench_at_P = filter_.update(w);
   }
-  const Mat6 Lambda = t.Lambda;
-  if (force_task_) {
-    const Mat6 Omega_bar = Mat6::Identity() - Omega_;
-    F_force = force_command(f_desired_, out_.wrench_at_P, out_.xdot, Lambda, Omega_bar, config_.force);
-  }
-  const Vec6 mu = t.mu, p = t.p;
-  out_.F_task = unified_task_force(Lambda, mu, p, Omega_, out_.f_star, F_force);
+  if (force_task_)
+    F_force = force_command(f_desired_, out_.wrench_at_P, out_.xdot, t.Lambda, Omega_bar_, config_.force);
+  out_.F_task = unified_task_force(t.Lambda, t.mu, t.p, Omega_, Omega_bar_, out_.f_star, F_force);
 
   // Coordination posture (THEORY 6.1).
   if (config_.base_feedforward) {

@@ -114,6 +114,7 @@ class WholeBodyController {
   WrenchFilter filter_;
   ControllerOutput out_;
   Mat6 Omega_ = Mat6::Identity();
+  Mat6 Omega_bar_ = Mat6::Zero();  ///< I − Ω, set with the force task
   Vec6 f_desired_ = Vec6::Zero();
   bool force_task_ = false;
   VecX q0_, qd_ref_, qdd_ref_, phi0_, Gamma0_, A_diag_;

@@ -114,6 +114,9 @@ Status arm_inverse_inertia(const Model& model, Workspace& ws, int first_arm_join
   if (k < 0 || na <= 0) return Status::kBadSize;
   TaskSpace& t = ws.arm;
   t.m = ws.task.m;
+  if (na == 6 && t.m == 6)
+    return detail::arm_inverse_inertia_fixed<6, 6>(ws.A, ws.task.J, model.length_scale_m, t);
+  if (na == 6 && t.m == 3) return detail::arm_inverse_inertia_fixed<6, 3>(ws.A, ws.task.J, 1.0, t);
   ws.A_arm = ws.A.bottomRightCorner(na, na);
   ws.llt_arm.compute(ws.A_arm);
   if (ws.llt_arm.info() != Eigen::Success) return Status::kNotPositiveDefinite;

@@ -26,7 +26,8 @@ enum class Task : std::uint8_t {
 
 /// Λ_m⁻¹ of the arm alone (joints first_arm_joint..n-1, the others locked) at
 /// the state of the last operational_space() call, into ws.arm (Lambda_inv,
-/// M_scaled, m_min; no Λ). RT-safe.
+/// M_scaled, m_min; no Λ; the spectrum m_k, U only for arms of other than 6
+/// joints, which take the general path). RT-safe.
 [[nodiscard]] Status arm_inverse_inertia(const Model& model, Workspace& ws, int first_arm_joint) noexcept;
 
 /// Damped inverse of one inverse effective mass (THEORY.md 3.3 step 5):

@@ -28,8 +28,8 @@ struct TaskSpace {
   MatXT Y;
   MatT M_scaled;
   // The full spectrum is computed only where it is used (THEORY.md 3.3 step 5
-  // with some m_k < ε, and arm_inverse_inertia); on the fixed-size 6/9-DOF path
-  // away from the cap only m_k[0] = m_min is set, the rest is NaN.
+  // with some m_k < ε); on the fixed-size paths (6/9-DOF robots, 6-joint
+  // arms) away from the cap only m_k[0] = m_min is set, the rest is NaN.
   MatT U;    ///< eigenvectors of M_scaled (columns)
   VecT m_k;  ///< eigenvalues of M_scaled, ascending (1/kg)
   // Fixed-size solvers are markedly faster than the dynamic-size one.

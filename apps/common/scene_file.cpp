@@ -229,15 +229,6 @@ Eigen::Matrix3d rpy_matrix(const Eigen::Vector3d& rpy_rad) {
       .toRotationMatrix();
 }
 
-const toml::table* table_at(const toml::table& parent, std::string_view key, const std::string& dotted,
-                            const schema::Context& ctx) {
-  const toml::node* n = parent.get(key);
-  if (n == nullptr) return nullptr;
-  if (const toml::table* t = n->as_table()) return t;
-  ctx.issues->add(ctx.file, schema::line_of(*n), dotted, "wrong type: expected a table");
-  return nullptr;
-}
-
 /// [[name]] arrays of tables: each element checked against `fields`.
 std::vector<Values> check_array(const toml::table& parent, std::string_view key, const std::string& dotted,
                                 std::span<const FieldSpec> fields, const schema::Context& ctx) {
@@ -282,15 +273,15 @@ SceneFile load_scene(const std::string& path) {
 
   Values v;
   schema::check_table(&root, "", kTop, ctx, v, kTopSections);
-  schema::check_table(table_at(root, "plant", "plant", ctx), "plant", kPlant, ctx, v);
+  schema::check_table(schema::section(root, "plant", "plant", ctx), "plant", kPlant, ctx, v);
   const std::vector<Values> surfaces = check_array(root, "surfaces", "surfaces", kSurface, ctx);
-  const toml::table* task = table_at(root, "task", "task", ctx);
+  const toml::table* task = schema::section(root, "task", "task", ctx);
   schema::check_table(task, "task", kTask, ctx, v, kTaskSections);
   std::vector<Values> waypoints;
   const toml::table* wipe = nullptr;
   if (task != nullptr) {
     waypoints = check_array(*task, "waypoints", "task.waypoints", kWaypoint, ctx);
-    wipe = table_at(*task, "wipe", "task.wipe", ctx);
+    wipe = schema::section(*task, "wipe", "task.wipe", ctx);
   }
   const std::string kind = v.text("task.kind");
   const std::size_t kind_line = v.line("task.kind");

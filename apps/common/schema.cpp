@@ -248,6 +248,15 @@ std::size_t line_of(const toml::node& node) noexcept {
   return static_cast<std::size_t>(node.source().begin.line);
 }
 
+const toml::table* section(const toml::table& parent, std::string_view key, const std::string& dotted,
+                           const Context& ctx) {
+  const toml::node* n = parent.get(key);
+  if (n == nullptr) return nullptr;
+  if (const toml::table* t = n->as_table()) return t;
+  ctx.issues->add(ctx.file, line_of(*n), dotted, "wrong type: expected a table [" + dotted + "]");
+  return nullptr;
+}
+
 void check_table(const toml::table* table, std::string_view prefix, std::span<const FieldSpec> fields,
                  const Context& ctx, Values& out, std::span<const std::string_view> extra_keys) {
   const std::size_t table_line = table != nullptr ? line_of(*table) : 0;

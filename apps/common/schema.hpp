@@ -103,6 +103,11 @@ struct Context {
 void check_table(const toml::table* table, std::string_view prefix, std::span<const FieldSpec> fields,
                  const Context& ctx, Values& out, std::span<const std::string_view> extra_keys = {});
 
+/// The table under `key` of `parent` (`dotted` = its full name in messages);
+/// null if absent, or if it is not a table, which is reported as an issue.
+[[nodiscard]] const toml::table* section(const toml::table& parent, std::string_view key,
+                                         const std::string& dotted, const Context& ctx);
+
 /// 1-based source line of a node (0 if unknown).
 [[nodiscard]] std::size_t line_of(const toml::node& node) noexcept;
 

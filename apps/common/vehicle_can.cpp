@@ -445,4 +445,13 @@ std::string markdown() {
 }
 }  // namespace vehicle_can_schema
 
+void set_instance_name(VehicleConfig& vehicle, drivers::BusLayout& layout, const std::string& name) {
+  const std::string old_prefix = "sim:" + vehicle.name + "_";
+  set_instance_name(vehicle, name);
+  for (drivers::BusConfig& b : layout.buses) {
+    if (b.interface.rfind(old_prefix, 0) == 0)
+      b.interface = "sim:" + name + "_" + b.interface.substr(old_prefix.size());
+  }
+}
+
 }  // namespace tandem::apps

@@ -36,6 +36,12 @@ namespace tandem::apps {
 /// @throws ConfigError as parse_vehicle_can.
 [[nodiscard]] drivers::BusLayout load_vehicle_can(const VehicleConfig& vehicle);
 
+/// set_instance_name() for the buses too: a simulated bus named after the
+/// vehicle, "sim:<old name>_<bus>", becomes "sim:<name>_<bus>", so two
+/// instances never share a simulated bus; real interfaces stay as they are.
+/// @throws ConfigError for an invalid name.
+void set_instance_name(VehicleConfig& vehicle, drivers::BusLayout& layout, const std::string& name);
+
 /// Start-up refusal: @throws ConfigError with the per-bus, per-node table if
 /// any bus's worst-case load is above its limit.
 void require_bus_load_within_limits(const drivers::BusLayout& layout, const std::string& file);

@@ -20,21 +20,9 @@ std::array<double, N> to_array(const std::vector<double>& v) {
   return a;
 }
 
-const toml::table* section(const toml::table& root, std::string_view name, const schema::Context& ctx) {
-  const toml::node* n = root.get(name);
-  if (n == nullptr) return nullptr;
-  if (const toml::table* t = n->as_table()) return t;
-  ctx.issues->add(ctx.file, schema::line_of(*n), std::string(name),
-                  "wrong type: expected a table [" + std::string(name) + "]");
-  return nullptr;
-}
-
 void check_cross_fields(const Values& v, const schema::Context& ctx, const std::string& urdf_resolved) {
   const std::string& name = v.text("name");
-  const bool name_ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
-  });
-  if (!name_ok && v.line("name") != 0) {
+  if (!valid_vehicle_name(name) && v.line("name") != 0) {
     ctx.issues->add(ctx.file, v.line("name"), "name", "invalid name: \"" + name + "\"",
                     "[a-z0-9_]+, not empty");
   }
@@ -65,12 +53,14 @@ VehicleConfig load_vehicle(const std::string& path) {
   Values v;
   const toml::table& root = *doc;
   schema::check_table(&root, "", vehicle_schema::top(), ctx, v, kSections);
-  schema::check_table(section(root, "rt", ctx), "rt", vehicle_schema::rt(), ctx, v);
-  schema::check_table(section(root, "robot", ctx), "robot", vehicle_schema::robot(), ctx, v);
-  schema::check_table(section(root, "limits", ctx), "limits", vehicle_schema::limits(), ctx, v);
-  schema::check_table(section(root, "gains", ctx), "gains", vehicle_schema::gains(), ctx, v);
-  schema::check_table(section(root, "lcm", ctx), "lcm", vehicle_schema::lcm(), ctx, v);
-  for (const std::string_view s : kForeignSections) (void)section(root, s, ctx);  // must be tables
+  schema::check_table(schema::section(root, "rt", "rt", ctx), "rt", vehicle_schema::rt(), ctx, v);
+  schema::check_table(schema::section(root, "robot", "robot", ctx), "robot", vehicle_schema::robot(), ctx, v);
+  schema::check_table(schema::section(root, "limits", "limits", ctx), "limits", vehicle_schema::limits(), ctx,
+                      v);
+  schema::check_table(schema::section(root, "gains", "gains", ctx), "gains", vehicle_schema::gains(), ctx, v);
+  schema::check_table(schema::section(root, "lcm", "lcm", ctx), "lcm", vehicle_schema::lcm(), ctx, v);
+  for (const std::string_view s : kForeignSections)
+    (void)schema::section(root, s, std::string(s), ctx);  // must be tables
 
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   const std::string urdf = (dir / v.text("robot.urdf")).lexically_normal().string();
@@ -117,6 +107,18 @@ VehicleConfig load_vehicle(const std::string& path) {
   c.lcm.telemetry_decimation = static_cast<int>(v.integer("lcm.telemetry_decimation"));
   c.doc = std::move(doc);
   return c;
+}
+
+bool valid_vehicle_name(std::string_view name) noexcept {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+void set_instance_name(VehicleConfig& vehicle, const std::string& name) {
+  if (!valid_vehicle_name(name))
+    throw ConfigError("--name: invalid vehicle name \"" + name + "\" (allowed: [a-z0-9_]+, not empty)");
+  vehicle.name = name;
 }
 
 }  // namespace tandem::apps

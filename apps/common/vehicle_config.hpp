@@ -11,6 +11,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "apps/common/gains_table.hpp"
 #include "apps/common/schema.hpp"
@@ -31,6 +32,12 @@ struct RtSettings {
   int feedback_timeout_ms = 20;  ///< drive feedback watchdog
   RightsPolicy rights = RightsPolicy::kEnforce;
   int cpu_dma_latency_us = 0;  ///< value held on /dev/cpu_dma_latency; -1 = do not hold
+
+  /// The feedback watchdog's length in control cycles (at least 1).
+  [[nodiscard]] std::uint32_t feedback_timeout_cycles() const noexcept {
+    const std::int64_t c = static_cast<std::int64_t>(feedback_timeout_ms) * 1'000'000LL / period_ns;
+    return static_cast<std::uint32_t>(c < 1 ? 1 : c);
+  }
 };
 
 struct RobotSettings {
@@ -91,5 +98,14 @@ namespace vehicle_schema {
 /// @throws ConfigError listing every problem (syntax, missing, type, range,
 /// unknown key, cross-field), one `file:line: field: reason (allowed: ...)` per line.
 [[nodiscard]] VehicleConfig load_vehicle(const std::string& path);
+
+/// A vehicle name: [a-z0-9_]+, not empty (it names shared memory and LCM channels).
+[[nodiscard]] bool valid_vehicle_name(std::string_view name) noexcept;
+
+/// Runs a vehicle file under another name (`--name` of tandem-rt, tandem-sim,
+/// tandem-side), so that two instances of one file on one machine keep apart:
+/// shared memory, LCM channels and the gains key follow the name.
+/// @throws ConfigError for an invalid name.
+void set_instance_name(VehicleConfig& vehicle, const std::string& name);
 
 }  // namespace tandem::apps

@@ -11,19 +11,28 @@
 namespace tandem::apps {
 namespace {
 constexpr std::uint32_t kModeCst = 10;  ///< 0x6060 value: cyclic synchronous torque (CiA 402)
+/// Frames sent per bus and cycle: one RPDO per drive, then the SYNC (the
+/// constructor refuses a bus with more drives).
+constexpr std::size_t kTxFramesPerCycle = 16;
+/// Frames one receive() call takes: a cycle's TPDOs from the most drives a
+/// bus may carry fit in one batch, heartbeats and EMCY in the next.
+constexpr std::size_t kRxBatchFrames = 64;
+static_assert((kTxFramesPerCycle - 1) * drivers::kMaxTpdos <= kRxBatchFrames);
+/// Batches drained per bus and cycle: bounded, so a babbling bus cannot hold the cycle.
+constexpr int kRxBatchesPerCycle = 8;
 }  // namespace
 
 struct CanRobotBus::Port {
   std::string name;
   drivers::OpenedBus bus;
   std::uint32_t sync_cob_id = drivers::kSyncCobId;
-  std::array<drivers::CanFrame, 64> rx{};
-  std::array<drivers::CanFrame, 16> tx{};
+  std::array<drivers::CanFrame, kRxBatchFrames> rx{};
+  std::array<drivers::CanFrame, kTxFramesPerCycle> tx{};
   std::size_t tx_count = 0;
 };
 
-CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, int feedback_timeout_cycles)
-    : timeout_cycles_(static_cast<std::uint32_t>(feedback_timeout_cycles)) {
+CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedback_timeout_cycles)
+    : timeout_cycles_(feedback_timeout_cycles) {
   std::array<bool, 6> have_joint{};
   arms_.reserve(6);
   for (const drivers::BusConfig& b : layout.buses) {
@@ -69,7 +78,10 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, int feedback_timeout_
           break;
       }
     }
-    if (rpdos + 1 > port->tx.size()) throw std::runtime_error("bus " + b.name + ": too many drives");
+    if (rpdos + 1 > port->tx.size()) {
+      throw std::runtime_error("bus " + b.name + ": " + std::to_string(rpdos) + " drives (allowed: at most " +
+                               std::to_string(kTxFramesPerCycle - 1) + " per bus)");
+    }
     ports_.push_back(std::move(port));
   }
   for (std::size_t j = 0; j < have_joint.size(); ++j) {
@@ -135,7 +147,7 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
   std::uint32_t faults = 0;
   for (std::size_t pi = 0; pi < ports_.size(); ++pi) {
     Port& p = *ports_[pi];
-    for (int batch = 0; batch < 8; ++batch) {  // bounded: a babbling bus cannot hold the cycle
+    for (int batch = 0; batch < kRxBatchesPerCycle; ++batch) {
       std::size_t n = 0;
       (void)p.bus.port->receive(p.rx, n);
       for (std::size_t i = 0; i < n; ++i) {

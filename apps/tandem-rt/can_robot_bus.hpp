@@ -41,7 +41,7 @@ class CanRobotBus final : public Bus {
   /// Opens every bus of `layout` and builds the nodes; `feedback_timeout_cycles`
   /// = consecutive cycles without a node's feedback that fire the watchdog.
   /// @throws std::runtime_error naming the bus or node that is missing or unusable.
-  CanRobotBus(const drivers::BusLayout& layout, int feedback_timeout_cycles);
+  CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedback_timeout_cycles);
   CanRobotBus(const CanRobotBus&) = delete;
   CanRobotBus& operator=(const CanRobotBus&) = delete;
   ~CanRobotBus() override;

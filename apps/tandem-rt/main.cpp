@@ -36,6 +36,7 @@ struct Options {
   std::string vehicle = "config/vehicles/romeo.toml";
   double seconds = 0.0;  ///< 0 = until SIGINT/SIGTERM
   bool check_rt = false;
+  std::optional<std::string> name;
   std::optional<std::string> rights;
   std::optional<int> core;
   std::optional<int> priority;
@@ -98,6 +99,7 @@ int run(const Options& opt) {
     // DESIGN.md "CAN bus budget": a layout whose worst-case load exceeds a
     // bus's limit is refused here, with the per-bus, per-node table.
     layout = load_vehicle_can(vehicle);
+    if (opt.name) set_instance_name(vehicle, layout, *opt.name);
     require_bus_load_within_limits(layout, vehicle.file);
     if (!opt.scene.empty()) scene = load_scene(opt.scene);
   } catch (const ConfigError& e) {
@@ -149,9 +151,7 @@ int run(const Options& opt) {
       bus = std::make_unique<NullBus>();
       controller = std::make_unique<ZeroTorqueController>();
     } else {
-      const int timeout_cycles = static_cast<int>(
-          std::max<std::int64_t>(1, vehicle.rt.feedback_timeout_ms * 1'000'000LL / vehicle.rt.period_ns));
-      auto c = std::make_unique<CanRobotBus>(layout, timeout_cycles);
+      auto c = std::make_unique<CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
       can = c.get();
       bus = std::move(c);
       auto w = std::make_unique<WbcController>(vehicle, scene);
@@ -255,6 +255,9 @@ int main(int argc, char** argv) {
   Options opt;
   CLI::App app{"tandem-rt: the real-time controller of one vehicle"};
   app.add_option("--vehicle", opt.vehicle, "vehicle file")->capture_default_str();
+  app.add_option("--name", opt.name,
+                 "run the vehicle under this name (own shared memory and simulated buses sim:<name>_<bus>; "
+                 "tandem-sim and tandem-side take the same option)");
   app.add_option("--seconds", opt.seconds,
                  "run this long, then stop (0 = until SIGINT/SIGTERM; --check-rt: 10)");
   app.add_flag("--check-rt", opt.check_rt,

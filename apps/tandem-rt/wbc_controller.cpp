@@ -20,9 +20,6 @@ static_assert(kGainFields[kKpAng].name == "task_kp_ang_1_s2" &&
               kGainFields[kKvYaw].name == "base_kv_yaw_1_s" && kGainFields[kKvf].name == "force_kvf_1_s" &&
               kGainFields[kFilter].name == "force_filter_Hz");
 
-/// The reference has been at rest this long before errors count as "after settling".
-constexpr double kSettle_s = 0.5;
-
 dynamics::Model load_model(const VehicleConfig& v) {
   dynamics::ModelOptions o;
   o.armature.assign(v.robot.armature_kg_m2.begin(), v.robot.armature_kg_m2.end());
@@ -76,24 +73,14 @@ std::array<double, 4> quat_wxyz(const Eigen::Matrix3d& R) noexcept {
 
 }  // namespace
 
-double TaskMetrics::rms_pos_m() const noexcept {
-  return measured ? std::sqrt(sum_pos2_m2 / static_cast<double>(measured)) : 0.0;
-}
-double TaskMetrics::rms_ang_rad() const noexcept {
-  return measured ? std::sqrt(sum_ang2_rad2 / static_cast<double>(measured)) : 0.0;
-}
 double TaskMetrics::rms_pos_all_m() const noexcept {
   return cycles ? std::sqrt(sum_pos2_all_m2 / static_cast<double>(cycles)) : 0.0;
-}
-double TaskMetrics::rms_force_err_N() const noexcept {
-  return force_samples ? std::sqrt(sum_force_err2_N2 / static_cast<double>(force_samples)) : 0.0;
 }
 
 WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene)
     : scene_(scene), model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
   apply_gains(vehicle.gains);
-  ft_timeout_cycles_ = static_cast<std::uint32_t>(
-      std::max<std::int64_t>(1, vehicle.rt.feedback_timeout_ms * 1'000'000LL / vehicle.rt.period_ns));
+  ft_timeout_cycles_ = vehicle.rt.feedback_timeout_cycles();
   wbc_.emplace(model_, config_);
   // Built (and so validated) now from the nominal posture; rebuilt in place
   // from the measured pose when the drives come up.
@@ -106,6 +93,7 @@ WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<S
   } catch (const std::exception& e) {
     throw std::runtime_error((scene_ ? scene_->file : std::string("hold task")) + ": task: " + e.what());
   }
+  errors_.emplace(*plan_, config_.dt_s);
   ws_start_.emplace(model_);
   state_.q = dynamics::VecX::Zero(model_.n);
   state_.qd = dynamics::VecX::Zero(model_.n);
@@ -229,34 +217,9 @@ void WbcController::measure(const control::TaskStep& step, const control::RobotS
     if (!(sigma_vehicle_ <= sigma_arm_ * (1.0 + 1e-9))) ++m.sigma_violations;
   }
 
-  bool in_window = false;
-  double e_pos = e_all;
-  if (wipe) {
-    in_window = step.phase == control::TaskPhase::kWipe;
-    const Eigen::Vector3d n = plan_->spec().wipe.push_dir;
-    e_pos = (e_p - e_p.dot(n) * n).norm();
-    if (in_window) {
-      const double f_n = out.wrench_at_P.tail<3>().dot(n);
-      const double err = f_n - plan_->spec().wipe.force_N;
-      ++m.force_samples;
-      m.sum_force_err2_N2 += err * err;
-      m.max_force_err_N = std::max(m.max_force_err_N, std::abs(err));
-      m.sum_force_N += f_n;
-    }
-  } else {
-    const bool at_rest =
-        target_.xdot.norm() < 1e-9 && target_.xddot.norm() < 1e-9;  // a hold segment (exact 0 up to rounding)
-    rest_s_ = at_rest ? rest_s_ + config_.dt_s : 0.0;
-    in_window = rest_s_ >= kSettle_s;
-  }
-  if (in_window) {
-    const double e_ang = out.pose_error.head<3>().norm();
-    ++m.measured;
-    m.sum_pos2_m2 += e_pos * e_pos;
-    m.max_pos_m = std::max(m.max_pos_m, e_pos);
-    m.sum_ang2_rad2 += e_ang * e_ang;
-    m.max_ang_rad = std::max(m.max_ang_rad, e_ang);
-  }
+  const Eigen::Vector3d f_at_P = out.wrench_at_P.tail<3>();
+  errors_->add(step, e_p, out.pose_error.head<3>().norm(), f_at_P);
+  m.window = errors_->stats();
 }
 
 void WbcController::fill_telemetry(shm::TelemetrySample& x) const noexcept {

@@ -11,6 +11,7 @@
 #include "apps/common/scene_file.hpp"
 #include "apps/common/vehicle_config.hpp"
 #include "apps/tandem-rt/robot_io.hpp"
+#include "control/task_error.hpp"
 #include "control/task_plan.hpp"
 #include "control/whole_body_controller.hpp"
 #include "dynamics/model.hpp"
@@ -24,15 +25,11 @@ struct TaskMetrics {
   bool done = false;         ///< the task's last phase ended
   std::uint64_t cycles = 0;
   // measured window: wipe = strokes (after the press settled); reach/hold =
-  // reference at rest for >= 0.5 s ("after settling")
-  std::uint64_t measured = 0;
-  double sum_pos2_m2 = 0.0, max_pos_m = 0.0;  ///< wipe: in the surface plane
-  double sum_ang2_rad2 = 0.0, max_ang_rad = 0.0;
+  // reference at rest for >= 0.5 s ("after settling"); the force is the
+  // sensed, filtered normal force vs the desired one
+  control::TaskErrorStats window;
   // whole task (motion included)
   double sum_pos2_all_m2 = 0.0, max_pos_all_m = 0.0;
-  // force (wipe strokes): sensed, filtered normal force vs the desired
-  std::uint64_t force_samples = 0;
-  double sum_force_err2_N2 = 0.0, max_force_err_N = 0.0, sum_force_N = 0.0;
   double base_travel_m = 0.0;
   // σ_w along the motion (stroke direction, or the reference velocity)
   std::uint64_t sigma_samples = 0, sigma_violations = 0;
@@ -43,10 +40,7 @@ struct TaskMetrics {
   double final_pos_err_m = 0.0;
   double final_speed_m_s = 0.0;
 
-  [[nodiscard]] double rms_pos_m() const noexcept;
-  [[nodiscard]] double rms_ang_rad() const noexcept;
   [[nodiscard]] double rms_pos_all_m() const noexcept;
-  [[nodiscard]] double rms_force_err_N() const noexcept;
 };
 
 class WbcController final : public Controller {
@@ -78,6 +72,7 @@ class WbcController final : public Controller {
   control::ControllerConfig config_;
   std::optional<control::WholeBodyController> wbc_;
   std::optional<control::TaskPlan> plan_;
+  std::optional<control::TaskErrorAccumulator> errors_;
   std::optional<dynamics::Workspace> ws_start_;  ///< start pose at the first ready cycle
   control::TaskPhase phase_ = control::TaskPhase::kFree;
   control::RobotState state_;
@@ -89,7 +84,6 @@ class WbcController final : public Controller {
   std::uint32_t ft_timeout_cycles_ = 50;
   bool force_on_ = false;
   double t_s_ = 0.0;
-  double rest_s_ = 0.0;  ///< how long the reference has been at rest
   double sigma_vehicle_ = 0.0, sigma_arm_ = 0.0;
   double base_x_ = 0.0, base_y_ = 0.0;
   TaskMetrics metrics_;

@@ -58,6 +58,7 @@ struct GainsHandler {
 int main(int argc, char** argv) {
   CLI::App app{"tandem-side: LCM telemetry and gains for one vehicle"};
   std::string vehicle_file;
+  std::string name;
   std::string url;
   int decimation = 0;
   std::string key_file;
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   double attach_wait_s = 10.0;
   app.add_option("--vehicle-file,-c", vehicle_file, "the vehicle file tandem-rt runs (name, [lcm], [gains])")
       ->required();
+  app.add_option("--name", name, "the name tandem-rt --name runs the vehicle under");
   app.add_option("--lcm-url", url, "LCM URL (default: [lcm] url of the vehicle file)");
   app.add_option("--decimation", decimation, "publish every N-th cycle (default: [lcm] telemetry_decimation)")
       ->check(CLI::Range(1, 1000));
@@ -85,7 +87,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const VehicleConfig vehicle = load_vehicle(vehicle_file);
+    VehicleConfig vehicle = load_vehicle(vehicle_file);
+    if (!name.empty()) set_instance_name(vehicle, name);
     SideConfig cfg;
     cfg.vehicle = vehicle.name;
     cfg.decimation = decimation > 0 ? decimation : vehicle.lcm.telemetry_decimation;

@@ -25,6 +25,7 @@
 
 namespace {
 
+constexpr double kDeg = 180.0 / std::numbers::pi;
 volatile bool g_stop = false;
 void on_signal(int) {
   g_stop = true;
@@ -35,6 +36,7 @@ void on_signal(int) {
 int main(int argc, char** argv) {
   using namespace tandem::apps;
   std::string vehicle_path = "config/vehicles/romeo.toml";
+  std::string name;
   std::string scene_path = "config/scenes/whiteboard.toml";
   std::string clock = "lockstep";
   std::string silence;
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
   double idle_s = 2.0;
   CLI::App app{"tandem-sim: a simulated vehicle on the simulated CAN bus"};
   app.add_option("--vehicle", vehicle_path, "vehicle file")->capture_default_str();
+  app.add_option("--name", name,
+                 "serve the vehicle under this name (tandem-rt --name: buses sim:<name>_<bus>)");
   app.add_option("--scene", scene_path, "scene file (config/scenes/)")->capture_default_str();
   app.add_option("--clock", clock, "lockstep: one plant step per SYNC; realtime: own 1 kHz wall clock")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
@@ -85,8 +89,9 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    const VehicleConfig vehicle = load_vehicle(vehicle_path);
-    const tandem::drivers::BusLayout layout = load_vehicle_can(vehicle);
+    VehicleConfig vehicle = load_vehicle(vehicle_path);
+    tandem::drivers::BusLayout layout = load_vehicle_can(vehicle);
+    if (!name.empty()) set_instance_name(vehicle, layout, name);
     const SceneFile scene = load_scene(scene_path);
     if (!opt.silence_node.empty() && layout.node(opt.silence_node) == nullptr) {
       std::cerr << "tandem-sim: --silence: " << vehicle.file << " has no node \"" << opt.silence_node
@@ -127,15 +132,13 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(r.syncs), r.first_enabled_s, r.base_travel_m,
         static_cast<unsigned long long>(r.contact_samples),
         r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0, r.max_contact_N);
-    if (r.truth_samples > 0) {
-      const double n = static_cast<double>(r.truth_samples);
+    const tandem::control::TaskErrorStats& t = r.truth;
+    if (t.samples > 0) {
       std::printf(
           "tandem-sim: ground truth over %llu samples: position RMS %.3f mm (max %.3f), orientation RMS %.3f "
-          "deg, "
-          "normal force error RMS %.3f N (max %.3f, mean force %.3f N)\n",
-          static_cast<unsigned long long>(r.truth_samples), std::sqrt(r.sum_pos2_m2 / n) * 1e3,
-          r.max_pos_m * 1e3, std::sqrt(r.sum_ang2_rad2 / n) * 180.0 / std::numbers::pi,
-          std::sqrt(r.sum_force_err2_N2 / n), r.max_force_err_N, r.sum_force_N / n);
+          "deg, normal force error RMS %.3f N (max %.3f, mean force %.3f N)\n",
+          static_cast<unsigned long long>(t.samples), t.rms_pos_m() * 1e3, t.max_pos_m * 1e3,
+          t.rms_ang_rad() * kDeg, t.rms_force_err_N(), t.max_force_err_N, t.mean_force_N());
     }
     if (r.silenced_at_s >= 0.0)
       std::printf("tandem-sim: %s silenced at %.3f s; safe stop (drives disabled) seen at %.3f s\n",
@@ -153,15 +156,14 @@ int main(int argc, char** argv) {
                        {"max_contact_N", r.max_contact_N},
                        {"base_travel_m", r.base_travel_m},
                        {"max_joint_speed_rad_s", r.max_joint_speed}};
-      const double n = r.truth_samples ? static_cast<double>(r.truth_samples) : 1.0;
-      j["truth"] = {{"samples", r.truth_samples},
-                    {"rms_pos_mm", std::sqrt(r.sum_pos2_m2 / n) * 1e3},
-                    {"max_pos_mm", r.max_pos_m * 1e3},
-                    {"rms_ang_deg", std::sqrt(r.sum_ang2_rad2 / n) * 180.0 / std::numbers::pi},
-                    {"max_ang_deg", r.max_ang_rad * 180.0 / std::numbers::pi},
-                    {"rms_force_err_N", std::sqrt(r.sum_force_err2_N2 / n)},
-                    {"max_force_err_N", r.max_force_err_N},
-                    {"mean_force_N", r.sum_force_N / n}};
+      j["truth"] = {{"samples", t.samples},
+                    {"rms_pos_mm", t.rms_pos_m() * 1e3},
+                    {"max_pos_mm", t.max_pos_m * 1e3},
+                    {"rms_ang_deg", t.rms_ang_rad() * kDeg},
+                    {"max_ang_deg", t.max_ang_rad * kDeg},
+                    {"rms_force_err_N", t.rms_force_err_N()},
+                    {"max_force_err_N", t.max_force_err_N},
+                    {"mean_force_N", t.mean_force_N()}};
       std::ofstream(report_json) << j.dump(2) << "\n";
     }
     return 0;

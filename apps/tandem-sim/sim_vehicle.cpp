@@ -77,6 +77,7 @@ SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& l
   tau_ = Eigen::VectorXd::Zero(q0.size());
   const Eigen::Isometry3d T0 = plant_->T_world_tool();
   plan_.emplace(scene.task, control::Pose{T0.rotation(), T0.translation()});
+  truth_.emplace(*plan_, period_s_);
 
   for (const drivers::BusConfig& b : layout.buses) {
     if (b.interface.rfind("sim:", 0) != 0) {
@@ -273,30 +274,7 @@ void SimVehicle::measure_truth() {
   const Eigen::Isometry3d T = plant_->T_world_tool();
   const Eigen::Vector3d e = T.translation() - step.target.p_world_m;
   const double e_ang = Eigen::AngleAxisd(step.target.R_world.transpose() * T.rotation()).angle();
-  bool in_window = false;
-  double e_pos = e.norm();
-  if (plan_->has_force()) {
-    in_window = step.phase == control::TaskPhase::kWipe;
-    const Eigen::Vector3d n = scene_.task.wipe.push_dir;
-    e_pos = (e - e.dot(n) * n).norm();
-    if (in_window) {
-      const double f_n = plant_->contact_wrench_world().tail<3>().dot(n);
-      const double err = f_n - scene_.task.wipe.force_N;
-      report_.sum_force_err2_N2 += err * err;
-      report_.max_force_err_N = std::max(report_.max_force_err_N, std::abs(err));
-      report_.sum_force_N += f_n;
-    }
-  } else {
-    const bool at_rest = step.target.xdot.norm() < 1e-9 && step.target.xddot.norm() < 1e-9;
-    rest_s_ = at_rest ? rest_s_ + period_s_ : 0.0;
-    in_window = rest_s_ >= 0.5;
-  }
-  if (!in_window) return;
-  ++report_.truth_samples;
-  report_.sum_pos2_m2 += e_pos * e_pos;
-  report_.max_pos_m = std::max(report_.max_pos_m, e_pos);
-  report_.sum_ang2_rad2 += e_ang * e_ang;
-  report_.max_ang_rad = std::max(report_.max_ang_rad, e_ang);
+  truth_->add(step, e, e_ang, plant_->contact_wrench_world().tail<3>());
 }
 
 void SimVehicle::answer_syncs() {
@@ -405,6 +383,7 @@ SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
     const timespec nap{0, 20'000};  // 20 us: the frames of a cycle arrive within ~0.5 ms
     ::clock_nanosleep(CLOCK_MONOTONIC, 0, &nap, nullptr);
   }
+  report_.truth = truth_->stats();
   return report_;
 }
 

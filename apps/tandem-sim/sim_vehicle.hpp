@@ -22,6 +22,7 @@
 
 #include "apps/common/scene_file.hpp"
 #include "apps/common/vehicle_config.hpp"
+#include "control/task_error.hpp"
 #include "control/task_plan.hpp"
 #include "drivers/can/bus_layout.hpp"
 #include "drivers/can/sim_bus.hpp"
@@ -56,10 +57,7 @@ struct SimReport {
   // from when every drive came up (the controller's task clock starts there
   // too, within a cycle): MuJoCo's tool pose and contact force, not what the
   // controller measured.
-  std::uint64_t truth_samples = 0;            ///< wipe: strokes; reach: reference at rest >= 0.5 s
-  double sum_pos2_m2 = 0.0, max_pos_m = 0.0;  ///< wipe: in the surface plane
-  double sum_ang2_rad2 = 0.0, max_ang_rad = 0.0;
-  double sum_force_err2_N2 = 0.0, max_force_err_N = 0.0, sum_force_N = 0.0;
+  control::TaskErrorStats truth;  ///< wipe: strokes; reach: reference at rest >= 0.5 s
 };
 
 class SimVehicle {
@@ -104,7 +102,7 @@ class SimVehicle {
   SimReport report_;
   bool all_enabled_ = false;
   std::optional<control::TaskPlan> plan_;
-  double rest_s_ = 0.0;
+  std::optional<control::TaskErrorAccumulator> truth_;
 };
 
 }  // namespace tandem::apps

@@ -2,7 +2,7 @@
 // THEORY.md 3.3 steps 1–6 with compile-time sizes (n joints, m task rows),
 // instantiated in op_space.cpp for the robots we run (n = 6, 9; m = 3, 6);
 // other n take the fixed-maximum-size path. Same quantities as
-// task_quantities(); not a public API.
+// task_quantities() and arm_inverse_inertia(); not a public API.
 #include <limits>
 
 #include "dynamics/detail/small_cholesky.hpp"
@@ -34,7 +34,7 @@ void scaled_inverse(TaskSpace& t, const SquareN<M>& Ms, double eps, SquareN<M>& 
     t.m_min = smallest_eigenvalue<M>(Ms, 1.0 / Lambda_s.trace());
     t.damped = t.m_min < eps;
     if (!t.damped) {
-      t.m_k.setConstant(std::numeric_limits<double>::quiet_NaN());  // not computed on this path
+      t.m_k.setConstant(M, std::numeric_limits<double>::quiet_NaN());  // not computed on this path
       t.m_k[0] = t.m_min;
       return;
     }
@@ -57,48 +57,84 @@ void scaled_inverse(TaskSpace& t, const SquareN<M>& Ms, double eps, SquareN<M>& 
   Lambda_s.noalias() = (eig.eigenvectors() * h.asDiagonal()).lazyProduct(eig.eigenvectors().transpose());
 }
 
+/// X ← S X S, S = diag(ℓ I3, I3) for a 6-D task (angular rows first), I for 3-D.
+template <int M>
+void scale_task(SquareN<M>& X, double length_scale_m) noexcept {
+  if constexpr (M == 6) {
+    X.template topRows<3>() *= length_scale_m;
+    X.template leftCols<3>() *= length_scale_m;
+  }
+}
+
+/// Steps 1–3 for an N-joint A and an M-row J: L with A = L Lᵀ, Yᵀ = (L⁻¹ Jᵀ)ᵀ
+/// (transposed, m×n, so that every step works on m-vectors), Λ⁻¹ = Yᵀ Y
+/// (symmetric by construction, A⁻¹ never formed) and M = S Λ⁻¹ S.
+template <int N, int M>
+struct InverseInertia {
+  SquareN<N> L;
+  Eigen::Matrix<double, N, 1> inv_diag;
+  Eigen::Matrix<double, M, N> Yt;
+  SquareN<M> Lambda_inv;
+  SquareN<M> Ms;
+
+  [[nodiscard]] bool compute(const SquareN<N>& A, const Eigen::Matrix<double, M, N>& J,
+                             double length_scale_m) noexcept {
+    if (!cholesky_lower<N>(A, L, inv_diag)) return false;
+    solve_lower_right<N, M>(L, inv_diag, J, Yt);
+    Lambda_inv = Yt.lazyProduct(Yt.transpose());
+    Ms = Lambda_inv;
+    scale_task<M>(Ms, length_scale_m);
+    return true;
+  }
+};
+
 template <int N, int M>
 [[nodiscard]] Status task_quantities_fixed(const MatX& A_in, const VecX& b_in, const VecX& g_in,
                                            double length_scale_m, double effective_mass_cap_kg,
                                            TaskSpace& out) noexcept {
   using MatMN = Eigen::Matrix<double, M, N>;
   using VecN = Eigen::Matrix<double, N, 1>;
-  const Eigen::Map<const SquareN<N>> A(A_in.data());
   const Eigen::Map<const VecN> b(b_in.data()), g(g_in.data());
   const MatMN J = out.J;
-  SquareN<N> L;
-  VecN inv_diag;
-  if (!cholesky_lower<N>(A, L, inv_diag)) return Status::kNotPositiveDefinite;
-  // Yᵀ = (L⁻¹ Jᵀ)ᵀ; Λ⁻¹ = Yᵀ Y (symmetric by construction, A⁻¹ never formed).
-  // Transposed (m×n) so that every step works on m-vectors.
-  MatMN Yt;
-  solve_lower_right<N, M>(L, inv_diag, J, Yt);
-  const SquareN<M> Lambda_inv = Yt.lazyProduct(Yt.transpose());
-  // M = S Λ⁻¹ S, S = diag(ℓ I3, I3) for a 6-D task, I for 3-D.
-  SquareN<M> Ms = Lambda_inv;
-  if constexpr (M == 6) {
-    Ms.template topRows<3>() *= length_scale_m;
-    Ms.template leftCols<3>() *= length_scale_m;
-  }
+  InverseInertia<N, M> ii;
+  if (!ii.compute(Eigen::Map<const SquareN<N>>(A_in.data()), J, length_scale_m))
+    return Status::kNotPositiveDefinite;
   SquareN<M> Lambda;
-  scaled_inverse<M>(out, Ms, 1.0 / effective_mass_cap_kg, Lambda);
-  if constexpr (M == 6) {
-    Lambda.template topRows<3>() *= length_scale_m;
-    Lambda.template leftCols<3>() *= length_scale_m;
-  }
+  scaled_inverse<M>(out, ii.Ms, 1.0 / effective_mass_cap_kg, Lambda);
+  scale_task<M>(Lambda, length_scale_m);
   // J̄ᵀ = (L⁻ᵀ Y Λ)ᵀ; μ = J̄ᵀ b − Λ J̇q̇; p = J̄ᵀ g; N = I − J̄ J.
-  const MatMN LYt = Lambda.lazyProduct(Yt);
+  const MatMN LYt = Lambda.lazyProduct(ii.Yt);
   MatMN Jbar_t;
-  solve_lower_transpose_right<N, M>(L, inv_diag, LYt, Jbar_t);
+  solve_lower_transpose_right<N, M>(ii.L, ii.inv_diag, LYt, Jbar_t);
   const Eigen::Matrix<double, M, 1> Jdq = out.Jdot_qdot;
-  out.Y = Yt.transpose();
-  out.Lambda_inv = Lambda_inv;
-  out.M_scaled = Ms;
+  out.Y = ii.Yt.transpose();
+  out.Lambda_inv = ii.Lambda_inv;
+  out.M_scaled = ii.Ms;
   out.Lambda = Lambda;
   out.Jbar = Jbar_t.transpose();
   out.mu = Jbar_t.lazyProduct(b) - Lambda.lazyProduct(Jdq);
   out.p = Jbar_t.lazyProduct(g);
   out.N = SquareN<N>::Identity() - Jbar_t.transpose().lazyProduct(J);
+  return Status::kOk;
+}
+
+/// arm_inverse_inertia() for an arm of NA joints (the last NA of A) and an
+/// M-row task: Λ_m⁻¹ = J_m A_m⁻¹ J_mᵀ, M_scaled and m_min (no spectrum: σ_w
+/// needs M_scaled only, and the lower bound 0 makes Newton's first step
+/// 1 / trace(M⁻¹)).
+template <int NA, int M>
+[[nodiscard]] Status arm_inverse_inertia_fixed(const MatX& A, const MatTX& J_task, double length_scale_m,
+                                               TaskSpace& out) noexcept {
+  const Eigen::Index n = A.rows();
+  InverseInertia<NA, M> ii;
+  if (!ii.compute(A.bottomRightCorner(NA, NA), J_task.block(0, n - NA, M, NA), length_scale_m))
+    return Status::kNotPositiveDefinite;
+  out.Y = ii.Yt.transpose();
+  out.Lambda_inv = ii.Lambda_inv;
+  out.M_scaled = ii.Ms;
+  out.m_min = smallest_eigenvalue<M>(ii.Ms, 0.0);
+  out.m_k.setConstant(M, std::numeric_limits<double>::quiet_NaN());  // not computed on this path
+  out.m_k[0] = out.m_min;
   return Status::kOk;
 }
 

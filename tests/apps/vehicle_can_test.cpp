@@ -135,6 +135,28 @@ TEST(VehicleCan, ShippedVehiclesPassTheLoadCheck) {
   }
 }
 
+TEST(VehicleCan, InstanceNameRenamesTheVehiclesSimulatedBusesOnly) {
+  VehicleConfig v = load_vehicle("config/vehicles/romeo.toml");
+  drivers::BusLayout l = load_vehicle_can(v);
+  ASSERT_EQ(l.buses.size(), 3U);
+  l.buses[2].interface = "can2";  // a real interface is left alone
+  set_instance_name(v, l, "romeo_run7");
+  EXPECT_EQ(v.name, "romeo_run7");
+  EXPECT_EQ(l.buses[0].interface, "sim:romeo_run7_arm_a");
+  EXPECT_EQ(l.buses[1].interface, "sim:romeo_run7_arm_b");
+  EXPECT_EQ(l.buses[2].interface, "can2");
+  try {
+    set_instance_name(v, l, "Romeo-2");
+    ADD_FAILURE() << "an invalid name was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--name: invalid vehicle name \"Romeo-2\" (allowed: [a-z0-9_]+"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(v.name, "romeo_run7");  // unchanged by the refused name
+  EXPECT_EQ(l.buses[0].interface, "sim:romeo_run7_arm_a");
+}
+
 TEST(VehicleCan, OverloadedVehicleIsRefusedWithTable) {
   const VehicleConfig v = load_vehicle("tests/apps/vehicle_can_overloaded.toml");
   const drivers::BusLayout l = load_vehicle_can(v);

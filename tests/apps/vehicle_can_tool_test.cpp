@@ -103,7 +103,7 @@ TEST(TandemCanbus, DumpWritesCandumpLogLines) {
   EXPECT_NE(l1.find(") " + name + " 123#0102"), std::string::npos) << r.out;
   EXPECT_NE(l2.find(") " + name + " 080#"), std::string::npos) << r.out;
   // can-utils (scripts/setup-deps) reads the log: log2asc turns it into Vector ASC.
-  const std::string log = ::testing::TempDir() + name + ".log";
+  const std::string log = ::testing::TempDir() + name + "_" + std::to_string(::getpid()) + ".log";
   FILE* out = std::fopen(log.c_str(), "w");
   ASSERT_NE(out, nullptr);
   std::fputs(r.out.c_str(), out);

@@ -56,7 +56,8 @@ TEST(OpSpaceLaw, ClosedLoopDecouplesTaskAndNullSpace) {
     const Vec6 f_star = Vec6::NullaryExpr([&] { return 5.0 * u(rng); });
     const VecN phi0 = VecN::NullaryExpr([&] { return 3.0 * u(rng); });
 
-    const Vec6 F = unified_task_force(r.Lambda, r.mu, r.p, Mat6::Identity(), f_star, Vec6::Zero());
+    const Vec6 F =
+        unified_task_force(r.Lambda, r.mu, r.p, Mat6::Identity(), Mat6::Zero(), f_star, Vec6::Zero());
     VecN Gamma0, tau;
     posture_torque(r.A, phi0, r.b, r.g, Gamma0);
     task_torque(r.J, F, r.N_T.transpose(), Gamma0, tau);

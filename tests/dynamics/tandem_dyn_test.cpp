@@ -3,11 +3,13 @@
 // line on stderr and exit status 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "dynamics/op_space.hpp"
 #include "dynamics/sigma.hpp"
@@ -23,7 +25,8 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "tandem_dyn_err.txt";
+  // Per process: ctest runs the cases of this file as parallel processes.
+  const std::string err_file = ::testing::TempDir() + "tandem_dyn_err_" + std::to_string(::getpid()) + ".txt";
   const std::string cmd = std::string(TANDEM_DYN_BIN) + " " + args + " 2>" + err_file;
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -83,7 +86,8 @@ TEST(TandemDyn, JsonHasEveryFieldWithFullPrecision) {
 
 TEST(TandemDyn, BadInputsGiveOneLineAndExitTwo) {
   const std::string base = "--urdf " + kUrdf + " --frame tool ";
-  const std::string bad_urdf = ::testing::TempDir() + "tandem_dyn_bad.urdf";
+  const std::string bad_urdf =
+      ::testing::TempDir() + "tandem_dyn_bad_" + std::to_string(::getpid()) + ".urdf";
   std::ofstream(bad_urdf) << "<robot name=\"x\"><link name=\"a\">";
   const std::pair<std::string, std::string> cases[] = {
       {base + "--q 1,2 --qd " + kQd, "--q: expected 9 values"},

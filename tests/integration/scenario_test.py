@@ -27,7 +27,7 @@ def run(scene, tag, extra=()):
     # A VM stall on this shared machine is not a controller fault: the
     # overrun limit is relaxed (the scenario checks the task, not the OS).
     cmd = [os.path.join(SRC, "scripts/run-scene"), "--scene", scene, "--build", BUILD, "--out", out,
-           "--isolate", f"{tag}{os.getpid()}", "--overrun-limit", "1000", "--timeout", "150", *extra]
+           "--name", f"romeo_{tag}{os.getpid()}", "--overrun-limit", "1000", "--timeout", "150", *extra]
     r = subprocess.run(cmd, cwd=SRC, capture_output=True, text=True)
     print(r.stdout[-6000:])
     print(r.stderr[-3000:], file=sys.stderr)
@@ -138,13 +138,9 @@ def silent_drive():
 def no_sim():
     # --io can with nothing serving the simulated buses: refused before the
     # RT thread starts, naming the bus and what to do.
-    sys.path.insert(0, os.path.join(SRC, "scripts"))
-    out = tempfile.mkdtemp(prefix="tandem-scenario-nosim-")
-    import importlib.machinery
-    rs = importlib.machinery.SourceFileLoader("run_scene", os.path.join(SRC, "scripts/run-scene")).load_module()
-    veh = rs.isolated_copy(os.path.join(SRC, "config/vehicles/romeo.toml"), f"nosim{os.getpid()}", out)
-    r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", veh, "--rights", "best_effort",
-                        "--seconds", "1"], cwd=SRC, capture_output=True, text=True)
+    r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle",
+                        os.path.join(SRC, "config/vehicles/romeo.toml"), "--name", f"romeo_nosim{os.getpid()}",
+                        "--rights", "best_effort", "--seconds", "1"], cwd=SRC, capture_output=True, text=True)
     print(r.stderr)
     check("exit 8 (bus not available)", r.returncode == 8, f"rc {r.returncode}")
     check("names the bus and tandem-sim", "bus arm_a" in r.stderr and "is tandem-sim running" in r.stderr, "")
