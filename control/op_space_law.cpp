@@ -48,9 +48,12 @@ Vec6 unified_task_force(const Eigen::Ref<const Mat6>& Lambda, const Eigen::Ref<c
   return Lambda * (Omega * f_star) + Omega_bar * F_force + mu + p;
 }
 
-void task_torque(const RefMat& J, const Vec6& F, const RefMat& N, const RefVec& Gamma0, OutVec tau) noexcept {
-  tau.noalias() = J.transpose() * F;
-  tau.noalias() += N.transpose() * Gamma0;
+void task_torque(const RefMat& J, const Vec6& F, const RefMat& Jbar, const RefVec& Gamma0,
+                 OutVec tau) noexcept {
+  Vec6 F_total = F;
+  F_total.noalias() -= Jbar.transpose() * Gamma0;
+  tau = Gamma0;
+  tau.noalias() += J.transpose() * F_total;
 }
 
 void posture_acceleration(const RefVec& q, const RefVec& qd, const RefVec& q0, const RefVec& qd_ref,

@@ -76,10 +76,11 @@ struct TaskTarget {
                                       const Mat6& Omega_bar, const Vec6& f_star,
                                       const Vec6& F_force) noexcept;
 
-/// Γ = Jᵀ F + Nᵀ Γ₀ (THEORY 3.2) with the null-space projector N = I - J̄J
-/// (passed untransposed, as the dynamics Workspace stores it, so no
-/// temporary is formed). `tau` must have n rows. RT-safe.
-void task_torque(const RefMat& J, const Vec6& F, const RefMat& N, const RefVec& Gamma0, OutVec tau) noexcept;
+/// Γ = Jᵀ F + Nᵀ Γ₀ (THEORY 3.2) with the null-space projector N = I − J̄J,
+/// evaluated as Γ = Jᵀ (F − J̄ᵀ Γ₀) + Γ₀: 2 n m multiply-adds, N never
+/// formed (n² m). `tau` must have n rows. RT-safe.
+void task_torque(const RefMat& J, const Vec6& F, const RefMat& Jbar, const RefVec& Gamma0,
+                 OutVec tau) noexcept;
 
 /// Coordination posture (THEORY 6.1): kp = K_p0 and kv = K_v0 diagonals
 /// (base x, y stiffness 0), q̇_ref/q̈_ref the desired hand planar velocity and

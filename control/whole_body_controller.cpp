@@ -111,7 +111,7 @@ dynamics::Status WholeBodyController::update(const RobotState& s, const TaskTarg
   }
   posture_acceleration(s.q, s.qd, q0_, qd_ref_, qdd_ref_, config_.posture_kp, config_.posture_kv, phi0_);
   posture_torque(ws_.A, phi0_, ws_.b, ws_.g, Gamma0_);
-  task_torque(t.J, out_.F_task, t.N, Gamma0_, tau);
+  task_torque(t.J, out_.F_task, t.Jbar, Gamma0_, tau);
   out_.posture_error_rad =
       (s.q.tail(n - config_.first_arm_joint) - config_.q_nominal.tail(n - config_.first_arm_joint)).norm();
   // A strided diagonal view would make Eigen::Ref copy into a heap temporary.

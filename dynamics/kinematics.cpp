@@ -4,15 +4,10 @@
 #include <cmath>
 
 #include "dynamics/detail/passes.hpp"
+#include "dynamics/detail/sin_cos.hpp"
 
 namespace tandem::dynamics {
 namespace detail {
-
-Status check(const Model& model, VecXRef x) noexcept {
-  if (x.size() != model.n) return Status::kBadSize;
-  if (!x.allFinite()) return Status::kNotFinite;
-  return Status::kOk;
-}
 
 namespace {
 
@@ -24,7 +19,8 @@ namespace {
   const Transform& X_T = model.T_parent_joint[k];
   if (model.type[k] == JointType::kRevolute && model.axis_is_z[k]) {
     // X_T.R * Rz(q) column by column (most URDF joints turn about z).
-    const double c = std::cos(qi), s = std::sin(qi);
+    double s = 0.0, c = 1.0;
+    sin_cos(qi, s, c);
     T.R.col(0) = c * X_T.R.col(0) + s * X_T.R.col(1);
     T.R.col(1) = c * X_T.R.col(1) - s * X_T.R.col(0);
     T.R.col(2) = X_T.R.col(2);

@@ -51,15 +51,18 @@ Status task_quantities(const Eigen::LLT<MatX>& llt, const VecX& b, const VecX& g
   const MatT& U = out.U;
   out.Lambda.noalias() = U * h.asDiagonal() * U.transpose();
   scale_rows(out.Lambda, l);
-  // J̄ = L⁻ᵀ (Y Λ); μ = J̄ᵀ b − Λ J̇q̇; p = J̄ᵀ g; N = I − J̄ J.
+  // J̄ = L⁻ᵀ (Y Λ); μ = J̄ᵀ b − Λ J̇q̇; p = J̄ᵀ g.
   out.Jbar.noalias() = out.Y * out.Lambda;
   llt.matrixU().solveInPlace(out.Jbar);
   out.mu.noalias() = out.Jbar.transpose() * b;
   out.mu.noalias() -= out.Lambda * out.Jdot_qdot;
   out.p.noalias() = out.Jbar.transpose() * g;
-  out.N.setIdentity(out.Jbar.rows(), out.Jbar.rows());
-  out.N.noalias() -= out.Jbar * out.J;
   return Status::kOk;
+}
+
+void null_space_projector(TaskSpace& t) noexcept {
+  t.N.setIdentity(t.Jbar.rows(), t.Jbar.rows());
+  t.N.noalias() -= t.Jbar * t.J;
 }
 
 namespace {

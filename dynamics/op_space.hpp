@@ -13,9 +13,15 @@ enum class Task : std::uint8_t {
 };
 
 /// The whole 1 kHz bundle: ws.A, ws.b, ws.g, ws.bg, ws.J, ws.Jdot_qdot and the
-/// task quantities in ws.task, for the operational frame at (q, q̇). RT-safe.
+/// task quantities in ws.task (Λ⁻¹, Λ, J̄, μ, p, m_min; N only on request,
+/// null_space_projector()), for the operational frame at (q, q̇). RT-safe.
 [[nodiscard]] Status operational_space(const Model& model, Workspace& ws, const OpFrame& frame, VecXRef q,
                                        VecXRef qd, Task task = Task::kPose) noexcept;
+
+/// N = I − J̄ J of the task quantities in t (from its J̄ and J), into t.N:
+/// n² m multiply-adds. The 1 kHz cycle does not form it: Nᵀ Γ₀ = Γ₀ − Jᵀ(J̄ᵀ Γ₀)
+/// costs 2 n m (control::task_torque). RT-safe.
+void null_space_projector(TaskSpace& t) noexcept;
 
 /// Task quantities from an already factorized A (llt), the task Jacobian and
 /// bias in out.J / out.Jdot_qdot, and b, g: THEORY.md 3.3 steps 2–6. `scale`

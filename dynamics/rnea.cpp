@@ -36,7 +36,13 @@ void rnea_pass(const Model& model, Workspace& ws, const double* qd, const double
     }
     // v_i = X v_λ + S q̇; a_i = X a_λ + S q̈ + v_i × S q̇ (u × u = 0 drops a term).
     const Vec3 uqd = qdi * u;
-    if (model.type[k] == JointType::kRevolute) {
+    if (model.type[k] == JointType::kRevolute && model.axis_is_z[k]) {
+      // The same with u = e_z written out (most URDF joints): the cross
+      // products with q̇ e_z have two non-zero terms each.
+      dw += Vec3(w.y() * qdi, -w.x() * qdi, qddi);
+      dv += Vec3(v.y() * qdi, -v.x() * qdi, 0.0);
+      w.z() += qdi;
+    } else if (model.type[k] == JointType::kRevolute) {
       dw += qddi * u + w.cross(uqd);
       dv += v.cross(uqd);
       w += uqd;

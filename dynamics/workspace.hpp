@@ -19,12 +19,12 @@ struct TaskSpace {
   MatT Lambda_inv;      ///< J A^-1 J^T
   MatT Lambda;          ///< (damped) inverse of Lambda_inv
   MatXT Jbar;           ///< A^-1 J^T Λ
-  MatX N;               ///< I - J̄ J
+  MatX N;               ///< I - J̄ J, only after null_space_projector()
   VecT mu;              ///< J̄^T b - Λ J̇q̇
   VecT p;               ///< J̄^T g
   double m_min = 0.0;   ///< smallest eigenvalue of the ℓ-scaled Λ⁻¹ (1/kg)
   bool damped = false;  ///< some direction had m_k < ε
-  // scratch
+  // scratch (the general path)
   MatXT Y;
   MatT M_scaled;
   // The full spectrum is computed only where it is used (THEORY.md 3.3 step 5

@@ -120,7 +120,7 @@ int run(int argc, char** argv) {
   const Eigen::VectorXd tau = ws.tau;
   require(dyn::operational_space(model, ws, frame, q, qd, pose ? dyn::Task::kPose : dyn::Task::kPosition),
           "operational space");
-  const dyn::TaskSpace& t = ws.task;
+  dyn::TaskSpace& t = ws.task;
   const dyn::VecT wt = w;
 
   tandem::apps::dyn::JsonObject out;
@@ -150,6 +150,7 @@ int run(int argc, char** argv) {
   out.vector("mu", t.mu);
   out.vector("p", t.p);
   out.matrix("Jbar", t.Jbar);
+  dyn::null_space_projector(t);
   out.matrix("N", t.N);
   out.vector("w", w);
   out.number("sigma_w", dyn::sigma_w(t.M_scaled, wt));

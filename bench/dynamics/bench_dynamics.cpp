@@ -110,6 +110,14 @@ void tandem_bundle(benchmark::State& state, Setup* s) {
     TANDEM_CHECK(dyn::operational_space(s->model, *s->ws, s->frame, vec(s->q[k]), vec(s->qd[k])));
   });
 }
+void tandem_bundle_with_n(benchmark::State& state, Setup* s) {
+  // The bundle plus the explicit projector N = I − J̄J, which the 1 kHz cycle
+  // does not form (it applies Nᵀ Γ₀ = Γ₀ − Jᵀ(J̄ᵀ Γ₀)): reported for comparison.
+  loop(state, *s, [&](std::size_t k) {
+    TANDEM_CHECK(dyn::operational_space(s->model, *s->ws, s->frame, vec(s->q[k]), vec(s->qd[k])));
+    dyn::null_space_projector(s->ws->task);
+  });
+}
 void tandem_lambda_inv_cholesky(benchmark::State& state, Setup* s) {
   // The 3.3 route to Λ⁻¹ alone: kinematics, CRBA, J, Cholesky, Y = L⁻¹Jᵀ, YᵀY.
   loop(state, *s, [&](std::size_t k) {
@@ -208,6 +216,7 @@ int main(int argc, char** argv) {
                       {"tandem_crba", tandem_crba},
                       {"tandem_jacobian", tandem_jacobian},
                       {"tandem_bundle", tandem_bundle},
+                      {"tandem_bundle_with_n", tandem_bundle_with_n},
                       {"tandem_lambda_inv_cholesky", tandem_lambda_inv_cholesky},
                       {"tandem_lambda_inv_recursive", tandem_lambda_inv_recursive},
                       {"kdl_rnea", kdl_rnea},
@@ -278,6 +287,11 @@ int main(int argc, char** argv) {
   md << "\nLambda^-1 routes (tandem): Cholesky (3.3, incl. CRBA and J) " << fmt(0, lc9)
      << " ns vs O(n) recursion (3.4) " << fmt(0, lr9) << " ns on vehicle9; " << fmt(0, lc6) << " vs "
      << fmt(0, lr6) << " ns on arm6.\n";
+  const double bn9 = med("tandem", "bundle_with_n", "vehicle9"), bn6 = med("tandem", "bundle_with_n", "arm6");
+  const double k9 = med("kdl", "bundle", "vehicle9"), k6 = med("kdl", "bundle", "arm6");
+  md << "Bundle plus the explicit N = I - Jbar J (not formed on the 1 kHz path; no target): " << fmt(0, bn9)
+     << " ns on vehicle9 (" << fmt(2, bn9 > 0 ? k9 / bn9 : 0.0) << "x KDL's bundle), " << fmt(0, bn6)
+     << " ns on arm6 (" << fmt(2, bn6 > 0 ? k6 / bn6 : 0.0) << "x).\n";
   js << "\n  ],\n  \"bundle_vehicle9_ns\": " << fmt(3, bundle9)
      << ",\n  \"bundle_absolute_target_met\": " << (bundle_abs ? "true" : "false")
      << ",\n  \"lambda_inv_ns\": {\"cholesky_vehicle9\": " << fmt(3, lc9)

@@ -8,8 +8,14 @@
 
 namespace tandem::dynamics::detail {
 
-/// kOk, kBadSize or kNotFinite.
-[[nodiscard]] Status check(const Model& model, VecXRef x) noexcept;
+/// kOk, kBadSize or kNotFinite. Inline: it runs on every input of every
+/// algorithm, and out of line its call cost more than the loop (perf).
+[[nodiscard]] inline Status check(const Model& model, VecXRef x) noexcept {
+  if (x.size() != model.n) return Status::kBadSize;
+  double sum = 0.0;  // finite iff every entry is: NaN and ±inf propagate through x − x
+  for (Eigen::Index i = 0; i < x.size(); ++i) sum += x[i] - x[i];
+  return sum == 0.0 ? Status::kOk : Status::kNotFinite;
+}
 /// ws.T_parent_body only: RNEA needs no world poses.
 void joint_transforms_pass(const Model& model, Workspace& ws, VecXRef q) noexcept;
 /// ws.T_world_body from ws.T_parent_body.

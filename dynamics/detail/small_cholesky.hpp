@@ -12,25 +12,37 @@ namespace tandem::dynamics::detail {
 template <int N>
 using SquareN = Eigen::Matrix<double, N, N>;
 
+/// Column J of the Cholesky factor and the columns after it. Every block
+/// has a compile-time size (the trailing column shrinks with J), so each
+/// column is one fixed-length dot product and one small fixed-size product.
+template <int N, int J>
+[[nodiscard]] bool cholesky_columns(const SquareN<N>& A, SquareN<N>& L,
+                                    Eigen::Matrix<double, N, 1>& inv_diag) noexcept {
+  if constexpr (J < N) {
+    double d = A(J, J);
+    if constexpr (J > 0) d -= L.template block<1, J>(J, 0).squaredNorm();
+    if (!(d > 0.0)) return false;
+    L(J, J) = std::sqrt(d);
+    inv_diag[J] = 1.0 / L(J, J);
+    if constexpr (J + 1 < N) {
+      constexpr int R = N - J - 1;
+      Eigen::Matrix<double, R, 1> s = A.template block<R, 1>(J + 1, J);
+      if constexpr (J > 0)
+        s -= L.template block<R, J>(J + 1, 0).lazyProduct(L.template block<1, J>(J, 0).transpose());
+      L.template block<R, 1>(J + 1, J) = s * inv_diag[J];
+    }
+    return cholesky_columns<N, J + 1>(A, L, inv_diag);
+  }
+  return true;
+}
+
 /// L (lower triangular, strict upper part zero) with A = L Lᵀ from the lower
 /// triangle of A, and inv_diag = 1 / L_ii. false if A is not positive definite.
 template <int N>
 [[nodiscard]] bool cholesky_lower(const SquareN<N>& A, SquareN<N>& L,
                                   Eigen::Matrix<double, N, 1>& inv_diag) noexcept {
   L.setZero();
-  for (int j = 0; j < N; ++j) {
-    double d = A(j, j);
-    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
-    if (!(d > 0.0)) return false;
-    L(j, j) = std::sqrt(d);
-    inv_diag[j] = 1.0 / L(j, j);
-    for (int i = j + 1; i < N; ++i) {
-      double s = A(i, j);
-      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
-      L(i, j) = s * inv_diag[j];
-    }
-  }
-  return true;
+  return cholesky_columns<N, 0>(A, L, inv_diag);
 }
 
 /// Z = (L⁻¹ Bᵀ)ᵀ, i.e. Z L ᵀ = B for B (M×N): forward substitution on the

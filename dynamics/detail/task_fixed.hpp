@@ -24,19 +24,84 @@ template <int M>
   return true;
 }
 
-/// Steps 4–5 on M = S Λ⁻¹ S. Away from the cap (every m_k ≥ ε) h(m) = 1/m in
-/// every direction and Λ_s = M⁻¹ exactly, so only m_min is needed (reported
-/// every cycle); the eigenvectors only when some direction is below ε.
+/// Unit eigenvector x of the symmetric positive definite Ms for its smallest
+/// eigenvalue m1 (m1 < the next one, which the caller checked with a Sturm
+/// count), by inverse iteration with the shift just below m1, where Ms − σI
+/// is still positive definite, so the same Cholesky code applies and one or
+/// two solves amplify the wanted direction by (m2 − σ)/(m1 − σ) ≫ 1. Returns
+/// the Rayleigh quotient xᵀ Ms x in `rho`; false if the residual does not
+/// reach rounding level (the caller then takes the full eigensolver).
+template <int M>
+[[nodiscard]] bool smallest_eigenvector(const SquareN<M>& Ms, double m1, Eigen::Matrix<double, M, 1>& x,
+                                        double& rho) noexcept {
+  using VecM = Eigen::Matrix<double, M, 1>;
+  const double scale = Ms.trace();  // ≥ λ_max
+  const double sigma = m1 - (1e-9 * m1 + 64.0 * 2.2e-16 * scale);
+  SquareN<M> L;
+  VecM inv_diag;
+  if (!cholesky_lower<M>(Ms - sigma * SquareN<M>::Identity(), L, inv_diag)) return false;
+  for (int i = 0; i < M; ++i) x[i] = 1.0 + 0.1 * i;  // generic start: not orthogonal to any axis
+  x.normalize();
+  for (int it = 0; it < 4; ++it) {
+    // x ← (L Lᵀ)⁻¹ x: forward then back substitution.
+    for (int r = 0; r < M; ++r) {
+      double v = x[r];
+      for (int k = 0; k < r; ++k) v -= L(r, k) * x[k];
+      x[r] = v * inv_diag[r];
+    }
+    for (int r = M - 1; r >= 0; --r) {
+      double v = x[r];
+      for (int k = r + 1; k < M; ++k) v -= L(k, r) * x[k];
+      x[r] = v * inv_diag[r];
+    }
+    x.normalize();
+    const VecM Mx = Ms * x;
+    rho = x.dot(Mx);
+    if (it >= 1 && (Mx - rho * x).norm() <= 64.0 * 2.2e-16 * scale) return true;
+  }
+  return false;
+}
+
+/// Steps 4–5 on M = S Λ⁻¹ S, without the full eigen-decomposition where it
+/// is not needed:
+/// - every m_k ≥ ε: h(m) = 1/m in every direction and Λ_s = M⁻¹ (Cholesky);
+///   only m_min is computed (tridiagonalization + Laguerre, reported every cycle);
+/// - one direction below ε (the usual case near a singularity): with its unit
+///   eigenvector u and m1, the deflated M̃ = M + (ε − m1) u uᵀ has the same
+///   spectrum with m1 raised to ε, so it is as well conditioned as an
+///   undamped M, and Λ_s = M̃⁻¹ + (h(m1) − 1/ε) u uᵀ. Both terms are of the
+///   size of Λ_s: nothing cancels, however close to singular M is;
+/// - otherwise (several directions below ε, or M not numerically positive
+///   definite): Eigen's eigensolver and the spectral form itself.
 template <int M>
 void scaled_inverse(TaskSpace& t, const SquareN<M>& Ms, double eps, SquareN<M>& Lambda_s) noexcept {
-  if (inverse_spd<M>(Ms, Lambda_s)) {
-    // trace(M⁻¹) = Σ 1/m_k ≥ 1/m_min: a lower bound to start Newton from.
-    t.m_min = smallest_eigenvalue<M>(Ms, 1.0 / Lambda_s.trace());
-    t.damped = t.m_min < eps;
-    if (!t.damped) {
+  Eigen::Matrix<double, M, 1> d, e;
+  tridiagonalize<M>(Ms, d, e);
+  t.m_min = smallest_eigenvalue_tridiagonal<M>(d, e, 0.0);
+  t.damped = t.m_min < eps;
+  if (!t.damped) {
+    if (inverse_spd<M>(Ms, Lambda_s)) {
       t.m_k.setConstant(M, std::numeric_limits<double>::quiet_NaN());  // not computed on this path
       t.m_k[0] = t.m_min;
       return;
+    }
+  } else if (t.m_min > 0.0 && eigenvalues_below<M>(d, e, eps) == 1) {
+    Eigen::Matrix<double, M, 1> u;
+    double m1 = t.m_min;
+    if (smallest_eigenvector<M>(Ms, t.m_min, u, m1) && m1 > 0.0 && m1 < eps) {
+      SquareN<M> Md = Ms;
+      Md.noalias() += ((eps - m1) * u) * u.transpose();
+      if (inverse_spd<M>(Md, Lambda_s)) {
+        Lambda_s.noalias() += ((damped_inverse(m1, eps) - 1.0 / eps) * u) * u.transpose();
+        t.m_min = m1;
+        t.m_k.setConstant(M, std::numeric_limits<double>::quiet_NaN());
+        t.m_k[0] = m1;
+        t.U.setConstant(M, M, std::numeric_limits<double>::quiet_NaN());
+        // Element-wise: GCC 12 with AVX-512 (native preset) misreads the block
+        // assignment's guarded 8-wide packet as an out-of-bounds read of u.
+        for (int i = 0; i < M; ++i) t.U(i, 0) = u[i];
+        return;
+      }
     }
   }
   auto& eig = [&t]() -> auto& {
@@ -102,26 +167,23 @@ template <int N, int M>
   SquareN<M> Lambda;
   scaled_inverse<M>(out, ii.Ms, 1.0 / effective_mass_cap_kg, Lambda);
   scale_task<M>(Lambda, length_scale_m);
-  // J̄ᵀ = (L⁻ᵀ Y Λ)ᵀ; μ = J̄ᵀ b − Λ J̇q̇; p = J̄ᵀ g; N = I − J̄ J.
+  // J̄ᵀ = (L⁻ᵀ Y Λ)ᵀ; μ = J̄ᵀ b − Λ J̇q̇; p = J̄ᵀ g (N on demand: null_space_projector).
   const MatMN LYt = Lambda.lazyProduct(ii.Yt);
   MatMN Jbar_t;
   solve_lower_transpose_right<N, M>(ii.L, ii.inv_diag, LYt, Jbar_t);
   const Eigen::Matrix<double, M, 1> Jdq = out.Jdot_qdot;
-  out.Y = ii.Yt.transpose();
   out.Lambda_inv = ii.Lambda_inv;
   out.M_scaled = ii.Ms;
   out.Lambda = Lambda;
   out.Jbar = Jbar_t.transpose();
   out.mu = Jbar_t.lazyProduct(b) - Lambda.lazyProduct(Jdq);
   out.p = Jbar_t.lazyProduct(g);
-  out.N = SquareN<N>::Identity() - Jbar_t.transpose().lazyProduct(J);
   return Status::kOk;
 }
 
 /// arm_inverse_inertia() for an arm of NA joints (the last NA of A) and an
 /// M-row task: Λ_m⁻¹ = J_m A_m⁻¹ J_mᵀ, M_scaled and m_min (no spectrum: σ_w
-/// needs M_scaled only, and the lower bound 0 makes Newton's first step
-/// 1 / trace(M⁻¹)).
+/// needs M_scaled only; Laguerre starts from the lower bound 0).
 template <int NA, int M>
 [[nodiscard]] Status arm_inverse_inertia_fixed(const MatX& A, const MatTX& J_task, double length_scale_m,
                                                TaskSpace& out) noexcept {
@@ -129,7 +191,6 @@ template <int NA, int M>
   InverseInertia<NA, M> ii;
   if (!ii.compute(A.bottomRightCorner(NA, NA), J_task.block(0, n - NA, M, NA), length_scale_m))
     return Status::kNotPositiveDefinite;
-  out.Y = ii.Yt.transpose();
   out.Lambda_inv = ii.Lambda_inv;
   out.M_scaled = ii.Ms;
   out.m_min = smallest_eigenvalue<M>(ii.Ms, 0.0);

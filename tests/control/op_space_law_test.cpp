@@ -60,7 +60,7 @@ TEST(OpSpaceLaw, ClosedLoopDecouplesTaskAndNullSpace) {
         unified_task_force(r.Lambda, r.mu, r.p, Mat6::Identity(), Mat6::Zero(), f_star, Vec6::Zero());
     VecN Gamma0, tau;
     posture_torque(r.A, phi0, r.b, r.g, Gamma0);
-    task_torque(r.J, F, r.N_T.transpose(), Gamma0, tau);
+    task_torque(r.J, F, r.Jbar, Gamma0, tau);
 
     const VecN qdd = r.A.ldlt().solve(tau - r.b - r.g);
     const Vec6 xdd = r.J * qdd + r.Jdot_qdot;

@@ -1,6 +1,6 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/oracle/oracle.cmake)
 
-tandem_gtest(dynamics_test SOURCES skew_test.cpp spatial_test.cpp LIBS tandem::dynamics)
+tandem_gtest(dynamics_test SOURCES skew_test.cpp spatial_test.cpp numerics_test.cpp LIBS tandem::dynamics)
 
 tandem_gtest(dynamics_oracle_test SOURCES oracle_test.cpp
   LIBS tandem::dynamics_urdf tandem_dyn_oracles)

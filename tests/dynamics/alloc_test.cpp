@@ -63,6 +63,7 @@ TEST(Allocation, NoAlgorithmAllocatesAfterWorkspaceConstruction) {
       ok = ok && frame_jdot_qdot(model, ws, frame, q, qd) == Status::kOk;
       ok = ok && operational_space(model, ws, frame, q, qd, Task::kPosition) == Status::kOk;
       ok = ok && operational_space(model, ws, frame, q, qd, Task::kPose) == Status::kOk;
+      null_space_projector(ws.task);
       ok = ok && arm_inverse_inertia(model, ws, model.n - 6) == Status::kOk;
       ok = ok && lambda_inv_recursive(model, ws, frame, q) == Status::kOk;
       sink += sigma_w(ws.task.M_scaled, w) + sigma_w(ws.arm.M_scaled, w) + frame_pose(ws, frame).p.x();

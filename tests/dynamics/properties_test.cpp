@@ -210,6 +210,7 @@ TEST_P(Properties, OperationalSpaceIdentities) {
   for (int k = 0; k < kSamples; ++k) {
     const VectorXd q = s.q(), qd = s.qd();
     ASSERT_EQ(operational_space(model_, *ws_, frame_, q, qd), Status::kOk);
+    null_space_projector(ws_->task);
     const TaskSpace& t = ws_->task;
     if (t.m_min < 10 * eps) continue;  // identities hold exactly only away from the cap (3.3)
     ++used;
@@ -262,6 +263,7 @@ TEST_P(Properties, PositionOnlyTask) {
   for (int k = 0; k < kSamples; ++k) {
     const VectorXd q = s.q(), qd = s.qd();
     ASSERT_EQ(operational_space(model_, *ws_, frame_, q, qd, Task::kPosition), Status::kOk);
+    null_space_projector(ws_->task);
     const TaskSpace& t = ws_->task;
     ASSERT_EQ(t.m, 3);
     if (t.m_min < 10.0 / model_.effective_mass_cap_kg) continue;

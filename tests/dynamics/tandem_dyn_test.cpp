@@ -75,6 +75,11 @@ TEST(TandemDyn, JsonHasEveryFieldWithFullPrecision) {
       EXPECT_EQ(j["Lambda"][static_cast<std::size_t>(r2)][static_cast<std::size_t>(c)].get<double>(),
                 ws.task.Lambda(r2, c));
   EXPECT_EQ(j["min_inverse_effective_mass"].get<double>(), ws.task.m_min);
+  null_space_projector(ws.task);
+  for (int r2 = 0; r2 < 9; ++r2)
+    for (int c = 0; c < 9; ++c)
+      EXPECT_EQ(j["N"][static_cast<std::size_t>(r2)][static_cast<std::size_t>(c)].get<double>(),
+                ws.task.N(r2, c));
   VecT w(6);
   w << 0, 0, 1, 1, 0, 0;
   EXPECT_EQ(j["sigma_w"].get<double>(), sigma_w(ws.task.M_scaled, w));
