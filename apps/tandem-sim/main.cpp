@@ -127,11 +127,13 @@ int main(int argc, char** argv) {
     const SimReport r = sim.run(g_stop, idle_s);
     std::printf(
         "tandem-sim %s: %llu steps (%.3f s simulated), %llu SYNC rounds; drives enabled at %.3f s; "
-        "base travel %.3f m; contact %llu samples, mean %.2f N, max %.2f N\n",
+        "base travel %.3f m; contact %llu samples, mean %.2f N, max %.2f N; longest pause of the plant loop "
+        "%.1f ms (%llu over 10 ms)\n",
         vehicle.name.c_str(), static_cast<unsigned long long>(r.steps), r.sim_time_s,
         static_cast<unsigned long long>(r.syncs), r.first_enabled_s, r.base_travel_m,
         static_cast<unsigned long long>(r.contact_samples),
-        r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0, r.max_contact_N);
+        r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0, r.max_contact_N,
+        r.max_loop_gap_ms, static_cast<unsigned long long>(r.loop_gaps_over_10ms));
     const tandem::control::TaskErrorStats& t = r.truth;
     if (t.samples > 0) {
       std::printf(
@@ -155,7 +157,9 @@ int main(int argc, char** argv) {
                         r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0},
                        {"max_contact_N", r.max_contact_N},
                        {"base_travel_m", r.base_travel_m},
-                       {"max_joint_speed_rad_s", r.max_joint_speed}};
+                       {"max_joint_speed_rad_s", r.max_joint_speed},
+                       {"max_loop_gap_ms", r.max_loop_gap_ms},
+                       {"loop_gaps_over_10ms", r.loop_gaps_over_10ms}};
       j["truth"] = {{"samples", t.samples},
                     {"rms_pos_mm", t.rms_pos_m() * 1e3},
                     {"max_pos_mm", t.max_pos_m * 1e3},

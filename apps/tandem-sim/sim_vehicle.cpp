@@ -333,8 +333,15 @@ SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
   const std::int64_t period_ns = vehicle_.rt.period_ns;
   std::int64_t last_sync_ns = 0;
   std::int64_t next_step_ns = rt::monotonic_ns() + period_ns;
+  std::int64_t last_pass_ns = 0;
   while (!stop) {
     const std::int64_t now = rt::monotonic_ns();
+    if (last_sync_ns != 0 && last_pass_ns != 0) {
+      const double gap_ms = static_cast<double>(now - last_pass_ns) * 1e-6;
+      report_.max_loop_gap_ms = std::max(report_.max_loop_gap_ms, gap_ms);
+      if (gap_ms > 10.0) ++report_.loop_gaps_over_10ms;
+    }
+    last_pass_ns = now;
     receive_frames();
     send_heartbeats(now);
     if (options_.clock == SimClock::kLockStep) {

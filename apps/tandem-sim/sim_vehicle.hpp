@@ -53,6 +53,11 @@ struct SimReport {
   double max_contact_N = 0.0;
   double base_travel_m = 0.0;
   double max_joint_speed = 0.0;
+  // The plant loop's own gaps (wall time between two passes once SYNCs
+  // flow): a long one means this process did not run, e.g. the VM's vCPU
+  // was held, which the controller sees as silent drives.
+  double max_loop_gap_ms = 0.0;
+  std::uint64_t loop_gaps_over_10ms = 0;
   // Ground truth against the scene's task, replayed on the plant's clock
   // from when every drive came up (the controller's task clock starts there
   // too, within a cycle): MuJoCo's tool pose and contact force, not what the

@@ -22,6 +22,14 @@ def check(what, ok, detail):
         failures.append(what)
 
 
+def run_detail(rc, task, sim):
+    """Why a run ended, for a failed "task done" check: the exit code and, if
+    the plant process itself paused, for how long (a paused tandem-sim looks
+    like silent drives to the controller, whose watchdog then rightly stops)."""
+    gap = sim.get("max_loop_gap_ms")
+    return f"rc {rc}, done {task.get('done')}" + (f"; tandem-sim's longest pause {gap:.1f} ms" if gap else "")
+
+
 def run(scene, tag, extra=()):
     out = tempfile.mkdtemp(prefix=f"tandem-scenario-{tag}-")
     # A VM stall on this shared machine is not a controller fault: the
@@ -44,7 +52,7 @@ def scene_path(name):
 def wipe(name):
     rc, task, sim, _ = run(scene_path(name), name[:4])
     truth = sim.get("truth", {})
-    check("exit 0 and task done", rc == 0 and task.get("done") is True, f"rc {rc}, done {task.get('done')}")
+    check("exit 0 and task done", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))
     check("in-plane position RMS <= 2 mm (controller)", task.get("rms_pos_mm", 1e9) <= 2.0,
           f"{task.get('rms_pos_mm')} mm")
     check("in-plane position RMS <= 2 mm (MuJoCo tool pose)", truth.get("rms_pos_mm", 1e9) <= 2.0,
@@ -63,7 +71,7 @@ def wipe(name):
 def reach():
     rc, task, sim, _ = run(scene_path("reach"), "reach")
     truth = sim.get("truth", {})
-    check("exit 0 and task done", rc == 0 and task.get("done") is True, f"rc {rc}")
+    check("exit 0 and task done", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))
     check("position RMS after settling <= 2 mm (MuJoCo)", truth.get("rms_pos_mm", 1e9) <= 2.0,
           f"{truth.get('rms_pos_mm')} mm, controller {task.get('rms_pos_mm')} mm")
     check("orientation RMS after settling <= 0.5 deg (MuJoCo)", truth.get("rms_ang_deg", 1e9) <= 0.5,
@@ -78,7 +86,7 @@ def reach_realtime():
     # ground-truth replay is then only as aligned as the two clocks, so the
     # controller's report is what is checked here).
     rc, task, sim, _ = run(scene_path("reach"), "rtclk", ["--sim-clock", "realtime"])
-    check("exit 0 and task done", rc == 0 and task.get("done") is True, f"rc {rc}")
+    check("exit 0 and task done", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))
     check("position RMS after settling <= 2 mm", task.get("rms_pos_mm", 1e9) <= 2.0, f"{task.get('rms_pos_mm')} mm")
     check("orientation RMS after settling <= 0.5 deg", task.get("rms_ang_deg", 1e9) <= 0.5,
           f"{task.get('rms_ang_deg')} deg")
@@ -95,7 +103,7 @@ def payload():
     # CAN: max 10.6 mm, RMS 8.0 mm, 1.04 deg (in one process, tests/sim, at
     # a slightly different timing: 8.0 mm max).
     rc, task, sim, _ = run(scene_path("reach_payload"), "pay")
-    check("exit 0 and task done (stable)", rc == 0 and task.get("done") is True, f"rc {rc}")
+    check("exit 0 and task done (stable)", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))
     check("max position error over the whole task <= 15 mm", task.get("max_pos_all_mm", 1e9) <= 15.0,
           f"{task.get('max_pos_all_mm')} mm")
     check("orientation RMS after settling <= 1.5 deg", task.get("rms_ang_deg", 1e9) <= 1.5,
