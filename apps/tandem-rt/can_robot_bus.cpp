@@ -194,8 +194,9 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
   }
   watch(base_->node(), base_missed_, -1);
   const drivers::PlanarOdometry o = base_->odometry();
-  theta_rad_ = o.theta_rad;
-  const double c = std::cos(o.theta_rad), sn = std::sin(o.theta_rad);
+  cos_theta_ = std::cos(o.theta_rad);
+  sin_theta_ = std::sin(o.theta_rad);
+  const double c = cos_theta_, sn = sin_theta_;
   s.q_rad[0] = o.x_m;
   s.q_rad[1] = o.y_m;
   s.q_rad[2] = o.theta_rad;
@@ -233,7 +234,7 @@ IoStatus CanRobotBus::write(const Command& cmd) noexcept {
   base_->node().master().set_enabled(enable);
   drivers::PlanarWrench w;
   if (enable) {
-    const double c = std::cos(theta_rad_), sn = std::sin(theta_rad_);
+    const double c = cos_theta_, sn = sin_theta_;
     w.force_x_N = c * cmd.tau_Nm[0] + sn * cmd.tau_Nm[1];
     w.force_y_N = -sn * cmd.tau_Nm[0] + c * cmd.tau_Nm[1];
     w.moment_z_Nm = cmd.tau_Nm[2];

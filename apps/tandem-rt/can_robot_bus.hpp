@@ -79,7 +79,8 @@ class CanRobotBus final : public Bus {
   std::optional<drivers::FtSensor> ft_;
   std::size_t ft_port_ = 0;
   std::uint32_t timeout_cycles_ = 20;
-  double theta_rad_ = 0.0;  ///< base heading from the last odometry
+  double cos_theta_ = 1.0,
+         sin_theta_ = 0.0;  ///< base heading from the last odometry (write() rotates with it)
   CanIoStats stats_;
   int silent_index_ = -2;  ///< -2 none, -1 base, >= 0 arm drive
 };

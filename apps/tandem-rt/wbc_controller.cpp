@@ -78,23 +78,22 @@ double TaskMetrics::rms_pos_all_m() const noexcept {
 }
 
 WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene)
-    : scene_(scene), model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
+    : model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
   apply_gains(vehicle.gains);
   ft_timeout_cycles_ = vehicle.rt.feedback_timeout_cycles();
   wbc_.emplace(model_, config_);
   // Built (and so validated) now from the nominal posture; rebuilt in place
   // from the measured pose when the drives come up.
-  dynamics::Workspace ws(model_);
+  dynamics::Workspace& ws = ws_start_.emplace(model_);
   if (dynamics::forward_kinematics(model_, ws, config_.q_nominal) != dynamics::Status::kOk)
     throw std::runtime_error(vehicle.file + ": robot.q_nominal: forward kinematics failed");
   const dynamics::Transform T = dynamics::frame_pose(ws, config_.ee);
   try {
-    plan_.emplace(scene_ ? scene_->task : hold_spec(), control::Pose{T.R, T.p});
+    plan_.emplace(scene ? scene->task : hold_spec(), control::Pose{T.R, T.p});
   } catch (const std::exception& e) {
-    throw std::runtime_error((scene_ ? scene_->file : std::string("hold task")) + ": task: " + e.what());
+    throw std::runtime_error((scene ? scene->file : std::string("hold task")) + ": task: " + e.what());
   }
   errors_.emplace(*plan_, config_.dt_s);
-  ws_start_.emplace(model_);
   state_.q = dynamics::VecX::Zero(model_.n);
   state_.qd = dynamics::VecX::Zero(model_.n);
   tau_ = Eigen::VectorXd::Zero(model_.n);

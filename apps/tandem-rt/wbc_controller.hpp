@@ -67,7 +67,6 @@ class WbcController final : public Controller {
   void apply_gains(const GainValues& g) noexcept;
   void measure(const control::TaskStep& step, const control::RobotState& s) noexcept;
 
-  std::optional<SceneFile> scene_;
   dynamics::Model model_;
   control::ControllerConfig config_;
   std::optional<control::WholeBodyController> wbc_;

@@ -257,8 +257,9 @@ void SimVehicle::step_plant() {
   report_.base_travel_m += std::hypot(q1(0) - q(0), q1(1) - q(1));
   for (Eigen::Index i = 3; i < qd1.size(); ++i)
     report_.max_joint_speed = std::max(report_.max_joint_speed, std::abs(qd1(i)));
-  measure_truth();
-  const double f_contact = plant_->contact_wrench_world().tail<3>().norm();
+  const Eigen::Vector3d f_contact_world = plant_->contact_wrench_world().tail<3>();
+  measure_truth(f_contact_world);
+  const double f_contact = f_contact_world.norm();
   if (f_contact > 0.0) {
     ++report_.contact_samples;
     report_.sum_contact_N += f_contact;
@@ -266,7 +267,7 @@ void SimVehicle::step_plant() {
   }
 }
 
-void SimVehicle::measure_truth() {
+void SimVehicle::measure_truth(const Eigen::Vector3d& f_contact_world) {
   if (report_.first_enabled_s < 0.0) return;
   const double t = report_.sim_time_s - report_.first_enabled_s;
   if (t < 0.0 || t >= plan_->duration_s()) return;
@@ -274,7 +275,7 @@ void SimVehicle::measure_truth() {
   const Eigen::Isometry3d T = plant_->T_world_tool();
   const Eigen::Vector3d e = T.translation() - step.target.p_world_m;
   const double e_ang = Eigen::AngleAxisd(step.target.R_world.transpose() * T.rotation()).angle();
-  truth_->add(step, e, e_ang, plant_->contact_wrench_world().tail<3>());
+  truth_->add(step, e, e_ang, f_contact_world);
 }
 
 void SimVehicle::answer_syncs() {

@@ -102,7 +102,7 @@ class SimVehicle {
   std::string ft_name_;
   std::uint8_t ft_seq_ = 0;
   Eigen::VectorXd tau_;
-  void measure_truth();
+  void measure_truth(const Eigen::Vector3d& f_contact_world);
   [[nodiscard]] double brake(Eigen::Index joint, double dq, double dqd);
   SimReport report_;
   bool all_enabled_ = false;
