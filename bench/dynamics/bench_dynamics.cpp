@@ -206,8 +206,16 @@ int main(int argc, char** argv) {
   }
   make_setup("vehicle9", "xr4000_puma560.urdf", "tool");
   make_setup("arm6", "puma560.urdf", "flange");
-  const int reps = quick ? 3 : 9;
-  const double min_time = quick ? 0.02 : 0.1;
+  // Repetitions randomly interleaved across all benchmarks (Google
+  // Benchmark's random interleaving), so a tandem median and the KDL or
+  // MuJoCo median it is divided by sample the same host phases. Run in
+  // registration order they were seconds apart, and a slow phase of this
+  // shared VM on one side moved a ratio by 20 % (docs/performance.md).
+  // A later --benchmark_enable_random_interleaving=false still wins.
+  const int reps = quick ? 3 : 15;
+  const double min_time = quick ? 0.02 : 0.05;
+  static char interleave[] = "--benchmark_enable_random_interleaving=true";
+  rest.insert(rest.begin() + 1, interleave);
   struct Reg {
     const char* name;
     void (*fn)(benchmark::State&, Setup*);

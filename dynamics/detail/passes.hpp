@@ -47,7 +47,8 @@ void jdot_qdot_pass(const Model& model, Workspace& ws, const OpFrame& frame) noe
 
 /// S_i in W at the world origin: [z; o × z] (revolute, axis z through o) or
 /// [0; z] (prismatic), from ws.T_world_body.
-[[nodiscard]] inline Vec6 world_motion_subspace(const Model& model, const Workspace& ws, int i) noexcept {
+[[nodiscard, gnu::always_inline]] inline Vec6 world_motion_subspace(const Model& model, const Workspace& ws,
+                                                                    int i) noexcept {
   const auto k = static_cast<std::size_t>(i);
   const Transform& T = ws.T_world_body[k];
   const Vec3 z = T.R * model.axis[k];

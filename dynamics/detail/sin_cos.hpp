@@ -25,25 +25,18 @@ namespace tandem::dynamics::detail {
   }
   const double k = (x * kTwoOverPi + kRound) - kRound;
   const double r = ((x - k * kP1) - k * kP2) - k * kP3;
-  const double r2 = r * r;
-  // sin r = r Σ (−r²)^j / (2j+1)!, j ≤ 8; cos r = Σ (−r²)^j / (2j)!, j ≤ 8.
-  const double sr =
-      r + r * r2 *
-              (-1.0 / 6 +
-               r2 * (1.0 / 120 +
-                     r2 * (-1.0 / 5040 +
-                           r2 * (1.0 / 362880 +
-                                 r2 * (-1.0 / 39916800 +
-                                       r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0 +
-                                                                        r2 * (1.0 / 355687428096000.0))))))));
-  const double cr =
-      1.0 +
-      r2 * (-0.5 +
-            r2 * (1.0 / 24 + r2 * (-1.0 / 720 +
-                                   r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
-                                                             r2 * (1.0 / 479001600.0 +
-                                                                   r2 * (-1.0 / 87178291200.0 +
-                                                                         r2 * (1.0 / 20922789888000.0))))))));
+  // sin r = r + r z Σ_j s_j z^j, cos r = 1 + z Σ_j c_j z^j (z = r², j ≤ 7,
+  // Taylor), each sum by Estrin's scheme: Horner's 16 dependent multiply-adds
+  // were most of a joint transform's latency (perf); Estrin needs four levels.
+  const double z = r * r, z2 = z * z, z4 = z2 * z2;
+  const double sin_sum = ((-1.0 / 6 + z * (1.0 / 120)) + z2 * (-1.0 / 5040 + z * (1.0 / 362880))) +
+                         z4 * ((-1.0 / 39916800 + z * (1.0 / 6227020800.0)) +
+                               z2 * (-1.0 / 1307674368000.0 + z * (1.0 / 355687428096000.0)));
+  const double cos_sum = ((-0.5 + z * (1.0 / 24)) + z2 * (-1.0 / 720 + z * (1.0 / 40320))) +
+                         z4 * ((-1.0 / 3628800 + z * (1.0 / 479001600.0)) +
+                               z2 * (-1.0 / 87178291200.0 + z * (1.0 / 20922789888000.0)));
+  const double sr = r + r * z * sin_sum;
+  const double cr = 1.0 + z * cos_sum;
   switch (static_cast<std::int64_t>(k) & 3) {
     case 0:
       s = sr, c = cr;
