@@ -8,8 +8,8 @@ tandem_library(apps_common
 # Scene files (config/scenes/): plain data for tandem-sim (sim::SceneSpec) and
 # the task for tandem-rt (control::TaskPlan); MuJoCo is not linked here.
 tandem_library(apps_scene
-  SOURCES common/scene_file.cpp
-  DEPS tandem::apps_common tandem::control)
+  SOURCES common/scene_file.cpp common/task_error_json.cpp
+  DEPS tandem::apps_common tandem::control nlohmann_json::nlohmann_json)
 # LCM glue of tandem-side and tandem-gains (issue 6).
 add_subdirectory(side_common)
 

@@ -416,7 +416,16 @@ drivers::BusLayout parse_vehicle_can(const toml::table& doc, const std::string& 
 
 drivers::BusLayout load_vehicle_can(const VehicleConfig& vehicle) {
   if (!vehicle.doc) throw ConfigError(vehicle.file + ": no parsed document");
-  return parse_vehicle_can(*vehicle.doc, vehicle.file, 1e9 / static_cast<double>(vehicle.rt.period_ns));
+  drivers::BusLayout layout =
+      parse_vehicle_can(*vehicle.doc, vehicle.file, 1e9 / static_cast<double>(vehicle.rt.period_ns));
+  ConfigIssues issues;
+  for (const drivers::LayoutIssue& i : drivers::validate_drive_set(layout)) {
+    const toml::node* at = vehicle.doc->at_path(i.field).node();
+    issues.add(vehicle.file, at != nullptr ? static_cast<std::size_t>(at->source().begin.line) : 0, i.field,
+               i.reason, i.allowed);
+  }
+  issues.throw_if_any();
+  return layout;
 }
 
 void require_bus_load_within_limits(const drivers::BusLayout& layout, const std::string& file) {

@@ -32,8 +32,9 @@ namespace tandem::apps {
 [[nodiscard]] drivers::BusLayout parse_vehicle_can(const toml::table& doc, const std::string& file,
                                                    double cycle_hz);
 
-/// parse_vehicle_can() for a loaded vehicle file, at its control rate.
-/// @throws ConfigError as parse_vehicle_can.
+/// parse_vehicle_can() for a loaded vehicle file, at its control rate, and
+/// the vehicle's drive set (drivers::validate_drive_set).
+/// @throws ConfigError as parse_vehicle_can, or for a missing or extra drive.
 [[nodiscard]] drivers::BusLayout load_vehicle_can(const VehicleConfig& vehicle);
 
 /// set_instance_name() for the buses too: a simulated bus named after the

@@ -33,8 +33,14 @@ struct CanRobotBus::Port {
 
 CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedback_timeout_cycles)
     : timeout_cycles_(feedback_timeout_cycles) {
-  std::array<bool, 6> have_joint{};
-  arms_.reserve(6);
+  // The vehicle file's loader has reported every issue with its file:line;
+  // a layout built otherwise (tests, tools) gets the first one here.
+  if (const auto issues = drivers::validate_layout(layout); !issues.empty()) {
+    throw std::runtime_error(
+        issues.front().field + ": " + issues.front().reason +
+        (issues.front().allowed.empty() ? "" : " (allowed: " + issues.front().allowed + ")"));
+  }
+  arms_.reserve(drivers::kArmJoints);
   for (const drivers::BusConfig& b : layout.buses) {
     auto port = std::make_unique<Port>();
     port->name = b.name;
@@ -52,19 +58,12 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
       const drivers::NodeConfig* n = layout.node(nn);
       if (n == nullptr) throw std::runtime_error("bus " + b.name + ": unknown node " + nn);
       switch (n->kind) {
-        case drivers::NodeKind::kCia402Cst: {
-          if (n->joint < 1 || n->joint > 6 || have_joint[static_cast<std::size_t>(n->joint - 1)])
-            throw std::runtime_error("node " + nn + ": joint " + std::to_string(n->joint) +
-                                     " is out of 1..6 or driven twice");
-          have_joint[static_cast<std::size_t>(n->joint - 1)] = true;
+        case drivers::NodeKind::kCia402Cst:
           arms_.push_back(ArmDrive{drivers::CstDrive(n->pdo, n->scaling), pi,
-                                   static_cast<std::size_t>(2 + n->joint), 0, nn, n->heartbeat_period_ms});
+                                   drivers::q_index_of_arm_joint(n->joint), 0, nn, n->heartbeat_period_ms});
           ++rpdos;
           break;
-        }
         case drivers::NodeKind::kBaseDrive:
-          if (base_)
-            throw std::runtime_error("node " + nn + ": a second base drive (" + base_name_ + " is one)");
           base_.emplace(n->pdo);
           base_port_ = pi;
           base_name_ = nn;
@@ -72,7 +71,6 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
           ++rpdos;
           break;
         case drivers::NodeKind::kFtSensor:
-          if (ft_) throw std::runtime_error("node " + nn + ": a second F/T sensor");
           ft_.emplace(n->ft);
           ft_port_ = pi;
           break;
@@ -84,10 +82,6 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
     }
     ports_.push_back(std::move(port));
   }
-  for (std::size_t j = 0; j < have_joint.size(); ++j) {
-    if (!have_joint[j]) throw std::runtime_error("no drive for arm joint " + std::to_string(j + 1));
-  }
-  if (!base_) throw std::runtime_error("no base_drive node in the vehicle file");
 }
 
 CanRobotBus::~CanRobotBus() = default;

@@ -1,13 +1,13 @@
 #include "apps/tandem-rt/task_report.hpp"
 
+#include "apps/common/task_error_json.hpp"
+
 #include <cstdio>
-#include <numbers>
 
 namespace tandem::apps {
 
 nlohmann::json task_json(const std::string& scene, const WbcController& ctl, const CanIoStats& can) {
   const TaskMetrics& m = ctl.metrics();
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   nlohmann::json j;
   j["scene"] = scene;
   j["task_time_s"] = m.task_time_s;
@@ -15,16 +15,9 @@ nlohmann::json task_json(const std::string& scene, const WbcController& ctl, con
   j["cycles"] = m.cycles;
   const control::TaskErrorStats& w = m.window;
   j["measured_samples"] = w.samples;
-  j["rms_pos_mm"] = w.rms_pos_m() * 1e3;
-  j["max_pos_mm"] = w.max_pos_m * 1e3;
-  j["rms_ang_deg"] = w.rms_ang_rad() * kDeg;
-  j["max_ang_deg"] = w.max_ang_rad * kDeg;
+  put_task_errors(w, j);
   j["rms_pos_all_mm"] = m.rms_pos_all_m() * 1e3;
   j["max_pos_all_mm"] = m.max_pos_all_m * 1e3;
-  j["force_samples"] = w.force_samples;
-  j["rms_force_err_N"] = w.rms_force_err_N();
-  j["max_force_err_N"] = w.max_force_err_N;
-  j["mean_force_N"] = w.mean_force_N();
   j["base_travel_m"] = m.base_travel_m;
   j["sigma_samples"] = m.sigma_samples;
   j["sigma_violations"] = m.sigma_violations;

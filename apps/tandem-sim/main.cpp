@@ -18,6 +18,7 @@
 
 #include "apps/common/config_error.hpp"
 #include "apps/common/scene_file.hpp"
+#include "apps/common/task_error_json.hpp"
 #include "apps/common/vehicle_can.hpp"
 #include "apps/common/vehicle_config.hpp"
 #include "apps/tandem-sim/sim_vehicle.hpp"
@@ -160,14 +161,8 @@ int main(int argc, char** argv) {
                        {"max_joint_speed_rad_s", r.max_joint_speed},
                        {"max_loop_gap_ms", r.max_loop_gap_ms},
                        {"loop_gaps_over_10ms", r.loop_gaps_over_10ms}};
-      j["truth"] = {{"samples", t.samples},
-                    {"rms_pos_mm", t.rms_pos_m() * 1e3},
-                    {"max_pos_mm", t.max_pos_m * 1e3},
-                    {"rms_ang_deg", t.rms_ang_rad() * kDeg},
-                    {"max_ang_deg", t.max_ang_rad * kDeg},
-                    {"rms_force_err_N", t.rms_force_err_N()},
-                    {"max_force_err_N", t.max_force_err_N},
-                    {"mean_force_N", t.mean_force_N()}};
+      j["truth"] = {{"samples", t.samples}};
+      tandem::apps::put_task_errors(t, j["truth"]);
       std::ofstream(report_json) << j.dump(2) << "\n";
     }
     return 0;

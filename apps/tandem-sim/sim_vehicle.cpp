@@ -113,7 +113,7 @@ SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& l
                                                 false,
                                                 {},
                                                 {}});
-      d->joint = d->base ? 0 : static_cast<std::size_t>(2 + n->joint);
+      d->joint = d->base ? 0 : drivers::q_index_of_arm_joint(n->joint);
       drives_.push_back(std::move(d));
     }
     buses_.push_back(std::move(bus));

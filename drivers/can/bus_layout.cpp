@@ -220,7 +220,10 @@ std::vector<LayoutIssue> validate_layout(const BusLayout& layout) {
   }
   std::map<int, std::string> drive_of_joint;
   for (const NodeConfig& n : layout.nodes) {
-    if (n.kind == NodeKind::kCia402Cst && n.joint != 0) {
+    if (n.kind == NodeKind::kCia402Cst && (n.joint < 1 || n.joint > kArmJoints)) {
+      issues.push_back({"nodes." + n.name + ".joint", "out of range: " + std::to_string(n.joint),
+                        "1.." + std::to_string(kArmJoints)});
+    } else if (n.kind == NodeKind::kCia402Cst) {
       if (auto [it, fresh] = drive_of_joint.emplace(n.joint, n.name); !fresh) {
         issues.push_back({"nodes." + n.name + ".joint",
                           "joint " + std::to_string(n.joint) + " is also driven by " + it->second,
@@ -239,6 +242,36 @@ std::vector<LayoutIssue> validate_layout(const BusLayout& layout) {
         issues.push_back({p + ".torque_constant_Nm_A", "must be positive", "> 0"});
       if (!(s.rated_torque_Nm > 0)) issues.push_back({p + ".rated_torque_Nm", "must be positive", "> 0"});
     }
+  }
+  return issues;
+}
+
+std::vector<LayoutIssue> validate_drive_set(const BusLayout& layout) {
+  std::vector<LayoutIssue> issues;
+  std::set<int> driven;
+  std::vector<std::string> base_drives, ft_sensors;
+  for (const NodeConfig& n : layout.nodes) {
+    if (n.kind == NodeKind::kCia402Cst) driven.insert(n.joint);
+    if (n.kind == NodeKind::kBaseDrive) base_drives.push_back(n.name);
+    if (n.kind == NodeKind::kFtSensor) ft_sensors.push_back(n.name);
+  }
+  for (int j = 1; j <= kArmJoints; ++j) {
+    if (driven.count(j) == 0) {
+      issues.push_back({"nodes", "no drive for arm joint " + std::to_string(j),
+                        "one cia402_cst node with joint = " + std::to_string(j)});
+    }
+  }
+  if (base_drives.size() != 1) {
+    std::string names;
+    for (const std::string& b : base_drives) names += (names.empty() ? "" : ", ") + b;
+    issues.push_back(
+        {"nodes",
+         std::to_string(base_drives.size()) + " base drives" + (names.empty() ? "" : " (" + names + ")"),
+         "exactly one base_drive node"});
+  }
+  if (ft_sensors.size() > 1) {
+    issues.push_back({"nodes." + ft_sensors[1], "a second F/T sensor (" + ft_sensors[0] + " is one)",
+                      "at most one ft_sensor node"});
   }
   return issues;
 }

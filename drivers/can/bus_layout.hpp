@@ -2,6 +2,7 @@
 // The vehicle's buses and nodes as plain data (filled from the vehicle file
 // by apps/common/vehicle_can.cpp), and the pure check of their consistency.
 // Configuration time only: strings and vectors are fine here.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,6 +12,14 @@
 #include "drivers/motor/drive_scaling.hpp"
 
 namespace tandem::drivers {
+
+/// The vehicle these layouts describe: a planar base (q0..q2 = x, y, θ)
+/// carrying a 6-joint arm (q3..q8).
+inline constexpr int kArmJoints = 6;
+/// Index in q of arm joint `joint` (1..kArmJoints).
+[[nodiscard]] constexpr std::size_t q_index_of_arm_joint(int joint) noexcept {
+  return static_cast<std::size_t>(2 + joint);
+}
 
 struct BusConfig {
   std::string name;
@@ -30,7 +39,7 @@ struct NodeConfig {
   std::string name;
   NodeKind kind = NodeKind::kCia402Cst;
   std::uint8_t node_id = 1;                 ///< CANopen node id (drives)
-  int joint = 0;                            ///< arm drives: arm joint 1..6 it moves
+  int joint = 0;                            ///< arm drives: arm joint 1..kArmJoints it moves
   Cia402NodeConfig pdo;                     ///< drives: PDO mapping, heartbeat consumer time
   DriveScaling scaling;                     ///< arm drives
   std::uint32_t heartbeat_period_ms = 100;  ///< producer heartbeat time of the node
@@ -57,7 +66,13 @@ struct LayoutIssue {
 /// Checks: bitrates in range, nodes referenced by a bus exist and are on
 /// exactly one bus, node ids unique per bus, no COB-ID used twice on a bus
 /// (PDOs, SYNC, NMT, EMCY, SDO, heartbeat, F/T), PDO entries do not overlap,
-/// fit the frame and carry the objects the node needs.
+/// fit the frame and carry the objects the node needs, arm drives name a
+/// joint in 1..kArmJoints and no joint has two.
 [[nodiscard]] std::vector<LayoutIssue> validate_layout(const BusLayout& layout);
+
+/// The vehicle's drive set: a drive for every arm joint 1..kArmJoints, one
+/// base drive, at most one F/T sensor. Apart from validate_layout, which a
+/// partial layout (a test rig, one bus of several) passes.
+[[nodiscard]] std::vector<LayoutIssue> validate_drive_set(const BusLayout& layout);
 
 }  // namespace tandem::drivers

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -133,6 +137,39 @@ TEST(VehicleCan, ShippedVehiclesPassTheLoadCheck) {
     EXPECT_EQ(l.nodes.size(), 8U) << f;
     EXPECT_NO_THROW(require_bus_load_within_limits(l, f)) << f;
   }
+}
+
+TEST(VehicleCan, VehicleWithoutAllDrivesIsRefusedAtLoad) {
+  // romeo.toml without arm drive j4: a consistent bus layout, but not the vehicle.
+  std::ifstream in("config/vehicles/romeo.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string t = text.str();
+  const std::size_t from = t.find("[nodes.j4]\n"), to = t.find("[nodes.j5]\n");
+  ASSERT_TRUE(from != std::string::npos && to != std::string::npos && from < to);
+  t.erase(from, to - from);
+  const std::string list = R"(nodes = ["j4", "j5", "j6", "wrist_ft"])";
+  const std::size_t at = t.find(list);
+  ASSERT_NE(at, std::string::npos);
+  t.replace(at, list.size(), R"(nodes = ["j5", "j6", "wrist_ft"])");
+  const std::string urdf = R"("../robots/xr4000_puma560.urdf")";
+  const std::size_t u = t.find(urdf);
+  ASSERT_NE(u, std::string::npos);
+  t.replace(u, urdf.size(),
+            "\"" + std::filesystem::absolute("config/robots/xr4000_puma560.urdf").string() + "\"");
+  const std::string path = ::testing::TempDir() + "drive_set_" + std::to_string(::getpid()) + ".toml";
+  std::ofstream(path) << t;
+  try {
+    (void)load_vehicle_can(load_vehicle(path));
+    ADD_FAILURE() << "a vehicle without a drive for joint 4 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find(
+            path + ":110: nodes: no drive for arm joint 4 (allowed: one cia402_cst node with joint = 4)"),
+        std::string::npos)
+        << e.what();
+  }
+  std::remove(path.c_str());
 }
 
 TEST(VehicleCan, InstanceNameRenamesTheVehiclesSimulatedBusesOnly) {

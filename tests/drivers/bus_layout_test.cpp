@@ -14,6 +14,7 @@ NodeConfig arm_drive(const std::string& name, std::uint8_t id) {
   n.name = name;
   n.kind = NodeKind::kCia402Cst;
   n.node_id = id;
+  n.joint = id;
   n.pdo = default_cst_drive_config(id, false);
   return n;
 }
@@ -62,6 +63,39 @@ std::string dump(const std::vector<LayoutIssue>& v) {
 TEST(BusLayout, DefaultLayoutIsValid) {
   const auto issues = validate_layout(one_classical_bus());
   EXPECT_TRUE(issues.empty()) << dump(issues);
+}
+
+TEST(BusLayout, ArmJointOutOfRangeOrDrivenTwice) {
+  BusLayout l = one_classical_bus();
+  l.nodes[0].joint = 7;
+  l.nodes[2].joint = 2;  // j3 on j2's joint
+  const auto v = validate_layout(l);
+  EXPECT_TRUE(has_issue(v, "nodes.j1.joint", "out of range: 7")) << dump(v);
+  EXPECT_TRUE(has_issue(v, "nodes.j3.joint", "joint 2 is also driven by j2")) << dump(v);
+}
+
+TEST(BusLayout, DriveSetOfTheDefaultLayoutIsComplete) {
+  const auto v = validate_drive_set(one_classical_bus());
+  EXPECT_TRUE(v.empty()) << dump(v);
+}
+
+TEST(BusLayout, DriveSetMissingJointBaseOrExtraSensor) {
+  BusLayout l = one_classical_bus();
+  l.nodes.erase(l.nodes.begin() + 4);  // j5
+  l.nodes.erase(l.nodes.begin() + 5);  // base (now at 5)
+  NodeConfig ft2 = l.nodes.back();
+  ft2.name = "ft2";
+  l.nodes.push_back(ft2);
+  const auto v = validate_drive_set(l);
+  ASSERT_EQ(v.size(), 3U) << dump(v);
+  EXPECT_TRUE(has_issue(v, "nodes", "no drive for arm joint 5")) << dump(v);
+  EXPECT_TRUE(has_issue(v, "nodes", "0 base drives")) << dump(v);
+  EXPECT_TRUE(has_issue(v, "nodes.ft2", "a second F/T sensor (ft is one)")) << dump(v);
+  // validate_layout is about the buses: a partial set passes it.
+  l = one_classical_bus();
+  l.nodes.erase(l.nodes.begin() + 4);
+  l.buses[0].nodes.erase(l.buses[0].nodes.begin() + 4);
+  EXPECT_TRUE(validate_layout(l).empty()) << dump(validate_layout(l));
 }
 
 TEST(BusLayout, UnknownNode) {

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "apps/common/scene_file.hpp"
+#include "control/task_error.hpp"
 #include "control/task_plan.hpp"
 #include "control/trajectory.hpp"
 #include "control/whole_body_controller.hpp"
@@ -34,7 +35,8 @@ control::ControllerConfig make_config(const dynamics::Model& model) {
 }
 
 struct WipeResult {
-  double rms_plane_m = 0, max_plane_m = 0, rms_force_err_N = 0, mean_force_N = 0, base_travel_m = 0;
+  control::TaskErrorStats wipe;  // in-plane position and normal force error while wiping
+  double base_travel_m = 0;
   double max_posture = 0;
   double rms_sensed_err_N = 0, rms_window_err_N = 0;
   int windows = 0;
@@ -73,6 +75,9 @@ WipeResult run_wipe(const std::string& scene_file) {
   const control::TaskPlan plan(sc.task, control::Pose{T0.R, T0.p});
   const control::WipeSpec& w = sc.task.wipe;
   const double force_N = w.force_N;
+  // The in-plane and force statistics tandem-rt reports (the controller's
+  // pose error here, with the plant's contact force).
+  control::TaskErrorAccumulator errors(plan, 1e-3);
   const Vec6 w_dir = (Vec6() << 0, 0, 0, w.stroke_dir).finished();
 
   WipeResult r;
@@ -105,14 +110,9 @@ WipeResult run_wipe(const std::string& scene_file) {
     const Eigen::Vector2d base = s.q.head<2>();
     r.base_travel_m += (base - base_prev).norm();
     base_prev = base;
-    if (step.phase == control::TaskPhase::kWipe) {
-      const Eigen::Vector3d e = out.pose_error.tail<3>();
-      const double e_plane = (e - e.dot(w.push_dir) * w.push_dir).norm();
-      r.rms_plane_m += e_plane * e_plane;
-      r.max_plane_m = std::max(r.max_plane_m, e_plane);
-      const double f_n = plant.contact_wrench_world().tail<3>().dot(w.push_dir);
-      r.rms_force_err_N += (f_n - force_N) * (f_n - force_N);
-      r.mean_force_N += f_n;
+    const Eigen::Vector3d f_contact = plant.contact_wrench_world().tail<3>();
+    if (errors.add(step, out.pose_error.tail<3>(), 0.0, f_contact)) {
+      const double f_n = f_contact.dot(w.push_dir);
       const double fs = out.wrench_at_P.tail<3>().dot(w.push_dir);
       r.rms_sensed_err_N += (fs - force_N) * (fs - force_N);
       win_sum += f_n;
@@ -128,9 +128,7 @@ WipeResult run_wipe(const std::string& scene_file) {
       ++r.samples;
     }
   }
-  r.rms_plane_m = std::sqrt(r.rms_plane_m / r.samples);
-  r.rms_force_err_N = std::sqrt(r.rms_force_err_N / r.samples);
-  r.mean_force_N /= r.samples;
+  r.wipe = errors.stats();
   r.rms_sensed_err_N = std::sqrt(r.rms_sensed_err_N / r.samples);
   r.rms_window_err_N = std::sqrt(r.rms_window_err_N / r.windows);
   std::printf("%s: sensed rms err %.3f N, 10 ms-mean contact rms err %.3f N\n", sc.name.c_str(),
@@ -138,14 +136,15 @@ WipeResult run_wipe(const std::string& scene_file) {
   std::printf(
       "%s: plane rms %.3f mm max %.3f mm, force rms err %.3f N (mean %.3f N), base travel %.3f m, "
       "posture max %.3f rad, sigma violations %d/%d\n",
-      sc.name.c_str(), r.rms_plane_m * 1e3, r.max_plane_m * 1e3, r.rms_force_err_N, r.mean_force_N,
-      r.base_travel_m, r.max_posture, r.sigma_violations, r.samples);
+      sc.name.c_str(), r.wipe.rms_pos_m() * 1e3, r.wipe.max_pos_m * 1e3, r.wipe.rms_force_err_N(),
+      r.wipe.mean_force_N(), r.base_travel_m, r.max_posture, r.sigma_violations, r.samples);
   return r;
 }
 
 void expect_issue7_thresholds(const WipeResult& r) {
-  EXPECT_LE(r.rms_plane_m, 2e-3);
-  EXPECT_LE(r.rms_force_err_N, 1.0);
+  EXPECT_LE(r.wipe.rms_pos_m(), 2e-3);
+  EXPECT_LE(r.wipe.rms_force_err_N(), 1.0);
+  EXPECT_EQ(r.wipe.force_samples, static_cast<std::uint64_t>(r.samples));
   EXPECT_GE(r.base_travel_m, 0.5);
   EXPECT_EQ(r.sigma_violations, 0);
   EXPECT_GT(r.samples, 10000);
