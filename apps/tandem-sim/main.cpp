@@ -1,12 +1,7 @@
 // tandem-sim: the simulated vehicle (MuJoCo plant + CiA 402 drives, base
 // drive and F/T sensor) on the simulated CAN buses of a vehicle file, so
 // tandem-rt drives it exactly as it drives the real one (docs/sim.md).
-#include <sched.h>
 #include <signal.h>
-#include <sys/mman.h>
-
-#include <cerrno>
-#include <cstring>
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -22,6 +17,7 @@
 #include "apps/common/vehicle_can.hpp"
 #include "apps/common/vehicle_config.hpp"
 #include "apps/tandem-sim/sim_vehicle.hpp"
+#include "rt/rt_thread.hpp"
 #include "sim/mujoco_model.hpp"
 
 namespace {
@@ -100,22 +96,24 @@ int main(int argc, char** argv) {
       return 2;
     }
     SimVehicle sim(vehicle, layout, scene, opt);
-    if (core >= 0) {
-      cpu_set_t set;
-      CPU_ZERO(&set);
-      CPU_SET(static_cast<std::size_t>(core), &set);
-      if (::sched_setaffinity(0, sizeof set, &set) != 0)
-        std::fprintf(stderr, "tandem-sim: WARNING: cannot pin to core %d: %s\n", core, std::strerror(errno));
-    }
-    if (rt_priority > 0) {
-      sched_param sp{};
-      sp.sched_priority = rt_priority;
-      if (::sched_setscheduler(0, SCHED_FIFO, &sp) != 0 || ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-        std::fprintf(
-            stderr,
-            "tandem-sim: WARNING: no SCHED_FIFO %d / mlockall (%s): the simulated drives may answer late "
-            "under load and trip tandem-rt's feedback watchdog\n",
-            rt_priority, std::strerror(errno));
+    // The plant loop is this (main) thread: the same process and thread setup
+    // as tandem-rt's control thread, best effort (a simulator without the
+    // rights still runs, and says what it lacks).
+    tandem::rt::RtSetup rt_setup;
+    rt_setup.core = core;
+    rt_setup.priority = rt_priority;
+    rt_setup.policy = tandem::rt::RightsPolicy::kBestEffort;
+    rt_setup.lock_memory = rt_priority > 0;  // with SCHED_FIFO a page fault would stall the drives
+    tandem::rt::ProcessRt process_rt;        // kept for the whole run
+    if (core >= 0 || rt_priority > 0) {
+      tandem::rt::RtReport rt_report;
+      process_rt.apply(rt_setup, rt_report);
+      tandem::rt::configure_current_thread(rt_setup, rt_report);
+      std::printf("tandem-sim: plant loop: %s\n", rt_report.summary().c_str());
+      if (!rt_report.complete())
+        std::fprintf(stderr,
+                     "tandem-sim: WARNING: real-time setup incomplete: the simulated drives may answer late "
+                     "under load and trip tandem-rt's feedback watchdog\n");
     }
     struct sigaction sa {};
     sa.sa_handler = on_signal;

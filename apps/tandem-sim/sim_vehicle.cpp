@@ -8,6 +8,7 @@
 #include <mujoco/mujoco.h>
 #include <Eigen/Geometry>
 
+#include "control/orientation_error.hpp"
 #include "drivers/motor/canopen.hpp"
 #include "drivers/motor/cst_drive.hpp"
 #include "drivers/motor/drive_scaling.hpp"
@@ -274,7 +275,9 @@ void SimVehicle::measure_truth(const Eigen::Vector3d& f_contact_world) {
   const control::TaskStep step = plan_->evaluate(t);
   const Eigen::Isometry3d T = plant_->T_world_tool();
   const Eigen::Vector3d e = T.translation() - step.target.p_world_m;
-  const double e_ang = Eigen::AngleAxisd(step.target.R_world.transpose() * T.rotation()).angle();
+  // The controller's own error measure (control::orientation_error), so the
+  // ground truth and the task report's angles are the same quantity.
+  const double e_ang = control::orientation_error(step.target.R_world, T.rotation()).norm();
   truth_->add(step, e, e_ang, f_contact_world);
 }
 
