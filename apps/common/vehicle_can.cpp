@@ -421,8 +421,7 @@ drivers::BusLayout load_vehicle_can(const VehicleConfig& vehicle) {
   ConfigIssues issues;
   for (const drivers::LayoutIssue& i : drivers::validate_drive_set(layout)) {
     const toml::node* at = vehicle.doc->at_path(i.field).node();
-    issues.add(vehicle.file, at != nullptr ? static_cast<std::size_t>(at->source().begin.line) : 0, i.field,
-               i.reason, i.allowed);
+    issues.add(vehicle.file, at != nullptr ? schema::line_of(*at) : 0, i.field, i.reason, i.allowed);
   }
   issues.throw_if_any();
   return layout;

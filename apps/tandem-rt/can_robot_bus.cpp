@@ -4,6 +4,7 @@
 #include <ctime>
 #include <stdexcept>
 
+#include "apps/common/config_error.hpp"
 #include "drivers/motor/canopen.hpp"
 #include "drivers/motor/sdo_client.hpp"
 #include "rt/periodic_clock.hpp"
@@ -34,12 +35,13 @@ struct CanRobotBus::Port {
 CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedback_timeout_cycles)
     : timeout_cycles_(feedback_timeout_cycles) {
   // The vehicle file's loader has reported every issue with its file:line;
-  // a layout built otherwise (tests, tools) gets the first one here.
-  if (const auto issues = drivers::validate_layout(layout); !issues.empty()) {
-    throw std::runtime_error(
-        issues.front().field + ": " + issues.front().reason +
-        (issues.front().allowed.empty() ? "" : " (allowed: " + issues.front().allowed + ")"));
+  // a layout built otherwise (tests, tools) is checked the same way here.
+  ConfigIssues issues;
+  for (const auto check : {drivers::validate_layout, drivers::validate_drive_set}) {
+    for (const drivers::LayoutIssue& i : check(layout))
+      issues.add("bus layout", 0, i.field, i.reason, i.allowed);
   }
+  issues.throw_if_any();
   arms_.reserve(drivers::kArmJoints);
   for (const drivers::BusConfig& b : layout.buses) {
     auto port = std::make_unique<Port>();
@@ -55,8 +57,7 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
     const std::size_t pi = ports_.size();
     std::size_t rpdos = 0;
     for (const std::string& nn : b.nodes) {
-      const drivers::NodeConfig* n = layout.node(nn);
-      if (n == nullptr) throw std::runtime_error("bus " + b.name + ": unknown node " + nn);
+      const drivers::NodeConfig* n = layout.node(nn);  // exists: validate_layout
       switch (n->kind) {
         case drivers::NodeKind::kCia402Cst:
           arms_.push_back(ArmDrive{drivers::CstDrive(n->pdo, n->scaling), pi,

@@ -102,7 +102,6 @@ int main(int argc, char** argv) {
     tandem::rt::RtSetup rt_setup;
     rt_setup.core = core;
     rt_setup.priority = rt_priority;
-    rt_setup.policy = tandem::rt::RightsPolicy::kBestEffort;
     rt_setup.lock_memory = rt_priority > 0;  // with SCHED_FIFO a page fault would stall the drives
     tandem::rt::ProcessRt process_rt;        // kept for the whole run
     if (core >= 0 || rt_priority > 0) {

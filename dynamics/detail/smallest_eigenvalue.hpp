@@ -2,7 +2,7 @@
 // Smallest eigenvalue of a small symmetric positive definite matrix, without
 // the full eigen-decomposition (which costs about 1.5 µs for 6×6 with Eigen):
 // Householder reduction to tridiagonal form, then Laguerre's method on the
-// characteristic polynomial from a lower bound. For a polynomial with only
+// characteristic polynomial from λ = 0 (a lower bound of an SPD matrix). For a polynomial with only
 // real roots it climbs monotonically from the left to the smallest root, so
 // no bracketing is needed; a cluster of roots slows it, hence the iteration
 // cap. Also the Sturm count of eigenvalues below a bound. Not a public API.
@@ -55,7 +55,8 @@ void tridiagonalize(Eigen::Matrix<double, N, N> M, Eigen::Matrix<double, N, 1>& 
 }
 
 /// Smallest eigenvalue of the symmetric positive definite tridiagonal (d, e),
-/// given a lower bound 0 <= lower <= λ_min (0 works). Laguerre's method on
+/// from λ = 0 (a tighter start saved one step and cost more to find, see
+/// docs/performance.md). Laguerre's method on
 /// the characteristic polynomial p(λ) = det(T − λI), whose value and first
 /// two derivatives the three-term recurrence gives: for a polynomial with
 /// only real roots it climbs monotonically from the left to the smallest
@@ -63,10 +64,9 @@ void tridiagonalize(Eigen::Matrix<double, N, N> M, Eigen::Matrix<double, N, 1>& 
 /// matrices where Newton took 3–22 (measured). At most 32 steps.
 template <int N>
 [[nodiscard]] double smallest_eigenvalue_tridiagonal(const Eigen::Matrix<double, N, 1>& d,
-                                                     const Eigen::Matrix<double, N, 1>& e,
-                                                     double lower) noexcept {
+                                                     const Eigen::Matrix<double, N, 1>& e) noexcept {
   constexpr double n = N;
-  double lambda = lower;
+  double lambda = 0.0;
   for (int it = 0; it < 32; ++it) {
     // p_k = (d_k − λ) p_{k−1} − e²_{k−1} p_{k−2}, differentiated twice in λ.
     double p0 = 1.0, p1 = d[0] - lambda, dp0 = 0.0, dp1 = -1.0, ddp0 = 0.0, ddp1 = 0.0;
@@ -113,13 +113,12 @@ template <int N>
   return count;
 }
 
-/// Smallest eigenvalue of the symmetric positive definite M, given a lower
-/// bound 0 <= lower <= λ_min (e.g. 1 / trace(M⁻¹), or 0).
+/// Smallest eigenvalue of the symmetric positive definite M.
 template <int N>
-[[nodiscard]] double smallest_eigenvalue(const Eigen::Matrix<double, N, N>& M, double lower) noexcept {
+[[nodiscard]] double smallest_eigenvalue(const Eigen::Matrix<double, N, N>& M) noexcept {
   Eigen::Matrix<double, N, 1> d, e;
   tridiagonalize<N>(M, d, e);
-  return smallest_eigenvalue_tridiagonal<N>(d, e, lower);
+  return smallest_eigenvalue_tridiagonal<N>(d, e);
 }
 
 }  // namespace tandem::dynamics::detail

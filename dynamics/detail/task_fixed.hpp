@@ -24,6 +24,14 @@ template <int M>
   return true;
 }
 
+/// t.m_k when only its smallest entry m is known (the paths that skip the
+/// full spectrum): m, then NaN.
+template <int M>
+void set_smallest_only(TaskSpace& t, double m) noexcept {
+  t.m_k.setConstant(M, std::numeric_limits<double>::quiet_NaN());
+  t.m_k[0] = m;
+}
+
 /// Unit eigenvector x of the symmetric positive definite Ms for its smallest
 /// eigenvalue m1 (m1 < the next one, which the caller checked with a Sturm
 /// count), by inverse iteration with the shift just below m1, where Ms − σI
@@ -43,17 +51,12 @@ template <int M>
   for (int i = 0; i < M; ++i) x[i] = 1.0 + 0.1 * i;  // generic start: not orthogonal to any axis
   x.normalize();
   for (int it = 0; it < 4; ++it) {
-    // x ← (L Lᵀ)⁻¹ x: forward then back substitution.
-    for (int r = 0; r < M; ++r) {
-      double v = x[r];
-      for (int k = 0; k < r; ++k) v -= L(r, k) * x[k];
-      x[r] = v * inv_diag[r];
-    }
-    for (int r = M - 1; r >= 0; --r) {
-      double v = x[r];
-      for (int k = r + 1; k < M; ++k) v -= L(k, r) * x[k];
-      x[r] = v * inv_diag[r];
-    }
+    // x ← (L Lᵀ)⁻¹ x: forward then back substitution, on x as a 1×M row.
+    const Eigen::Matrix<double, 1, M> xt = x.transpose();
+    Eigen::Matrix<double, 1, M> z, y;
+    solve_lower_right<M, 1>(L, inv_diag, xt, z);
+    solve_lower_transpose_right<M, 1>(L, inv_diag, z, y);
+    x = y.transpose();
     x.normalize();
     const VecM Mx = Ms * x;
     rho = x.dot(Mx);
@@ -77,12 +80,11 @@ template <int M>
 void scaled_inverse(TaskSpace& t, const SquareN<M>& Ms, double eps, SquareN<M>& Lambda_s) noexcept {
   Eigen::Matrix<double, M, 1> d, e;
   tridiagonalize<M>(Ms, d, e);
-  t.m_min = smallest_eigenvalue_tridiagonal<M>(d, e, 0.0);
+  t.m_min = smallest_eigenvalue_tridiagonal<M>(d, e);
   t.damped = t.m_min < eps;
   if (!t.damped) {
     if (inverse_spd<M>(Ms, Lambda_s)) {
-      t.m_k.setConstant(M, std::numeric_limits<double>::quiet_NaN());  // not computed on this path
-      t.m_k[0] = t.m_min;
+      set_smallest_only<M>(t, t.m_min);
       return;
     }
   } else if (t.m_min > 0.0 && eigenvalues_below<M>(d, e, eps) == 1) {
@@ -94,8 +96,7 @@ void scaled_inverse(TaskSpace& t, const SquareN<M>& Ms, double eps, SquareN<M>& 
       if (inverse_spd<M>(Md, Lambda_s)) {
         Lambda_s.noalias() += ((damped_inverse(m1, eps) - 1.0 / eps) * u) * u.transpose();
         t.m_min = m1;
-        t.m_k.setConstant(M, std::numeric_limits<double>::quiet_NaN());
-        t.m_k[0] = m1;
+        set_smallest_only<M>(t, m1);
         t.U.setConstant(M, M, std::numeric_limits<double>::quiet_NaN());
         // Element-wise: GCC 12 with AVX-512 (native preset) misreads the block
         // assignment's guarded 8-wide packet as an out-of-bounds read of u.
@@ -183,7 +184,7 @@ template <int N, int M>
 
 /// arm_inverse_inertia() for an arm of NA joints (the last NA of A) and an
 /// M-row task: Λ_m⁻¹ = J_m A_m⁻¹ J_mᵀ, M_scaled and m_min (no spectrum: σ_w
-/// needs M_scaled only; Laguerre starts from the lower bound 0).
+/// needs M_scaled only).
 template <int NA, int M>
 [[nodiscard]] Status arm_inverse_inertia_fixed(const MatX& A, const MatTX& J_task, double length_scale_m,
                                                TaskSpace& out) noexcept {
@@ -193,9 +194,8 @@ template <int NA, int M>
     return Status::kNotPositiveDefinite;
   out.Lambda_inv = ii.Lambda_inv;
   out.M_scaled = ii.Ms;
-  out.m_min = smallest_eigenvalue<M>(ii.Ms, 0.0);
-  out.m_k.setConstant(M, std::numeric_limits<double>::quiet_NaN());  // not computed on this path
-  out.m_k[0] = out.m_min;
+  out.m_min = smallest_eigenvalue<M>(ii.Ms);
+  set_smallest_only<M>(out, out.m_min);
   return Status::kOk;
 }
 

@@ -69,7 +69,7 @@ TEST(Spectrum, SturmCountAndNewtonMatchEigen) {
     const Eigen::SelfAdjointEigenSolver<Mat6d> es(M);
     Eigen::Matrix<double, 6, 1> d, e;
     detail::tridiagonalize<6>(M, d, e);
-    const double lmin = detail::smallest_eigenvalue_tridiagonal<6>(d, e, 0.0);
+    const double lmin = detail::smallest_eigenvalue_tridiagonal<6>(d, e);
     EXPECT_NEAR(lmin, es.eigenvalues()[0], 1e-13 * es.eigenvalues()[5]) << t;
     for (const double x : {1e-6, 1e-3, 0.5, 10.0}) {
       int below = 0;

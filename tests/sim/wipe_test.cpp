@@ -77,11 +77,11 @@ WipeResult run_wipe(const std::string& scene_file) {
   const double force_N = w.force_N;
   // The in-plane and force statistics tandem-rt reports (the controller's
   // pose error here, with the plant's contact force).
-  control::TaskErrorAccumulator errors(plan, 1e-3);
+  const double dt = 1e-3;
+  control::TaskErrorAccumulator errors(plan, dt);
   const Vec6 w_dir = (Vec6() << 0, 0, 0, w.stroke_dir).finished();
 
   WipeResult r;
-  const double dt = 1e-3;
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(9);
   control::RobotState s;
   const Eigen::Vector2d base0 = plant.q().head<2>();
