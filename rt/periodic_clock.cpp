@@ -23,6 +23,7 @@ std::int64_t monotonic_ns() noexcept {
 
 void PeriodicClock::start() noexcept {
   deadline_ns_ = monotonic_ns();  // wait() adds the first period
+  origin_ns_ = deadline_ns_;
   cycle_ = 0;
 }
 

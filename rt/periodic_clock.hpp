@@ -74,6 +74,11 @@ class PeriodicClock {
   [[nodiscard]] std::int64_t period_ns() const noexcept { return period_ns_; }
   [[nodiscard]] std::uint64_t overruns() const noexcept { return counter_.overruns(); }
   [[nodiscard]] std::uint64_t skipped_periods() const noexcept { return counter_.skipped_periods(); }
+  /// Grid periods from start() to the last deadline woken for: every one of
+  /// them either ran a cycle or was counted as skipped.
+  [[nodiscard]] std::uint64_t grid_periods() const noexcept {
+    return static_cast<std::uint64_t>((deadline_ns_ - origin_ns_) / period_ns_);
+  }
   [[nodiscard]] int consecutive_overruns() const noexcept { return counter_.consecutive(); }
   [[nodiscard]] bool overrun_fault() const noexcept { return counter_.fault(); }
 
@@ -81,6 +86,7 @@ class PeriodicClock {
   std::int64_t period_ns_;
   OverrunCounter counter_;
   std::int64_t deadline_ns_ = 0;
+  std::int64_t origin_ns_ = 0;
   std::uint64_t cycle_ = 0;
 };
 

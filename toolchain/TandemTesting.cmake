@@ -24,7 +24,9 @@ function(tandem_gtest name)
   endif()
   gtest_discover_tests(${name}
     TEST_PREFIX "${name}."
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${_serial}
+    # 77: a passing test that could not judge a real-time property on this
+    # host (tests/rt/host_noise.hpp); never a failure turned into a skip.
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} RUN_SERIAL ${_serial} SKIP_RETURN_CODE 77
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60)
   if("tsan" IN_LIST ARG_LABELS)

@@ -62,6 +62,7 @@ std::string timing_json(const RunFacts& run, const shm::TelemetryRegion& t, cons
   const rt::GuardCounts g = loop.rt_counts();
   j["overruns"] = loop.clock().overruns();
   j["skipped_periods"] = loop.clock().skipped_periods();
+  j["grid_periods"] = loop.clock().grid_periods();
   j["telemetry_dropped"] = t.ring.dropped();
   j["rt_allocations"] = g.allocations;
   j["rt_frees"] = g.frees;

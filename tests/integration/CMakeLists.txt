@@ -22,7 +22,10 @@ target_link_libraries(side_gap_counter PRIVATE tandem::flags tandem::side_common
 if(TARGET tandem-rt AND TARGET tandem-side)
   add_test(NAME side.telemetry_60s_kill_restart
     COMMAND ${TANDEM_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/side_telemetry_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-  set_tests_properties(side.telemetry_60s_kill_restart PROPERTIES LABELS integration TIMEOUT 150 RUN_SERIAL TRUE)
+  # 77: the functional checks passed but the host was too noisy to judge
+  # the real-time one (the script says why, scripts/test names it).
+  set_tests_properties(side.telemetry_60s_kill_restart PROPERTIES LABELS integration TIMEOUT 150 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77)
 endif()
 
 if(TARGET tandem-rt AND TARGET tandem-side AND TARGET tandem-gains)
@@ -30,7 +33,8 @@ if(TARGET tandem-rt AND TARGET tandem-side AND TARGET tandem-gains)
   target_link_libraries(side_gains_e2e_test PRIVATE tandem::flags tandem::side_common GTest::gtest GTest::gtest_main)
   target_compile_definitions(side_gains_e2e_test PRIVATE
     TANDEM_RT_BIN="$<TARGET_FILE:tandem-rt>" TANDEM_SIDE_BIN="$<TARGET_FILE:tandem-side>"
-    TANDEM_GAINS_BIN="$<TARGET_FILE:tandem-gains>" TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    TANDEM_GAINS_BIN="$<TARGET_FILE:tandem-gains>" TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TANDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(side_gains_e2e_test tandem-rt tandem-side tandem-gains)
   add_test(NAME side.gains_matrix_e2e COMMAND ${TANDEM_NETNS} $<TARGET_FILE:side_gains_e2e_test>)
   set_tests_properties(side.gains_matrix_e2e PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)

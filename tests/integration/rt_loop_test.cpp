@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "rt/rt_thread.hpp"
+#include "tests/rt/host_noise.hpp"
 
 namespace tandem::apps {
 namespace {
@@ -73,16 +74,29 @@ void expect_safe_tail(const std::vector<shm::TelemetrySample>& s) {
 }
 
 TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
-  const VehicleConfig v = test_vehicle(1000);  // overruns from machine noise must not stop this test
+  // The host's overrun policy (docs/rt.md): machine noise must not stop this test.
+  const VehicleConfig v = test_vehicle(rt::testing::host_overrun_limit().value_or(5));
   ZeroTorqueController controller;
   Harness h(v, controller);
   h.start();
   std::vector<shm::TelemetrySample> samples;
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  // Waits on what the loop did, not on the wall clock: a VM stall only
+  // makes the waits longer (bounded by `give_up`).
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  auto wait_until = [&](auto&& done) {
+    while (!done() && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return done();
+  };
+  ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= 100; })) << "the loop did not run";
   GainValues g = default_gains();
   g[0] = 123.0;
   h.gains->mailbox.write(shm::GainsMessage{7, g});  // version 2
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ASSERT_TRUE(wait_until([&] { return h.telemetry->status.gains_version.load() == 2u; }))
+      << "the mailbox write was not adopted";
+  const std::uint64_t adopted_at = h.telemetry->status.cycles.load();
+  ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= adopted_at + 100; }));
   h.drain(samples);
   h.loop.request_stop();
   h.wait_finished();
@@ -92,7 +106,10 @@ TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
   EXPECT_EQ(h.loop.rt_counts().allocations, 0u);
   EXPECT_EQ(h.loop.rt_counts().frees, 0u);
   EXPECT_EQ(h.loop.rt_counts().locks, 0u);
-  ASSERT_GT(samples.size(), 50u) << "~300 expected; a VM stall only lowers the count";
+  // Every cycle the loop ran is in the ring, in order (the count is what the
+  // host delivered: at least the 200 waited for, plus the safe stop).
+  EXPECT_EQ(samples.size(), h.telemetry->status.cycles.load());
+  ASSERT_GE(samples.size(), 200u + ControlLoop::kSafeCycles);
   for (std::size_t i = 1; i < samples.size(); ++i) {
     ASSERT_EQ(samples[i].cycle, samples[i - 1].cycle + 1) << "no sample lost (nothing dropped)";
   }

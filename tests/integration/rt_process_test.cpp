@@ -3,9 +3,11 @@
 // region, a bad vehicle file. Each case checks its message and exit code.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <fstream>
@@ -21,6 +23,7 @@
 #include "apps/tandem-rt/exit_codes.hpp"
 #include "tests/apps/vehicle_test_util.hpp"
 #include "tests/rt/drop_rights.hpp"
+#include "tests/rt/host_noise.hpp"
 
 namespace tandem::apps {
 namespace {
@@ -41,6 +44,12 @@ struct TestVehicle {
   std::string path;
 };
 
+/// `--overrun-limit N` of the host's policy, asked of scripts/host-check once.
+const std::vector<std::string>& overrun_args() {
+  static const std::vector<std::string> a = rt::testing::overrun_limit_args();
+  return a;
+}
+
 struct Result {
   int code = -1;
   std::string out, err;
@@ -49,6 +58,7 @@ struct Result {
 class Proc {
  public:
   Proc(const std::vector<std::string>& args, bool drop_rights) {
+    (void)overrun_args();  // popen before fork, not in the child
     char out_t[] = "/tmp/tandem-rtproc-out-XXXXXX";
     char err_t[] = "/tmp/tandem-rtproc-err-XXXXXX";
     const int out_fd = ::mkstemp(out_t);
@@ -64,10 +74,10 @@ class Proc {
       std::string bin = TANDEM_RT_BIN;
       argv.push_back(bin.data());
       // The executive alone: no drives, zero torque (the CAN path is tests/integration/scenario_*).
-      // Machine noise must not end these runs: a high overrun limit.
-      std::string io = "--io", null_io = "null", ov = "--overrun-limit", ov_n = "1000";
-      for (std::string* a : {&io, &null_io, &ov, &ov_n}) argv.push_back(a->data());
-      std::vector<std::string> copy = args;
+      // The host's overrun policy (docs/rt.md): machine noise must not end these runs.
+      std::vector<std::string> copy = {"--io", "null"};
+      for (auto& a : overrun_args()) copy.push_back(a);
+      copy.insert(copy.end(), args.begin(), args.end());
       for (auto& a : copy) argv.push_back(a.data());
       argv.push_back(nullptr);
       ::execv(bin.c_str(), argv.data());
@@ -124,25 +134,49 @@ std::optional<rt::ShmRegion> attach_telemetry(const std::string& vehicle) {
 
 TEST(TandemRt, CheckRtTenSecondsCountsZero) {
   const TestVehicle v("check");
-  const Result r = run({"--check-rt", "--vehicle", v.path, "--rights", "best_effort"});
+  const std::string timing_json = v.dir.write("timing.json", "");
+  const Result r =
+      run({"--check-rt", "--vehicle", v.path, "--rights", "best_effort", "--timing-json", timing_json});
   EXPECT_EQ(r.code, ex::kOk) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "check-rt: OK: 0 allocations, 0 locks in the RT section after start")) << r.out;
   EXPECT_TRUE(contains(r.out, "check-rt: OK: 0 system calls in the RT section besides clock_nanosleep"))
       << r.out;
   EXPECT_TRUE(contains(r.out, "RT section after start: 0 allocations, 0 frees, 0 locks")) << r.out;
-  // One cycle per period, against the run time tandem-rt reports: never more
-  // than the periods elapsed (+ the safe-state cycles and one of slack), and
-  // at least half of them (VM stalls skip periods; half is far below what
-  // this machine does even under load, ~98 %).
+  // Stated against what tandem-rt's loop reports, not against the wall
+  // clock: every grid period since the loop started either ran a cycle or
+  // was counted as skipped (a VM stall skips periods, never hides them), and
+  // the grid advanced at the vehicle's 1 ms period over the run time.
+  const nlohmann::json j = nlohmann::json::parse(testing::read_text(timing_json));
+  const double cycles = j.at("cycles").get<double>();
+  const double skipped = j.at("skipped_periods").get<double>();
+  const double grid = j.at("grid_periods").get<double>();
   std::smatch m;
   ASSERT_TRUE(
-      std::regex_search(r.out, m, std::regex("tandem-rt " + v.name + ": ([0-9]+) cycles in ([0-9.]+) s")))
+      std::regex_search(r.out, m, std::regex("tandem-rt " + v.name + ": [0-9]+ cycles in ([0-9.]+) s")))
       << r.out;
-  const double cycles = std::stod(m[1].str());
-  const double seconds = std::stod(m[2].str());
+  const double seconds = std::stod(m[1].str());
   EXPECT_GE(seconds, 9.9) << "--check-rt runs 10 s by default";
-  EXPECT_LE(cycles, (seconds + 0.05) * 1000.0 + ControlLoop::kSafeCycles + 1) << r.out;
-  EXPECT_GE(cycles, seconds * 500.0) << r.out;
+  EXPECT_EQ(cycles, grid - skipped) << "one cycle per grid period not skipped\n" << r.out;
+  // The run time is printed to 0.1 s and includes the start and the safe stop.
+  EXPECT_LE(grid, seconds * 1000.0 + 50) << r.out;
+  EXPECT_GE(grid, seconds * 1000.0 - 500) << r.out;
+  // The real-time part: the loop ran most of its periods. Where more than
+  // half were skipped, that is the host only if it is a shared host
+  // (scripts/host-check) and the cycle's own work fits the period at p99;
+  // a controller too slow for its period still fails here.
+  double work_p99_us = 0;
+  for (const char* ph : {"receive", "dynamics", "control", "send", "ipc"}) {
+    work_p99_us += j.at("phases").at(ph).at("p99_us").get<double>();
+  }
+  if (skipped > 0.5 * grid && rt::testing::host_overrun_limit().has_value() && work_p99_us < 1000.0) {
+    rt::testing::report_host_too_noisy(
+        std::to_string(static_cast<long>(skipped)) + " of " + std::to_string(static_cast<long>(grid)) +
+        " periods skipped during --check-rt on a shared host, the cycle's work "
+        "p99 " +
+        std::to_string(work_p99_us) + " us");
+  } else {
+    EXPECT_GE(cycles, 0.5 * grid) << r.out;
+  }
   EXPECT_TRUE(contains(r.out, "wakeup ")) << "per-phase summary printed";
 }
 

@@ -32,10 +32,10 @@ def run_detail(rc, task, sim):
 
 def run(scene, tag, extra=()):
     out = tempfile.mkdtemp(prefix=f"tandem-scenario-{tag}-")
-    # A VM stall on this shared machine is not a controller fault: the
-    # overrun limit is relaxed (the scenario checks the task, not the OS).
+    # The host's overrun policy (scripts/host-check, docs/rt.md): strict on a
+    # real-time host; on a shared VM a stall is not a controller fault.
     cmd = [os.path.join(SRC, "scripts/run-scene"), "--scene", scene, "--build", BUILD, "--out", out,
-           "--name", f"romeo_{tag}{os.getpid()}", "--overrun-limit", "1000", "--timeout", "150", *extra]
+           "--name", f"romeo_{tag}{os.getpid()}", "--overrun-limit", "host", "--timeout", "150", *extra]
     r = subprocess.run(cmd, cwd=SRC, capture_output=True, text=True)
     print(r.stdout[-6000:])
     print(r.stderr[-3000:], file=sys.stderr)
