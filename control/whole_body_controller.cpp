@@ -59,9 +59,19 @@ void WholeBodyController::clear_force_task() noexcept {
 
 dynamics::Status WholeBodyController::update(const RobotState& s, const TaskTarget& target,
                                              Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+  (void)compute_dynamics(s);
+  return compute_torque(s, target, tau);
+}
+
+dynamics::Status WholeBodyController::compute_dynamics(const RobotState& s) noexcept {
+  out_.status = dynamics::operational_space(model_, ws_, config_.ee, s.q, s.qd, dynamics::Task::kPose);
+  return out_.status;
+}
+
+dynamics::Status WholeBodyController::compute_torque(const RobotState& s, const TaskTarget& target,
+                                                     Eigen::Ref<Eigen::VectorXd> tau) noexcept {
   using dynamics::Status;
   const int n = model_.n;
-  out_.status = dynamics::operational_space(model_, ws_, config_.ee, s.q, s.qd, dynamics::Task::kPose);
   if (out_.status != Status::kOk) {
     tau.setZero();
     return out_.status;

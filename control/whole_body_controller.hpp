@@ -96,9 +96,19 @@ class WholeBodyController {
   }
 
   /// One cycle: Γ into `tau_out` (n). Returns the status of the dynamics;
-  /// on error tau_out is zero. RT-safe.
+  /// on error tau_out is zero. RT-safe. The same as compute_dynamics()
+  /// followed by compute_torque().
   [[nodiscard]] dynamics::Status update(const RobotState& state, const TaskTarget& target,
                                         Eigen::Ref<Eigen::VectorXd> tau_out) noexcept;
+  /// The cycle's dynamics at the measured state: the operational-space
+  /// bundle (A, b, g, J, Λ, μ, p, J̄) at the task frame. RT-safe. Split from
+  /// the law so that the cycle can time the two apart.
+  [[nodiscard]] dynamics::Status compute_dynamics(const RobotState& state) noexcept;
+  /// The law on the dynamics of the last compute_dynamics() (same state):
+  /// Γ into `tau_out`. On a failed compute_dynamics() it returns that status
+  /// and tau_out is zero. RT-safe.
+  [[nodiscard]] dynamics::Status compute_torque(const RobotState& state, const TaskTarget& target,
+                                                Eigen::Ref<Eigen::VectorXd> tau_out) noexcept;
 
   [[nodiscard]] const ControllerOutput& output() const noexcept { return out_; }
   /// σ_w of the whole vehicle+arm and of the arm alone (base locked) at the

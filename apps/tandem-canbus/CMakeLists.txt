@@ -1,2 +1,2 @@
 add_executable(tandem-canbus main.cpp commands.cpp)
-target_link_libraries(tandem-canbus PRIVATE tandem::flags tandem::apps_common tandem::drivers CLI11::CLI11)
+target_link_libraries(tandem-canbus PRIVATE tandem::flags tandem::vehicle tandem::drivers CLI11::CLI11)

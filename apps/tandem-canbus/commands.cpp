@@ -8,12 +8,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "apps/common/config_error.hpp"
-#include "apps/common/vehicle_can.hpp"
-#include "apps/common/vehicle_config.hpp"
 #include "drivers/can/candump.hpp"
 #include "drivers/can/sim_bus.hpp"
 #include "rt/periodic_clock.hpp"
+#include "schema/config_error.hpp"
+#include "vehicle/vehicle_can.hpp"
+#include "vehicle/vehicle_config.hpp"
 
 namespace tandem::apps::canbus {
 namespace {

@@ -6,13 +6,13 @@
 #include <iostream>
 #include <optional>
 
-#include "apps/common/parse.hpp"
 #include "apps/tandem-dyn/json_out.hpp"
 #include "dynamics/crba.hpp"
 #include "dynamics/op_space.hpp"
 #include "dynamics/rnea.hpp"
 #include "dynamics/sigma.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
+#include "schema/parse.hpp"
 
 namespace {
 

@@ -1,2 +1,2 @@
 add_executable(tandem-gains main.cpp)
-target_link_libraries(tandem-gains PRIVATE tandem::side_common CLI11::CLI11)
+target_link_libraries(tandem-gains PRIVATE tandem::side tandem::vehicle CLI11::CLI11)

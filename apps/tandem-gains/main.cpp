@@ -16,14 +16,14 @@
 #include <string>
 #include <vector>
 
-#include "apps/common/config_error.hpp"
-#include "apps/common/gains_auth.hpp"
-#include "apps/common/parse.hpp"
-#include "apps/common/vehicle_config.hpp"
-#include "apps/side_common/channels.hpp"
-#include "apps/side_common/clock.hpp"
-#include "apps/side_common/gains_codec.hpp"
+#include "gains/auth.hpp"
+#include "gains/lcm_codec.hpp"
+#include "schema/config_error.hpp"
+#include "schema/parse.hpp"
+#include "side/channels.hpp"
+#include "side/clock.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
+#include "vehicle/vehicle_config.hpp"
 
 namespace {
 

@@ -4,8 +4,8 @@
 // same as JSON (bench/rt-latency reads it).
 #include <string>
 
-#include "apps/common/shm_layout.hpp"
-#include "apps/tandem-rt/control_loop.hpp"
+#include "ipc/shm_layout.hpp"
+#include "robot/control_loop.hpp"
 #include "rt/rt_thread.hpp"
 
 namespace tandem::apps {

@@ -22,13 +22,13 @@
 #include <string>
 #include <thread>
 
-#include "apps/common/config_error.hpp"
-#include "apps/common/gains_auth.hpp"
-#include "apps/common/vehicle_config.hpp"
-#include "apps/side_common/channels.hpp"
-#include "apps/side_common/clock.hpp"
-#include "apps/tandem-side/shm_rt_link.hpp"
-#include "apps/tandem-side/side_core.hpp"
+#include "gains/auth.hpp"
+#include "schema/config_error.hpp"
+#include "side/channels.hpp"
+#include "side/clock.hpp"
+#include "side/shm_rt_link.hpp"
+#include "side/side_core.hpp"
+#include "vehicle/vehicle_config.hpp"
 
 namespace {
 

@@ -11,14 +11,14 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "apps/common/config_error.hpp"
-#include "apps/common/scene_file.hpp"
-#include "apps/common/task_error_json.hpp"
-#include "apps/common/vehicle_can.hpp"
-#include "apps/common/vehicle_config.hpp"
-#include "apps/tandem-sim/sim_vehicle.hpp"
 #include "rt/rt_thread.hpp"
+#include "scene/scene_file.hpp"
+#include "scene/task_error_json.hpp"
+#include "schema/config_error.hpp"
 #include "sim/mujoco_model.hpp"
+#include "sim/vehicle/sim_vehicle.hpp"
+#include "vehicle/vehicle_can.hpp"
+#include "vehicle/vehicle_config.hpp"
 
 namespace {
 

@@ -19,8 +19,8 @@
 #include <thread>
 #include <vector>
 
-#include "apps/side_common/channels.hpp"
-#include "apps/side_common/clock.hpp"
+#include "side/channels.hpp"
+#include "side/clock.hpp"
 #include "tandem/lcmt_state.hpp"
 
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // The vehicle's buses and nodes as plain data (filled from the vehicle file
-// by apps/common/vehicle_can.cpp), and the pure check of their consistency.
+// by vehicle/vehicle_can.cpp), and the pure check of their consistency.
 // Configuration time only: strings and vectors are fine here.
 #include <cstddef>
 #include <cstdint>

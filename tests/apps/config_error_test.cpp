@@ -1,4 +1,4 @@
-#include "apps/common/config_error.hpp"
+#include "schema/config_error.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "apps/common/parse.hpp"
+#include "schema/parse.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // config/scenes/*.toml: the shipped scenes load; every kind of bad input is
 // reported with file, line, field and the allowed range, all at once.
-#include "apps/common/scene_file.hpp"
+#include "scene/scene_file.hpp"
 
-#include "apps/common/config_error.hpp"
+#include "schema/config_error.hpp"
 
 #include <gtest/gtest.h>
 

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "apps/common/vehicle_can.hpp"
 #include "drivers/can/bus_open.hpp"
 #include "drivers/motor/sim_drive.hpp"
+#include "vehicle/vehicle_can.hpp"
 
 namespace tandem::apps {
 namespace {

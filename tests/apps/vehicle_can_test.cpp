@@ -1,6 +1,6 @@
 // [buses]/[nodes] of the vehicle file: the shipped vehicles pass, and each
 // kind of mistake gives one precise `file:line: field: reason` message.
-#include "apps/common/vehicle_can.hpp"
+#include "vehicle/vehicle_can.hpp"
 
 #include <gtest/gtest.h>
 

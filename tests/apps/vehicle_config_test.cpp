@@ -1,4 +1,4 @@
-#include "apps/common/vehicle_config.hpp"
+#include "vehicle/vehicle_config.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // The schema API on its own, as another section's loader would use it.
-#include "apps/common/schema.hpp"
+#include "schema/schema.hpp"
 
 #include <gtest/gtest.h>
 
-#include "apps/common/vehicle_config.hpp"
 #include "tests/apps/vehicle_test_util.hpp"
+#include "vehicle/vehicle_config.hpp"
 
 namespace tandem::apps::schema {
 namespace {

@@ -22,12 +22,20 @@ ALLOWED = {
     "control": {"dynamics"},
     "rt": set(),
     "drivers": {"rt"},
-    "sim": {"drivers", "rt", "dynamics"},
-    "apps": {"dynamics", "control", "rt", "drivers", "sim", "msgs", "apps"},
+    "schema": set(),
+    "gains": {"schema", "msgs"},
+    "vehicle": {"schema", "gains", "drivers", "rt"},
+    "scene": {"schema", "control", "dynamics", "sim"},
+    "ipc": {"rt", "gains"},
+    "robot": {"ipc", "vehicle", "scene", "gains", "schema", "drivers", "rt", "control", "dynamics"},
+    "side": {"ipc", "gains", "schema", "rt", "msgs"},
+    "sim": {"drivers", "rt", "dynamics", "control", "vehicle", "scene", "gains", "schema"},
+    "apps": None,  # the executables wire any library together
     "tests": None,  # anything
     "bench": None,
 }
-PROJECT_FOLDERS = {"dynamics", "control", "rt", "drivers", "sim", "msgs", "apps", "config", "tests", "bench"}
+PROJECT_FOLDERS = {"dynamics", "control", "rt", "drivers", "sim", "msgs", "apps", "config", "tests", "bench",
+                   "schema", "gains", "vehicle", "scene", "ipc", "robot", "side"}
 
 # Third-party include prefixes a folder must not use ("<prefix").
 # dynamics/urdf/ is the one place urdfdom may be used: building a Model from a
@@ -38,6 +46,13 @@ FORBIDDEN_EXTERNAL = {
     "rt": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium", "linux/can"],
     "drivers": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium"],
     "sim": ["lcm", "kdl", "sodium"],
+    "schema": ["Eigen", "lcm", "mujoco", "urdf", "kdl", "sodium", "CLI"],
+    "gains": ["Eigen", "mujoco", "urdf", "kdl", "CLI"],
+    "vehicle": ["lcm", "mujoco", "kdl", "sodium", "CLI"],
+    "scene": ["lcm", "mujoco", "kdl", "sodium", "CLI"],
+    "ipc": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium"],
+    "robot": ["lcm", "mujoco", "kdl", "sodium", "CLI", "toml"],
+    "side": ["Eigen", "mujoco", "urdf", "kdl", "CLI", "toml"],
 }
 EXTERNAL_EXCEPTIONS = {("dynamics/urdf", "urdf")}
 
@@ -76,7 +91,7 @@ def check_tree(root: pathlib.Path) -> list[str]:
                         if any(str(rel).startswith(p) and bad == b for p, b in EXTERNAL_EXCEPTIONS):
                             continue
                         problems.append(f"{rel}:{line}: {src}/ may not use the third-party header <{target}>")
-        elif path.name == "CMakeLists.txt" and ALLOWED.get(src) is not None and src != "apps":
+        elif path.name == "CMakeLists.txt" and ALLOWED.get(src) is not None:
             text = path.read_text(errors="replace")
             for m in LINK_RE.finditer(text):
                 dst = m.group(1)

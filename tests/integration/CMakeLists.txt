@@ -3,13 +3,13 @@
 set(TANDEM_NETNS ${CMAKE_CURRENT_SOURCE_DIR}/side_netns_run.sh)
 
 # --- issue 6: LCM side process -------------------------------------------
-add_executable(side_core_test side_core_test.cpp ${PROJECT_SOURCE_DIR}/apps/tandem-side/side_core.cpp)
-target_link_libraries(side_core_test PRIVATE tandem::flags tandem::side_common GTest::gtest GTest::gtest_main)
+add_executable(side_core_test side_core_test.cpp)
+target_link_libraries(side_core_test PRIVATE tandem::flags tandem::side GTest::gtest GTest::gtest_main)
 add_test(NAME side.core_over_lcm COMMAND ${TANDEM_NETNS} $<TARGET_FILE:side_core_test>)
 set_tests_properties(side.core_over_lcm PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
 
 add_executable(lcm_spy_pub lcm_spy_pub.cpp)
-target_link_libraries(lcm_spy_pub PRIVATE tandem::flags tandem::side_common)
+target_link_libraries(lcm_spy_pub PRIVATE tandem::flags tandem::side)
 if(TARGET tandem_types_jar)
   add_test(NAME lcm_spy.decodes_state_under_xvfb
     COMMAND ${TANDEM_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/lcm_spy_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
@@ -18,7 +18,7 @@ if(TARGET tandem_types_jar)
 endif()
 
 add_executable(side_gap_counter side_gap_counter.cpp)
-target_link_libraries(side_gap_counter PRIVATE tandem::flags tandem::side_common CLI11::CLI11)
+target_link_libraries(side_gap_counter PRIVATE tandem::flags tandem::side CLI11::CLI11)
 if(TARGET tandem-rt AND TARGET tandem-side)
   add_test(NAME side.telemetry_60s_kill_restart
     COMMAND ${TANDEM_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/side_telemetry_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
@@ -30,7 +30,7 @@ endif()
 
 if(TARGET tandem-rt AND TARGET tandem-side AND TARGET tandem-gains)
   add_executable(side_gains_e2e_test side_gains_e2e_test.cpp)
-  target_link_libraries(side_gains_e2e_test PRIVATE tandem::flags tandem::side_common GTest::gtest GTest::gtest_main)
+  target_link_libraries(side_gains_e2e_test PRIVATE tandem::flags tandem::side GTest::gtest GTest::gtest_main)
   target_compile_definitions(side_gains_e2e_test PRIVATE
     TANDEM_RT_BIN="$<TARGET_FILE:tandem-rt>" TANDEM_SIDE_BIN="$<TARGET_FILE:tandem-side>"
     TANDEM_GAINS_BIN="$<TARGET_FILE:tandem-gains>" TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -45,6 +45,8 @@ if(TARGET tandem-rt AND TARGET tandem-sim)
   foreach(case no_sim reach reach_realtime whiteboard desk payload beyond_reach silent_drive)
     add_test(NAME scenario.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
-    set_tests_properties(scenario.${case} PROPERTIES LABELS integration TIMEOUT 240 RUN_SERIAL TRUE)
+    # 77: every run stopped by the host (scenario_test.py says how), never a failure.
+    set_tests_properties(scenario.${case} PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE
+      SKIP_RETURN_CODE 77)
   endforeach()
 endif()

@@ -8,7 +8,7 @@
 #include <string>
 #include <thread>
 
-#include "apps/side_common/channels.hpp"
+#include "side/channels.hpp"
 #include "tandem/lcmt_state.hpp"
 
 int main(int argc, char** argv) {

@@ -2,7 +2,7 @@
 // guards linked: the real loop counts 0, a deliberately allocating
 // controller is caught, overruns raise the fault, gains arrive through the
 // mailbox, and every stop goes through the safe state.
-#include "apps/tandem-rt/control_loop.hpp"
+#include "robot/control_loop.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -18,9 +18,9 @@
 #include <thread>
 #include <vector>
 
-#include "apps/common/shm_layout.hpp"
-#include "apps/tandem-rt/control_loop.hpp"
 #include "apps/tandem-rt/exit_codes.hpp"
+#include "ipc/shm_layout.hpp"
+#include "robot/control_loop.hpp"
 #include "tests/apps/vehicle_test_util.hpp"
 #include "tests/rt/drop_rights.hpp"
 #include "tests/rt/host_noise.hpp"

@@ -5,15 +5,27 @@ drives on the simulated CAN buses, lock-step on SYNC) driven by tandem-rt
 the controller's own task report (rt-task.json) and the plant's ground truth
 (sim.json: MuJoCo's tool pose and contact force), against the thresholds of
 issue 7. Usage: scenario_test.py SOURCE_DIR BUILD_DIR CASE
+
+On a shared host tandem-sim and tandem-rt run on two cores that stall apart:
+a plant paused for longer than the drive-feedback watchdog looks like silent
+drives, and tandem-rt rightly stops (exit 7). Such a run is recognised (the
+watchdog fired and tandem-sim's own longest pause was at least the watchdog
+time), reported as "host too noisy: ..." and run again, up to 3 times. If the
+last run was stopped that way too, the case exits 77 (ctest: skipped, named
+in scripts/test's summary). A run that was not stopped by the host is judged
+by its checks; a failure is never turned into a skip.
 """
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
 
 SRC, BUILD, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
 failures = []
+MAX_TRIES = 3
+last_run_noisy = [False]
 
 
 def check(what, ok, detail):
@@ -45,12 +57,44 @@ def run(scene, tag, extra=()):
     return r.returncode, load("rt-task.json"), load("sim.json"), r.stdout + r.stderr
 
 
+def watchdog_ms(text):
+    """The drive-feedback watchdog this run used: the host's policy as
+    run-scene printed it, else romeo's strict 50 ms."""
+    m = re.search(r"feedback-timeout-ms of this host \(scripts/host-check\): (\d+)", text)
+    return int(m.group(1)) if m else 50
+
+
+def stopped_by_host(rc, sim, text):
+    """Why a run that stopped on the drive watchdog was the host's doing, or
+    None: the plant process itself paused at least as long as the watchdog."""
+    gap = sim.get("max_loop_gap_ms") or 0.0
+    wd = watchdog_ms(text)
+    if rc == 7 and "drive-silent" in text and gap >= wd:
+        node = re.search(r"watchdog: node (\w+) stopped answering", text)
+        return (f"tandem-sim's plant loop paused {gap:.1f} ms >= the {wd} ms drive watchdog, which then "
+                f"stopped tandem-rt (node {node.group(1) if node else '?'})")
+    return None
+
+
+def run_on_host(scene, tag, extra=(), noise=None):
+    """run(), again while the host stopped it (up to MAX_TRIES)."""
+    noise = noise or (lambda rc, task, sim, text: stopped_by_host(rc, sim, text))
+    for attempt in range(1, MAX_TRIES + 1):
+        rc, task, sim, text = run(scene, f"{tag}{attempt}", extra)
+        why = noise(rc, task, sim, text)
+        last_run_noisy[0] = why is not None
+        if why is None:
+            break
+        print(f"host too noisy: {why} (run {attempt} of {MAX_TRIES})")
+    return rc, task, sim, text
+
+
 def scene_path(name):
     return os.path.join(SRC, "config/scenes", f"{name}.toml")
 
 
 def wipe(name):
-    rc, task, sim, _ = run(scene_path(name), name[:4])
+    rc, task, sim, _ = run_on_host(scene_path(name), name[:4])
     truth = sim.get("truth", {})
     check("exit 0 and task done", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))
     check("in-plane position RMS <= 2 mm (controller)", task.get("rms_pos_mm", 1e9) <= 2.0,
@@ -69,7 +113,7 @@ def wipe(name):
 
 
 def reach():
-    rc, task, sim, _ = run(scene_path("reach"), "reach")
+    rc, task, sim, _ = run_on_host(scene_path("reach"), "reach")
     truth = sim.get("truth", {})
     check("exit 0 and task done", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))
     check("position RMS after settling <= 2 mm (MuJoCo)", truth.get("rms_pos_mm", 1e9) <= 2.0,
@@ -85,7 +129,7 @@ def reach_realtime():
     # task must work when plant and controller run on separate clocks (the
     # ground-truth replay is then only as aligned as the two clocks, so the
     # controller's report is what is checked here).
-    rc, task, sim, _ = run(scene_path("reach"), "rtclk", ["--sim-clock", "realtime"])
+    rc, task, sim, _ = run_on_host(scene_path("reach"), "rtclk", ["--sim-clock", "realtime"])
     check("exit 0 and task done", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))
     check("position RMS after settling <= 2 mm", task.get("rms_pos_mm", 1e9) <= 2.0, f"{task.get('rms_pos_mm')} mm")
     check("orientation RMS after settling <= 0.5 deg", task.get("rms_ang_deg", 1e9) <= 0.5,
@@ -102,7 +146,7 @@ def payload():
     # max 15 mm over the whole task, orientation RMS 1.5 deg. Measured over
     # CAN: max 10.6 mm, RMS 8.0 mm, 1.04 deg (in one process, tests/sim, at
     # a slightly different timing: 8.0 mm max).
-    rc, task, sim, _ = run(scene_path("reach_payload"), "pay")
+    rc, task, sim, _ = run_on_host(scene_path("reach_payload"), "pay")
     check("exit 0 and task done (stable)", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))
     check("max position error over the whole task <= 15 mm", task.get("max_pos_all_mm", 1e9) <= 15.0,
           f"{task.get('max_pos_all_mm')} mm")
@@ -118,7 +162,7 @@ def beyond_reach():
     with open(scene, "w") as f:
         f.write('name = "beyond_reach"\n[task]\nkind = "reach"\nfinal_hold_s = 3.0\n'
                 '[[task.waypoints]]\ndp_m = [0.0, 0.0, 1.2]\n')
-    rc, task, sim, text = run(scene, "beyond")
+    rc, task, sim, text = run_on_host(scene, "beyond")
     check("exit 0: no fault, no safe stop", rc == 0 and "stopped on fault" not in text, f"rc {rc}")
     check("no hard limit crossed (no fault storm)", task.get("limit_fault_cycles", 1) == 0,
           f"{task.get('limit_fault_cycles')} cycles")
@@ -132,7 +176,18 @@ def beyond_reach():
 
 def silent_drive():
     # Drive j3 stops answering (no TPDO, no heartbeat) 2 s into the reach.
-    rc, task, sim, text = run(scene_path("reach"), "silent", ["--silence", "j3@2.0"])
+    # The vehicle's own 50 ms watchdog is what is tested (strict); a stall of
+    # the plant that fires it on another node, or before j3 fell silent, is
+    # the host's doing.
+    def noise(rc, task, sim, text):
+        why = stopped_by_host(rc, sim, text)
+        if why is None:
+            return None
+        silenced, stop = sim.get("silenced_at_s", -1), sim.get("safe_stop_seen_s", -1)
+        early = silenced < 0 or stop < silenced
+        return why if early or "watchdog: node j3 stopped answering" not in text else None
+    rc, task, sim, text = run_on_host(scene_path("reach"), "silent",
+                                      ["--silence", "j3@2.0", "--feedback-timeout", "strict"], noise)
     check("tandem-rt stops on the fault (exit 7)", rc == 7, f"rc {rc}")
     check("the watchdog names the node", "watchdog: node j3 stopped answering" in text, "")
     check("fault bits name it", "drive-silent" in text, "")
@@ -156,6 +211,10 @@ def no_sim():
 
 {"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
  "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive}[CASE]()
+if failures and last_run_noisy[0]:
+    print(f"scenario {CASE}: SKIPPED (exit 77): every run was stopped by the host; "
+          f"{len(failures)} check(s) could not be judged: {', '.join(failures)}")
+    sys.exit(77)
 if failures:
     print(f"scenario {CASE}: {len(failures)} check(s) failed: {', '.join(failures)}")
     sys.exit(1)

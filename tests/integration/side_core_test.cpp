@@ -12,10 +12,10 @@
 #include <memory>
 #include <optional>
 
-#include "apps/common/gains_auth.hpp"
-#include "apps/side_common/channels.hpp"
-#include "apps/side_common/gains_codec.hpp"
-#include "apps/tandem-side/side_core.hpp"
+#include "gains/auth.hpp"
+#include "gains/lcm_codec.hpp"
+#include "side/channels.hpp"
+#include "side/side_core.hpp"
 #include "tandem/lcmt_fault.hpp"
 #include "tests/integration/side_fake_rt.hpp"
 #include "tests/integration/side_test_util.hpp"

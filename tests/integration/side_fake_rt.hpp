@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <deque>
 
-#include "apps/tandem-side/rt_link.hpp"
+#include "side/rt_link.hpp"
 
 namespace tandem::apps::testing {
 

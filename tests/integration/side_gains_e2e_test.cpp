@@ -25,9 +25,9 @@
 #include <thread>
 #include <vector>
 
-#include "apps/common/gains_auth.hpp"
-#include "apps/side_common/channels.hpp"
-#include "apps/side_common/gains_codec.hpp"
+#include "gains/auth.hpp"
+#include "gains/lcm_codec.hpp"
+#include "side/channels.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
 #include "tandem/lcmt_state.hpp"
 #include "tests/integration/side_test_util.hpp"

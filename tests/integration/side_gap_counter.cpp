@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/side_common/channels.hpp"
+#include "side/channels.hpp"
 #include "tandem/lcmt_state.hpp"
 
 namespace {

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "apps/common/gains_auth.hpp"
-#include "apps/side_common/clock.hpp"
-#include "apps/side_common/gains_codec.hpp"
+#include "gains/auth.hpp"
+#include "gains/lcm_codec.hpp"
+#include "side/clock.hpp"
 #include "tandem/lcmt_fault.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
 #include "tandem/lcmt_state.hpp"

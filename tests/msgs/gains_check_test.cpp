@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "apps/common/gains_request.hpp"
-#include "apps/common/gains_table.hpp"
+#include "gains/request.hpp"
+#include "gains/table.hpp"
 
 namespace tandem::apps {
 namespace {

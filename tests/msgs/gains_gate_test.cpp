@@ -11,10 +11,10 @@
 #include <limits>
 #include <random>
 
-#include "apps/common/config_error.hpp"
-#include "apps/common/gains_auth.hpp"
-#include "apps/common/gains_gate.hpp"
-#include "apps/side_common/gains_codec.hpp"
+#include "gains/auth.hpp"
+#include "gains/gate.hpp"
+#include "gains/lcm_codec.hpp"
+#include "schema/config_error.hpp"
 #include "tandem/lcmt_state.hpp"
 
 namespace tandem::apps {

@@ -11,12 +11,12 @@ tandem_gtest(rt_guard_test SOURCES guard_test.cpp LIBS tandem::rt_guard)
 # tests/integration/CMakeLists.txt needs no edit.
 if(TARGET tandem-rt)
   tandem_gtest(rt_loop_test
-    SOURCES ${PROJECT_SOURCE_DIR}/tests/integration/rt_loop_test.cpp ${PROJECT_SOURCE_DIR}/apps/tandem-rt/control_loop.cpp
-    LIBS tandem::apps_common tandem::rt_guard LABELS integration TIMEOUT 60)
+    SOURCES ${PROJECT_SOURCE_DIR}/tests/integration/rt_loop_test.cpp
+    LIBS tandem::robot_loop tandem::rt_guard LABELS integration TIMEOUT 60)
   target_compile_definitions(rt_loop_test PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TANDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   tandem_gtest(rt_process_test SOURCES ${PROJECT_SOURCE_DIR}/tests/integration/rt_process_test.cpp
-    LIBS tandem::apps_common tandem::rt nlohmann_json::nlohmann_json LABELS timing TIMEOUT 120)
+    LIBS tandem::robot tandem::vehicle tandem::rt nlohmann_json::nlohmann_json LABELS timing TIMEOUT 120)
   target_compile_definitions(rt_process_test PRIVATE TANDEM_RT_BIN="$<TARGET_FILE:tandem-rt>"
     TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_compile_options(rt_process_test PRIVATE -Wno-restrict)  # GCC bug 105329, see tests/apps

@@ -1,3 +1,3 @@
 tandem_gtest(sim_test SOURCES mujoco_model_test.cpp plant_test.cpp LIBS tandem::sim)
 tandem_gtest(closed_loop_test SOURCES closed_loop_test.cpp wipe_test.cpp
-  LIBS tandem::sim tandem::control tandem::dynamics_urdf tandem::apps_scene LABELS integration)
+  LIBS tandem::sim tandem::control tandem::dynamics_urdf tandem::scene tandem::sim_vehicle tandem::vehicle LABELS integration)

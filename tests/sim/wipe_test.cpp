@@ -13,13 +13,13 @@
 #include <numbers>
 #include <string>
 
-#include "apps/common/scene_file.hpp"
 #include "control/task_error.hpp"
 #include "control/task_plan.hpp"
 #include "control/trajectory.hpp"
 #include "control/whole_body_controller.hpp"
 #include "dynamics/kinematics.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
+#include "scene/scene_file.hpp"
 #include "sim/plant.hpp"
 #include "tests/sim/vehicle_fixture.hpp"
 

@@ -1,0 +1,42 @@
+#include "gains/table.hpp"
+
+namespace tandem::apps {
+
+namespace {
+// The table must be self-consistent; a bad edit fails the build, not a vehicle.
+constexpr bool table_is_consistent() {
+  for (std::size_t i = 0; i < kNumGains; ++i) {
+    const GainField& f = kGainFields[i];
+    if (!(f.min <= f.default_value && f.default_value <= f.max) || f.max_step < 0.0 || f.name.empty()) {
+      return false;
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (kGainFields[j].name == f.name) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+static_assert(table_is_consistent(),
+              "kGainFields: default outside [min, max], negative step or duplicate name");
+}  // namespace
+
+GainValues default_gains() noexcept {
+  GainValues g{};
+  for (std::size_t i = 0; i < kNumGains; ++i) {
+    g[i] = kGainFields[i].default_value;
+  }
+  return g;
+}
+
+std::optional<std::size_t> find_gain(std::string_view name) noexcept {
+  for (std::size_t i = 0; i < kNumGains; ++i) {
+    if (kGainFields[i].name == name) {
+      return i;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace tandem::apps

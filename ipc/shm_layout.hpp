@@ -1,0 +1,121 @@
+#pragma once
+// Shared memory between tandem-rt (owner, creates both regions) and
+// tandem-side (peer). Two POSIX shm regions per vehicle, each an
+// rt::ShmRegion (header: magic, layout name + version, sizes, writer pid,
+// heartbeat) followed by one of the payload structs below:
+//
+//   /tandem-<vehicle>-telemetry  TelemetryRegion: SPSC ring of TelemetrySample
+//                                (RT pushes, side pops), per-phase histograms
+//                                and RT status counters (RT writes, side reads)
+//   /tandem-<vehicle>-gains      GainsRegion: seqlock mailbox holding one
+//                                validated gain set (side writes, RT reads at a
+//                                cycle boundary and echoes the version in
+//                                TelemetrySample::gains_version and
+//                                RtStatus::gains_version). Version 1 is the
+//                                vehicle file's gains, written by tandem-rt
+//                                before it publishes the region.
+//
+// Any change to these structs must bump the layout version: attaching with
+// another version or size is refused with both layouts named. docs/rt.md.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <type_traits>
+
+#include "gains/table.hpp"
+#include "rt/phase_stats.hpp"
+#include "rt/seqlock_mailbox.hpp"
+#include "rt/shm_region.hpp"
+#include "rt/spsc_ring.hpp"
+
+namespace tandem::apps::shm {
+
+inline constexpr std::size_t kDof = 9;                   ///< x_b, y_b, theta_b, q1..q6
+inline constexpr std::size_t kTelemetryCapacity = 4096;  ///< 4 s at 1 kHz
+
+/// Fault bits of TelemetrySample::fault_bits (drivers and control add theirs).
+enum FaultBit : std::uint32_t {
+  kFaultOverrun = 1U << 0,       ///< rt.overrun_limit consecutive overruns
+  kFaultRtAllocation = 1U << 1,  ///< heap allocation or lock seen in the RT section
+  kFaultDriveSilent = 1U << 2,   ///< a drive's feedback or heartbeat stopped (watchdog)
+  kFaultDrive = 1U << 3,         ///< a drive reported a fault (EMCY or CiA 402 fault state)
+  kFaultBusOff = 1U << 4,        ///< a bus went bus-off
+  kFaultFtSensor = 1U << 5,      ///< the F/T sensor is stale, saturated or faulty during a force task
+  kFaultDynamics = 1U << 6,      ///< the dynamics failed (non-finite state, singular A)
+  kFaultLimits = 1U << 7,        ///< a hard joint position or velocity limit was crossed
+  kFaultSafeStop = 1U << 31,     ///< the robot is in (or driving to) its safe state
+};
+
+/// One control cycle; field names and units mirror msgs/lcmt_state.lcm.
+/// Spatial 6-vectors are [angular; linear].
+struct TelemetrySample {
+  std::int64_t stamp_us = 0;  ///< CLOCK_REALTIME at the start of the cycle, us since epoch
+  std::int64_t mono_ns = 0;   ///< CLOCK_MONOTONIC wake-up time, ns
+  std::uint64_t cycle = 0;    ///< consecutive; a gap on the reader side = a drop
+  std::array<double, kDof> q_rad{};
+  std::array<double, kDof> dq_rad_s{};
+  std::array<double, kDof> tau_cmd_Nm{};
+  std::array<double, kDof> tau_meas_Nm{};
+  std::array<double, 3> p_world_ee_m{};
+  std::array<double, 4> quat_world_ee{};  ///< w, x, y, z
+  std::array<double, 3> p_world_ee_d_m{};
+  std::array<double, 4> quat_world_ee_d{};
+  std::array<double, 6> wrench_sensor_N_Nm{};
+  double sigma_w = 0.0;      ///< vehicle+arm along the motion
+  double sigma_w_arm = 0.0;  ///< arm alone (base locked), same direction
+  std::array<double, 6>
+      wrench_at_P_N_Nm{};       ///< filtered, gravity-compensated, robot on environment, world, at P
+  std::int32_t task_phase = 0;  ///< control::TaskPhase
+  std::uint32_t fault_bits = 0;
+  std::uint32_t consecutive_overruns = 0;
+  std::uint64_t gains_version = 0;  ///< mailbox version the cycle ran with (1 = vehicle-file gains)
+  std::uint64_t ring_dropped = 0;   ///< samples dropped (ring full) before this one
+  std::uint64_t overruns = 0;
+  std::uint64_t skipped_periods = 0;
+  std::uint64_t rt_allocations = 0;  ///< in the RT section since start
+  std::uint64_t rt_locks = 0;
+  std::array<std::int32_t, rt::kPhaseCount> phase_ns{};  ///< indexed by rt::Phase
+};
+static_assert(std::is_trivially_copyable_v<TelemetrySample>);
+
+/// Counters the RT thread updates every cycle (single writer, relaxed).
+struct RtStatus {
+  std::atomic<std::uint64_t> cycles{0};
+  std::atomic<std::uint64_t> overruns{0};
+  std::atomic<std::uint64_t> max_consecutive_overruns{0};
+  std::atomic<std::uint64_t> rt_allocations{0};
+  std::atomic<std::uint64_t> rt_locks{0};
+  std::atomic<std::uint64_t> gains_version{0};
+  std::atomic<std::uint32_t> fault_bits{0};
+  std::atomic<std::uint32_t> running{0};  ///< 1 while the loop runs
+};
+
+struct TelemetryRegion {
+  rt::SpscRing<TelemetrySample, kTelemetryCapacity> ring;
+  rt::PhaseStats timing;
+  RtStatus status;
+};
+
+/// One complete gain set as tandem-side validated it.
+struct GainsMessage {
+  std::uint64_t request_seq = 0;  ///< tandem-side's request number (for the ack)
+  GainValues values{};            ///< indexed like kGainFields
+};
+static_assert(std::is_trivially_copyable_v<GainsMessage>);
+
+struct GainsRegion {
+  rt::SeqlockMailbox<GainsMessage> mailbox;
+};
+
+inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 2, sizeof(TelemetryRegion)};
+inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 1, sizeof(GainsRegion)};
+
+[[nodiscard]] inline std::string telemetry_shm_name(const std::string& vehicle) {
+  return std::string("/tandem-").append(vehicle).append("-telemetry");
+}
+[[nodiscard]] inline std::string gains_shm_name(const std::string& vehicle) {
+  return std::string("/tandem-").append(vehicle).append("-gains");
+}
+
+}  // namespace tandem::apps::shm

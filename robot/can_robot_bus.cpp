@@ -1,0 +1,261 @@
+#include "robot/can_robot_bus.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <stdexcept>
+
+#include "drivers/motor/canopen.hpp"
+#include "drivers/motor/sdo_client.hpp"
+#include "rt/periodic_clock.hpp"
+#include "schema/config_error.hpp"
+
+namespace tandem::apps {
+namespace {
+constexpr std::uint32_t kModeCst = 10;  ///< 0x6060 value: cyclic synchronous torque (CiA 402)
+/// Frames sent per bus and cycle: one RPDO per drive, then the SYNC (the
+/// constructor refuses a bus with more drives).
+constexpr std::size_t kTxFramesPerCycle = 16;
+/// Frames one receive() call takes: a cycle's TPDOs from the most drives a
+/// bus may carry fit in one batch, heartbeats and EMCY in the next.
+constexpr std::size_t kRxBatchFrames = 64;
+static_assert((kTxFramesPerCycle - 1) * drivers::kMaxTpdos <= kRxBatchFrames);
+/// Batches drained per bus and cycle: bounded, so a babbling bus cannot hold the cycle.
+constexpr int kRxBatchesPerCycle = 8;
+}  // namespace
+
+struct CanRobotBus::Port {
+  std::string name;
+  drivers::OpenedBus bus;
+  std::uint32_t sync_cob_id = drivers::kSyncCobId;
+  std::array<drivers::CanFrame, kRxBatchFrames> rx{};
+  std::array<drivers::CanFrame, kTxFramesPerCycle> tx{};
+  std::size_t tx_count = 0;
+};
+
+CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedback_timeout_cycles)
+    : timeout_cycles_(feedback_timeout_cycles) {
+  // The vehicle file's loader has reported every issue with its file:line;
+  // a layout built otherwise (tests, tools) is checked the same way here.
+  ConfigIssues issues;
+  for (const auto check : {drivers::validate_layout, drivers::validate_drive_set}) {
+    for (const drivers::LayoutIssue& i : check(layout))
+      issues.add("bus layout", 0, i.field, i.reason, i.allowed);
+  }
+  issues.throw_if_any();
+  arms_.reserve(drivers::kArmJoints);
+  for (const drivers::BusConfig& b : layout.buses) {
+    auto port = std::make_unique<Port>();
+    port->name = b.name;
+    port->sync_cob_id = b.sync_cob_id;
+    try {
+      port->bus = drivers::open_controller_bus(layout, b);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(
+          "bus " + b.name + " (" + b.interface + "): " + e.what() +
+          (b.interface.rfind("sim:", 0) == 0 ? " (is tandem-sim running for this vehicle?)" : ""));
+    }
+    const std::size_t pi = ports_.size();
+    std::size_t rpdos = 0;
+    for (const std::string& nn : b.nodes) {
+      const drivers::NodeConfig* n = layout.node(nn);  // exists: validate_layout
+      switch (n->kind) {
+        case drivers::NodeKind::kCia402Cst:
+          arms_.push_back(ArmDrive{drivers::CstDrive(n->pdo, n->scaling), pi,
+                                   drivers::q_index_of_arm_joint(n->joint), 0, nn, n->heartbeat_period_ms});
+          ++rpdos;
+          break;
+        case drivers::NodeKind::kBaseDrive:
+          base_.emplace(n->pdo);
+          base_port_ = pi;
+          base_name_ = nn;
+          base_heartbeat_ms_ = n->heartbeat_period_ms;
+          ++rpdos;
+          break;
+        case drivers::NodeKind::kFtSensor:
+          ft_.emplace(n->ft);
+          ft_port_ = pi;
+          break;
+      }
+    }
+    if (rpdos + 1 > port->tx.size()) {
+      throw std::runtime_error("bus " + b.name + ": " + std::to_string(rpdos) + " drives (allowed: at most " +
+                               std::to_string(kTxFramesPerCycle - 1) + " per bus)");
+    }
+    ports_.push_back(std::move(port));
+  }
+}
+
+CanRobotBus::~CanRobotBus() = default;
+
+void CanRobotBus::start() {
+  // Start-up configuration over SDO while the nodes are pre-operational
+  // (CiA 301/402): cyclic synchronous torque mode and the heartbeat the
+  // consumer here watches. A node that does not answer stops the start.
+  drivers::SdoTiming timing;
+  timing.idle = [] {
+    const timespec nap{0, 100'000};
+    ::nanosleep(&nap, nullptr);
+  };
+  const auto configure = [&](drivers::Cia402Node& node, std::size_t port, std::uint32_t heartbeat_ms,
+                             bool cst, const std::string& name) {
+    drivers::CanBus& bus = *ports_[port]->bus.port;
+    const std::uint8_t id = node.config().node_id;
+    try {
+      if (cst) drivers::sdo_write(bus, id, 0x6060, 0, kModeCst, 1, timing);  // modes of operation
+      drivers::sdo_write(bus, id, 0x1017, 0, heartbeat_ms, 2, timing);       // producer heartbeat time
+    } catch (const std::exception& e) {
+      throw std::runtime_error("node " + name + " on bus " + ports_[port]->name +
+                               ": start-up SDO failed: " + e.what());
+    }
+  };
+  for (auto& a : arms_) configure(a.drive.node(), a.port, a.heartbeat_ms, true, a.name);
+  configure(base_->node(), base_port_, base_heartbeat_ms_, false, base_name_);
+
+  const std::int64_t now = rt::monotonic_ns();
+  for (auto& p : ports_) {
+    const drivers::CanFrame nmt = drivers::encode_nmt(drivers::NmtCommand::kStart, 0);
+    std::size_t sent = 0;
+    if (p->bus.port->send({&nmt, 1}, sent) != drivers::CanStatus::kOk || sent != 1)
+      throw std::runtime_error("bus " + p->name + ": NMT start not sent");
+  }
+  for (auto& a : arms_) {
+    a.drive.node().start_heartbeat_watch(now);
+    a.drive.node().master().set_enabled(true);
+  }
+  base_->node().start_heartbeat_watch(now);
+  base_->node().master().set_enabled(true);
+}
+
+bool CanRobotBus::dispatch(std::size_t port, const drivers::CanFrame& f, std::int64_t now_ns) noexcept {
+  if (ft_ && ft_port_ == port && ft_->on_frame(f)) return true;
+  if (base_port_ == port && base_->node().on_frame(f, now_ns)) return true;
+  for (auto& a : arms_) {
+    if (a.port == port && a.drive.node().on_frame(f, now_ns)) return true;
+  }
+  return false;
+}
+
+IoStatus CanRobotBus::read(RobotState& s) noexcept {
+  const std::int64_t now = rt::monotonic_ns();
+  for (auto& a : arms_) a.drive.node().begin_cycle();
+  base_->node().begin_cycle();
+  std::uint32_t faults = 0;
+  for (std::size_t pi = 0; pi < ports_.size(); ++pi) {
+    Port& p = *ports_[pi];
+    for (int batch = 0; batch < kRxBatchesPerCycle; ++batch) {
+      std::size_t n = 0;
+      (void)p.bus.port->receive(p.rx, n);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!p.rx[i].error) (void)dispatch(pi, p.rx[i], now);
+      }
+      stats_.frames_rx += n;
+      if (n < p.rx.size()) break;
+    }
+    if (p.bus.port->health().state == drivers::BusState::kBusOff) faults |= shm::kFaultBusOff;
+  }
+  if (ft_) ft_->end_cycle();
+
+  bool ready = true;
+  bool complete = true;
+  const auto watch = [&](drivers::Cia402Node& node, std::uint32_t& missed, int index) {
+    if (node.feedback_complete()) {
+      missed = 0;
+    } else {
+      ++missed;
+      complete = false;
+    }
+    if (missed > stats_.max_missed_cycles) stats_.max_missed_cycles = missed;
+    const bool silent = node.heartbeat_expired(now) || missed >= timeout_cycles_;
+    if (silent) {
+      faults |= shm::kFaultDriveSilent;
+      if (silent_index_ == -2) silent_index_ = index;
+    }
+    if (node.state() == drivers::Cia402State::kFault ||
+        node.state() == drivers::Cia402State::kFaultReactionActive ||
+        (node.emcy_count() > 0 && node.last_emcy().error_code != 0))
+      faults |= shm::kFaultDrive;
+    // Ready = the drive applies torque. A cycle whose feedback is late still
+    // gets a command (from the last state, 1 ms older): the watchdog above
+    // decides when late becomes a fault.
+    ready = ready && node.state() == drivers::Cia402State::kOperationEnabled;
+  };
+  for (std::size_t i = 0; i < arms_.size(); ++i) {
+    ArmDrive& a = arms_[i];
+    watch(a.drive.node(), a.missed, static_cast<int>(i));
+    const drivers::JointFeedback fb = a.drive.feedback();
+    s.q_rad[a.joint] = fb.q_rad;
+    s.dq_rad_s[a.joint] = fb.dq_rad_s;
+    s.tau_meas_Nm[a.joint] = fb.tau_Nm;
+  }
+  watch(base_->node(), base_missed_, -1);
+  const drivers::PlanarOdometry o = base_->odometry();
+  cos_theta_ = std::cos(o.theta_rad);
+  sin_theta_ = std::sin(o.theta_rad);
+  const double c = cos_theta_, sn = sin_theta_;
+  s.q_rad[0] = o.x_m;
+  s.q_rad[1] = o.y_m;
+  s.q_rad[2] = o.theta_rad;
+  s.dq_rad_s[0] = c * o.vx_m_s - sn * o.vy_m_s;
+  s.dq_rad_s[1] = sn * o.vx_m_s + c * o.vy_m_s;
+  s.dq_rad_s[2] = o.wz_rad_s;
+  if (ft_) {
+    const drivers::FtSample w = ft_->sample();
+    for (std::size_t k = 0; k < 3; ++k) {
+      s.wrench_sensor_N_Nm[k] = w.torque_sensor_Nm[k];
+      s.wrench_sensor_N_Nm[3 + k] = w.force_sensor_N[k];
+    }
+    s.wrench_valid = !w.stale && !w.saturated && !w.fault;
+    // A saturated or faulty sensor is wrong now; a stale one is only late
+    // (the controller's watchdog decides when late is too late).
+    if (w.saturated || w.fault) faults |= shm::kFaultFtSensor;
+  } else {
+    s.wrench_valid = false;
+  }
+  ++stats_.cycles;
+  if (!complete) ++stats_.incomplete_cycles;
+  s.ready = ready && faults == 0;
+  s.fault_bits = faults;
+  return faults != 0 ? IoStatus::kFault : IoStatus::kOk;
+}
+
+IoStatus CanRobotBus::write(const Command& cmd) noexcept {
+  for (auto& p : ports_) p->tx_count = 0;
+  const bool enable = !cmd.brakes;
+  for (auto& a : arms_) {
+    a.drive.node().master().set_enabled(enable);
+    Port& p = *ports_[a.port];
+    p.tx[p.tx_count++] = a.drive.command(enable ? cmd.tau_Nm[a.joint] : 0.0);
+  }
+  base_->node().master().set_enabled(enable);
+  drivers::PlanarWrench w;
+  if (enable) {
+    const double c = cos_theta_, sn = sin_theta_;
+    w.force_x_N = c * cmd.tau_Nm[0] + sn * cmd.tau_Nm[1];
+    w.force_y_N = -sn * cmd.tau_Nm[0] + c * cmd.tau_Nm[1];
+    w.moment_z_Nm = cmd.tau_Nm[2];
+  }
+  {
+    Port& p = *ports_[base_port_];
+    p.tx[p.tx_count++] = base_->command(w);
+  }
+  IoStatus status = IoStatus::kOk;
+  for (auto& p : ports_) {
+    p->tx[p->tx_count++] =
+        drivers::encode_sync(p->sync_cob_id);  // last: the drives apply what came before it
+    std::size_t sent = 0;
+    const drivers::CanStatus st = p->bus.port->send({p->tx.data(), p->tx_count}, sent);
+    stats_.frames_tx += sent;
+    stats_.tx_refused += p->tx_count - sent;
+    if (st == drivers::CanStatus::kBusOff) status = IoStatus::kFault;
+  }
+  return status;
+}
+
+CanIoStats CanRobotBus::stats() const {
+  CanIoStats s = stats_;
+  if (silent_index_ == -1) s.silent_node = base_name_;
+  if (silent_index_ >= 0) s.silent_node = arms_[static_cast<std::size_t>(silent_index_)].name;
+  return s;
+}
+
+}  // namespace tandem::apps

@@ -1,0 +1,88 @@
+#pragma once
+// The vehicle on its CAN buses (docs/can.md): CiA 402 CST arm drives, the
+// holonomic base drive and the wrist F/T sensor, on SocketCAN or on the
+// simulated buses tandem-sim serves. Per cycle: read() drains every bus,
+// decodes TPDOs, heartbeats and EMCY, checks the watchdogs and fills the
+// joint state; write() sends each node's RPDO and then the SYNC that makes
+// the drives apply it and answer with fresh feedback (CiA 402 CST).
+//
+// Joint order (THEORY 1.4): base x, y, θ from the base drive's odometry
+// (rates rotated from the base frame to world), then q1..q6 from the drives
+// with `joint` 1..6. The base's wrench target is the commanded generalized
+// force rotated into the base frame.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "drivers/can/bus_layout.hpp"
+#include "drivers/can/bus_open.hpp"
+#include "drivers/ft_sensor/ft_codec.hpp"
+#include "drivers/motor/cst_drive.hpp"
+#include "robot/robot_io.hpp"
+
+namespace tandem::apps {
+
+/// Counters of the CAN side since start (RT thread writes, read after join).
+struct CanIoStats {
+  std::uint64_t cycles = 0;
+  std::uint64_t incomplete_cycles = 0;  ///< some node's feedback missing this cycle
+  std::uint64_t frames_rx = 0;
+  std::uint64_t frames_tx = 0;
+  std::uint64_t tx_refused = 0;  ///< frames the bus did not accept (queue full, bus-off)
+  std::uint64_t max_missed_cycles = 0;
+  std::string silent_node;  ///< first node the watchdog fired on (set outside the RT path)
+};
+
+class CanRobotBus final : public Bus {
+ public:
+  /// Opens every bus of `layout` and builds the nodes; `feedback_timeout_cycles`
+  /// = consecutive cycles without a node's feedback that fire the watchdog.
+  /// @throws std::runtime_error naming the bus or node that is missing or unusable.
+  CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedback_timeout_cycles);
+  CanRobotBus(const CanRobotBus&) = delete;
+  CanRobotBus& operator=(const CanRobotBus&) = delete;
+  ~CanRobotBus() override;
+
+  /// Before the RT thread: SDO start-up configuration of every drive (CST
+  /// mode, heartbeat time), NMT start on every bus, arm the heartbeat
+  /// consumers. @throws std::runtime_error naming a node that does not answer.
+  void start();
+
+  [[nodiscard]] IoStatus read(RobotState& state) noexcept override;
+  [[nodiscard]] IoStatus write(const Command& cmd) noexcept override;
+
+  /// Valid after the RT thread ended.
+  [[nodiscard]] CanIoStats stats() const;
+
+ private:
+  struct Port;
+  struct ArmDrive {
+    drivers::CstDrive drive;
+    std::size_t port = 0;
+    std::size_t joint = 0;  ///< index in the 9-vector
+    std::uint32_t missed = 0;
+    std::string name;
+    std::uint32_t heartbeat_ms = 100;
+  };
+  [[nodiscard]] bool dispatch(std::size_t port, const drivers::CanFrame& f, std::int64_t now_ns) noexcept;
+
+  std::vector<std::unique_ptr<Port>> ports_;
+  std::vector<ArmDrive> arms_;
+  std::optional<drivers::BaseDrive> base_;
+  std::size_t base_port_ = 0;
+  std::uint32_t base_missed_ = 0;
+  std::string base_name_;
+  std::uint32_t base_heartbeat_ms_ = 100;
+  std::optional<drivers::FtSensor> ft_;
+  std::size_t ft_port_ = 0;
+  std::uint32_t timeout_cycles_ = 20;
+  double cos_theta_ = 1.0,
+         sin_theta_ = 0.0;  ///< base heading from the last odometry (write() rotates with it)
+  CanIoStats stats_;
+  int silent_index_ = -2;  ///< -2 none, -1 base, >= 0 arm drive
+};
+
+}  // namespace tandem::apps

@@ -1,0 +1,174 @@
+#include "robot/control_loop.hpp"
+
+#include <algorithm>
+#include <ctime>
+
+#include "rt/timespec.hpp"
+
+namespace tandem::apps {
+namespace {
+
+std::int64_t realtime_us() noexcept {
+  timespec t{};
+  ::clock_gettime(CLOCK_REALTIME, &t);  // vDSO: no system call
+  return rt::to_ns(t) / 1000;
+}
+
+std::int32_t clamp_ns(std::int64_t ns) noexcept {
+  return static_cast<std::int32_t>(std::clamp<std::int64_t>(ns, 0, INT32_MAX));
+}
+
+}  // namespace
+
+ControlLoop::ControlLoop(const VehicleConfig& vehicle, Bus& bus, Controller& controller,
+                         shm::TelemetryRegion& telemetry, const shm::GainsRegion& gains,
+                         rt::ShmRegion& heartbeat) noexcept
+    : vehicle_(vehicle),
+      bus_(bus),
+      controller_(controller),
+      telemetry_(telemetry),
+      gains_box_(gains),
+      heartbeat_(heartbeat),
+      clock_(vehicle.rt.period_ns, vehicle.rt.overrun_limit),
+      gains_(vehicle.gains) {}
+
+Command ControlLoop::safe_command(const RobotState& s) const noexcept {
+  Command c;
+  if (vehicle_.limits.safe_state == SafeState::kJointDamping) {
+    for (std::size_t i = 0; i < shm::kDof; ++i)
+      c.tau_Nm[i] = -vehicle_.limits.safe_damping_Nms_rad * s.dq_rad_s[i];
+    clamp(c);
+  } else {
+    c.brakes = true;  // zero torque + brakes
+  }
+  return c;
+}
+
+void ControlLoop::clamp(Command& cmd) const noexcept {
+  for (std::size_t i = 0; i < shm::kDof; ++i) {
+    const double m = vehicle_.limits.tau_max[i];
+    cmd.tau_Nm[i] = std::clamp(cmd.tau_Nm[i], -m, m);
+  }
+}
+
+void ControlLoop::poll_gains() noexcept {
+  shm::GainsMessage msg;
+  std::uint64_t version = 0;
+  // One attempt: a write in progress (kBusy) is picked up next cycle.
+  if (gains_box_.mailbox.try_read(msg, version, gains_version_) == rt::ReadResult::kOk) {
+    gains_ = msg.values;
+    gains_version_ = version;
+  }
+}
+
+void ControlLoop::publish(const RobotState& s, const Command& cmd, const rt::Tick& tick,
+                          const std::array<std::int32_t, rt::kPhaseCount>& phase_ns) noexcept {
+  shm::TelemetrySample x;
+  x.stamp_us = realtime_us();
+  x.mono_ns = tick.wake_ns;
+  x.cycle = tick.cycle;
+  x.q_rad = s.q_rad;
+  x.dq_rad_s = s.dq_rad_s;
+  x.tau_cmd_Nm = cmd.tau_Nm;
+  x.tau_meas_Nm = s.tau_meas_Nm;
+  x.wrench_sensor_N_Nm = s.wrench_sensor_N_Nm;
+  x.quat_world_ee = {1, 0, 0, 0};
+  x.quat_world_ee_d = {1, 0, 0, 0};
+  controller_.fill_telemetry(x);
+  x.fault_bits = faults_ | s.fault_bits;
+  x.consecutive_overruns = static_cast<std::uint32_t>(clock_.consecutive_overruns());
+  x.gains_version = gains_version_;
+  x.ring_dropped = telemetry_.ring.dropped();
+  x.overruns = clock_.overruns();
+  x.skipped_periods = clock_.skipped_periods();
+  x.rt_allocations = counts_.allocations;
+  x.rt_locks = counts_.locks;
+  x.phase_ns = phase_ns;
+  (void)telemetry_.ring.push(x);  // full ring: dropped and counted, never waited for
+}
+
+void ControlLoop::run() noexcept {
+  shm::RtStatus& st = telemetry_.status;
+  rt::PhaseStats& stats = telemetry_.timing;
+  RobotState state;
+  Command cmd;
+  std::array<std::int32_t, rt::kPhaseCount> ph{};
+  const double dt_s = static_cast<double>(vehicle_.rt.period_ns) * 1e-9;
+  std::uint64_t max_consecutive = 0;
+  int safe_left = kSafeCycles;
+  bool safe = false;
+  LoopEnd why = LoopEnd::kStopped;
+
+  poll_gains();  // adopt the gains written before start (version 1) for cycle 0
+  st.running.store(1, std::memory_order_release);
+  // The seccomp filter goes on before the section; its own setup calls
+  // (prctl, seccomp, the string of a refusal) are outside it.
+  const bool counting_syscalls =
+      monitor_ != nullptr &&
+      monitor_->attach_to_this_thread(rt::SyscallMonitor::rt_allowlist(), monitor_error_);
+  const rt::ThreadUsage usage_start = rt::thread_usage();  // a syscall: only at the section boundaries
+  const std::uint64_t syscalls_start = counting_syscalls ? monitor_->total() : 0;
+  base_ = rt::thread_guard_counts();  // everything after this line is the RT section
+  clock_.start();
+  while (true) {
+    const rt::Tick tick = clock_.wait();
+    const std::int64_t t0 = rt::monotonic_ns();
+    ph[static_cast<std::size_t>(rt::Phase::kWakeup)] = clamp_ns(tick.latency_ns);
+
+    const IoStatus rx = bus_.read(state);
+    const std::int64_t t1 = rt::monotonic_ns();
+
+    if (clock_.overrun_fault()) faults_ |= shm::kFaultOverrun;
+    if (rx == IoStatus::kFault) faults_ |= state.fault_bits;
+    if (!safe && (faults_ != 0 || stop_.load(std::memory_order_acquire))) {
+      safe = true;  // never resumes without a restart
+      why = faults_ != 0 ? LoopEnd::kFault : LoopEnd::kStopped;
+      faults_ |= shm::kFaultSafeStop;
+    }
+    // The dynamics phase: the controller's model quantities at this state.
+    const std::uint32_t dyn_faults = safe ? 0u : controller_.prepare(state);
+    const std::int64_t t2 = rt::monotonic_ns();
+    faults_ |= dyn_faults;  // the safe state takes over from the next cycle
+    if (safe) {
+      cmd = safe_command(state);
+    } else {
+      cmd = controller_.update(state, gains_, dt_s);
+      faults_ |= cmd.fault_bits;  // the safe state takes over from the next cycle
+      clamp(cmd);
+    }
+    const std::int64_t t3 = rt::monotonic_ns();
+    (void)bus_.write(cmd);
+    const std::int64_t t4 = rt::monotonic_ns();
+
+    counts_ = rt::thread_guard_counts() - base_;
+    if (counts_.allocations != 0 || counts_.locks != 0) faults_ |= shm::kFaultRtAllocation;
+    ph[static_cast<std::size_t>(rt::Phase::kReceive)] = clamp_ns(t1 - t0);
+    ph[static_cast<std::size_t>(rt::Phase::kDynamics)] = clamp_ns(t2 - t1);
+    ph[static_cast<std::size_t>(rt::Phase::kControl)] = clamp_ns(t3 - t2);
+    ph[static_cast<std::size_t>(rt::Phase::kSend)] = clamp_ns(t4 - t3);
+    publish(state, cmd, tick, ph);
+    poll_gains();
+    heartbeat_.beat();
+    const std::int64_t t5 = rt::monotonic_ns();
+    ph[static_cast<std::size_t>(rt::Phase::kIpc)] = clamp_ns(t5 - t4);
+    ph[static_cast<std::size_t>(rt::Phase::kCycle)] = clamp_ns(t5 - tick.deadline_ns);
+    for (std::size_t i = 0; i < rt::kPhaseCount; ++i) stats.hist[i].record(ph[i]);
+
+    max_consecutive =
+        std::max<std::uint64_t>(max_consecutive, static_cast<std::uint64_t>(clock_.consecutive_overruns()));
+    st.cycles.store(tick.cycle + 1, std::memory_order_relaxed);
+    st.overruns.store(clock_.overruns(), std::memory_order_relaxed);
+    st.max_consecutive_overruns.store(max_consecutive, std::memory_order_relaxed);
+    st.rt_allocations.store(counts_.allocations, std::memory_order_relaxed);
+    st.rt_locks.store(counts_.locks, std::memory_order_relaxed);
+    st.gains_version.store(gains_version_, std::memory_order_relaxed);
+    st.fault_bits.store(faults_, std::memory_order_relaxed);
+    if (safe && --safe_left <= 0) break;
+  }
+  if (counting_syscalls) syscalls_ = static_cast<std::int64_t>(monitor_->total() - syscalls_start);
+  usage_ = rt::thread_usage() - usage_start;
+  st.running.store(0, std::memory_order_release);
+  end_.store(why, std::memory_order_release);
+}
+
+}  // namespace tandem::apps

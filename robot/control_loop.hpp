@@ -1,0 +1,84 @@
+#pragma once
+// The 1 kHz cycle of tandem-rt (DESIGN.md): wait (absolute deadline) ->
+// receive -> dynamics -> control -> limits -> send -> telemetry push + gains
+// poll, every phase timed into the shared histograms. Everything it touches
+// is built before the RT thread starts; run() is the RT thread's body.
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "ipc/shm_layout.hpp"
+#include "robot/robot_io.hpp"
+#include "rt/guard.hpp"
+#include "rt/periodic_clock.hpp"
+#include "rt/syscall_monitor.hpp"
+#include "rt/thread_usage.hpp"
+#include "vehicle/vehicle_config.hpp"
+
+namespace tandem::apps {
+
+/// How the loop ended.
+enum class LoopEnd : std::uint32_t { kRunning, kStopped, kFault };
+
+class ControlLoop {
+ public:
+  ControlLoop(const VehicleConfig& vehicle, Bus& bus, Controller& controller, shm::TelemetryRegion& telemetry,
+              const shm::GainsRegion& gains, rt::ShmRegion& heartbeat) noexcept;
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  /// RT thread body: runs until request_stop() or a fault, then holds the
+  /// safe state for kSafeCycles cycles before returning. RT-safe.
+  void run() noexcept;
+  static void run_thunk(void* self) noexcept { static_cast<ControlLoop*>(self)->run(); }
+
+  /// Any thread (signal handling in main). The loop drives to the safe state and ends.
+  void request_stop() noexcept { stop_.store(true, std::memory_order_release); }
+  [[nodiscard]] LoopEnd end() const noexcept { return end_.load(std::memory_order_acquire); }
+  [[nodiscard]] bool finished() const noexcept { return end() != LoopEnd::kRunning; }
+
+  /// Counts in the RT section since the first cycle (valid once finished()).
+  [[nodiscard]] rt::GuardCounts rt_counts() const noexcept { return counts_; }
+  /// Page faults and context switches of the RT section (valid once finished()).
+  [[nodiscard]] rt::ThreadUsage rt_usage() const noexcept { return usage_; }
+  [[nodiscard]] const rt::PeriodicClock& clock() const noexcept { return clock_; }
+
+  /// --check-rt: count the RT section's system calls with `monitor` (its
+  /// supervisor already started). Set before the thread starts.
+  void set_syscall_monitor(rt::SyscallMonitor* monitor) noexcept { monitor_ = monitor; }
+  /// System calls outside the allowlist in the RT section (valid once
+  /// finished()); -1 when not counted (no monitor, or the kernel refused:
+  /// syscall_monitor_error() says why).
+  [[nodiscard]] std::int64_t rt_syscalls() const noexcept { return syscalls_; }
+  [[nodiscard]] const std::string& syscall_monitor_error() const noexcept { return monitor_error_; }
+
+  static constexpr int kSafeCycles = 20;  ///< cycles of safe command sent before the thread ends
+
+ private:
+  [[nodiscard]] Command safe_command(const RobotState& s) const noexcept;
+  void clamp(Command& cmd) const noexcept;
+  void publish(const RobotState& s, const Command& cmd, const rt::Tick& tick,
+               const std::array<std::int32_t, rt::kPhaseCount>& phase_ns) noexcept;
+  void poll_gains() noexcept;
+
+  const VehicleConfig& vehicle_;
+  Bus& bus_;
+  Controller& controller_;
+  shm::TelemetryRegion& telemetry_;
+  const shm::GainsRegion& gains_box_;
+  rt::ShmRegion& heartbeat_;
+  rt::PeriodicClock clock_;
+  GainValues gains_;
+  std::uint64_t gains_version_ = 0;
+  std::uint32_t faults_ = 0;
+  rt::GuardCounts base_{};
+  rt::GuardCounts counts_{};
+  rt::ThreadUsage usage_{};
+  rt::SyscallMonitor* monitor_ = nullptr;
+  std::string monitor_error_;
+  std::int64_t syscalls_ = -1;
+  std::atomic<bool> stop_{false};
+  std::atomic<LoopEnd> end_{LoopEnd::kRunning};
+};
+
+}  // namespace tandem::apps

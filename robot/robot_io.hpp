@@ -1,0 +1,78 @@
+#pragma once
+// The seams of the control cycle: a bus (CanRobotBus: CAN drives and F/T
+// sensor; NullBus without hardware) and a controller (WbcController: the
+// operational-space law; ZeroTorqueController for bring-up).
+// Everything here is called from the RT thread: noexcept, no allocation.
+#include <array>
+#include <cstdint>
+
+#include "gains/table.hpp"
+#include "ipc/shm_layout.hpp"
+
+namespace tandem::apps {
+
+enum class IoStatus { kOk, kTimeout, kFault };
+
+/// Measured state of one cycle (flat, STYLE.md 18).
+struct RobotState {
+  std::array<double, shm::kDof> q_rad{};
+  std::array<double, shm::kDof> dq_rad_s{};
+  std::array<double, shm::kDof> tau_meas_Nm{};
+  std::array<double, 6> wrench_sensor_N_Nm{};
+  bool wrench_valid = false;  ///< a fresh, unsaturated F/T sample
+  bool ready = false;         ///< every drive operation-enabled: torque is applied
+  std::uint32_t fault_bits = 0;
+};
+
+struct Command {
+  std::array<double, shm::kDof> tau_Nm{};
+  bool brakes = false;           ///< engage brakes (safe state)
+  std::uint32_t fault_bits = 0;  ///< controller faults (shm::FaultBit): the loop goes to the safe state
+};
+
+class Bus {
+ public:
+  virtual ~Bus() = default;
+  /// Drains received frames into `state`. RT-safe.
+  [[nodiscard]] virtual IoStatus read(RobotState& state) noexcept = 0;
+  /// Sends `cmd`. RT-safe.
+  [[nodiscard]] virtual IoStatus write(const Command& cmd) noexcept = 0;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// The cycle's dynamics at the measured state, called before update() on
+  /// every cycle that is not in the safe state and timed as the "dynamics"
+  /// phase. Returns fault bits (0: none). RT-safe.
+  [[nodiscard]] virtual std::uint32_t prepare(const RobotState& /*state*/) noexcept { return 0; }
+  /// One control step (after prepare() on the same state). RT-safe.
+  [[nodiscard]] virtual Command update(const RobotState& state, const GainValues& gains,
+                                       double dt_s) noexcept = 0;
+  /// Adds the controller's part of the cycle's telemetry (poses, σ_w). RT-safe.
+  virtual void fill_telemetry(shm::TelemetrySample& /*sample*/) const noexcept {}
+};
+
+/// No hardware: the state stays at rest, commands go nowhere (counted).
+class NullBus final : public Bus {
+ public:
+  [[nodiscard]] IoStatus read(RobotState& s) noexcept override {
+    s.ready = true;
+    return IoStatus::kOk;
+  }
+  [[nodiscard]] IoStatus write(const Command&) noexcept override {
+    ++writes_;
+    return IoStatus::kOk;
+  }
+  [[nodiscard]] std::uint64_t writes() const noexcept { return writes_; }
+
+ private:
+  std::uint64_t writes_ = 0;
+};
+
+class ZeroTorqueController final : public Controller {
+ public:
+  [[nodiscard]] Command update(const RobotState&, const GainValues&, double) noexcept override { return {}; }
+};
+
+}  // namespace tandem::apps

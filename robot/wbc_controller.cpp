@@ -1,0 +1,255 @@
+#include "robot/wbc_controller.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "dynamics/kinematics.hpp"
+#include "dynamics/urdf/urdf_model.hpp"
+#include "ipc/shm_layout.hpp"
+
+namespace tandem::apps {
+namespace {
+
+// Gain indices of kGainFields (checked at compile time against the names).
+constexpr std::size_t kKpAng = 0, kKvAng = 1, kKpLin = 2, kKvLin = 3, kKpArm = 4, kKvArm = 5, kKvBase = 6,
+                      kKpYaw = 7, kKvYaw = 8, kKf = 9, kKvf = 10, kFilter = 11;
+static_assert(kGainFields[kKpAng].name == "task_kp_ang_1_s2" &&
+              kGainFields[kKvLin].name == "task_kv_lin_1_s" && kGainFields[kKvBase].name == "base_kv_1_s" &&
+              kGainFields[kKvYaw].name == "base_kv_yaw_1_s" && kGainFields[kKvf].name == "force_kvf_1_s" &&
+              kGainFields[kFilter].name == "force_filter_Hz");
+
+dynamics::Model load_model(const VehicleConfig& v) {
+  dynamics::ModelOptions o;
+  o.armature.assign(v.robot.armature_kg_m2.begin(), v.robot.armature_kg_m2.end());
+  o.effective_mass_cap_kg = v.robot.effective_mass_cap_kg;
+  o.length_scale_m = v.robot.char_length_m;
+  return dynamics::load_urdf_model(v.robot.urdf_path, o);
+}
+
+Eigen::VectorXd vec(const std::array<double, kVehicleDof>& a) {
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
+}
+
+control::ControllerConfig make_config(const VehicleConfig& v, const dynamics::Model& model) {
+  if (model.n != static_cast<int>(kVehicleDof)) {
+    throw std::runtime_error(v.robot.urdf_path + ": the model has " + std::to_string(model.n) +
+                             " joints, a vehicle file describes " + std::to_string(kVehicleDof));
+  }
+  control::ControllerConfig c;
+  c.dt_s = static_cast<double>(v.rt.period_ns) * 1e-9;
+  c.force_filter_hz = v.gains[kFilter];
+  c.q_nominal = vec(v.robot.q_nominal);
+  c.posture_kp = dynamics::VecX::Zero(9);
+  c.posture_kv = dynamics::VecX::Zero(9);
+  c.limits.q_min = vec(v.limits.q_min);
+  c.limits.q_max = vec(v.limits.q_max);
+  c.limits.qd_max = vec(v.limits.dq_max);
+  c.limits.tau_max = vec(v.limits.tau_max);
+  c.base.max_speed_m_s = std::min(v.limits.dq_max[0], v.limits.dq_max[1]);
+  c.base.max_force_N = std::min(v.limits.tau_max[0], v.limits.tau_max[1]);
+  c.ee = model.frame(v.robot.operational_frame);
+  c.sensor = model.frame(v.robot.sensor_frame);
+  c.wrist = model.frame(v.robot.wrist_frame);
+  c.tool_mass_kg = v.robot.tool_mass_kg;
+  c.tool_com_sensor_m = Eigen::Map<const Eigen::Vector3d>(v.robot.tool_com_sensor_m.data());
+  c.motion.max_ang_accel_rad_s2 = v.limits.fstar_angular_max_rad_s2;
+  c.motion.max_lin_accel_m_s2 = v.limits.fstar_linear_max_m_s2;
+  return c;
+}
+
+control::TaskSpec hold_spec() {
+  control::TaskSpec s;
+  s.kind = control::TaskSpec::Kind::kHold;
+  s.final_hold_s = 1.0;
+  return s;
+}
+
+std::array<double, 4> quat_wxyz(const Eigen::Matrix3d& R) noexcept {
+  const Eigen::Quaterniond q(R);
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+
+}  // namespace
+
+double TaskMetrics::rms_pos_all_m() const noexcept {
+  return cycles ? std::sqrt(sum_pos2_all_m2 / static_cast<double>(cycles)) : 0.0;
+}
+
+WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene)
+    : model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
+  apply_gains(vehicle.gains);
+  ft_timeout_cycles_ = vehicle.rt.feedback_timeout_cycles();
+  wbc_.emplace(model_, config_);
+  // Built (and so validated) now from the nominal posture; rebuilt in place
+  // from the measured pose when the drives come up.
+  dynamics::Workspace& ws = ws_start_.emplace(model_);
+  if (dynamics::forward_kinematics(model_, ws, config_.q_nominal) != dynamics::Status::kOk)
+    throw std::runtime_error(vehicle.file + ": robot.q_nominal: forward kinematics failed");
+  const dynamics::Transform T = dynamics::frame_pose(ws, config_.ee);
+  try {
+    plan_.emplace(scene ? scene->task : hold_spec(), control::Pose{T.R, T.p});
+  } catch (const std::exception& e) {
+    throw std::runtime_error((scene ? scene->file : std::string("hold task")) + ": task: " + e.what());
+  }
+  errors_.emplace(*plan_, config_.dt_s);
+  state_.q = dynamics::VecX::Zero(model_.n);
+  state_.qd = dynamics::VecX::Zero(model_.n);
+  tau_ = Eigen::VectorXd::Zero(model_.n);
+}
+
+WbcController::~WbcController() = default;
+
+void WbcController::apply_gains(const GainValues& g) noexcept {
+  if (g == gains_) return;
+  gains_ = g;
+  control::MotionGains m = config_.motion;
+  m.kp_1_s2 << g[kKpAng], g[kKpAng], g[kKpAng], g[kKpLin], g[kKpLin], g[kKpLin];
+  m.kv_1_s << g[kKvAng], g[kKvAng], g[kKvAng], g[kKvLin], g[kKvLin], g[kKvLin];
+  config_.motion = m;
+  config_.force.kf = g[kKf];
+  config_.force.kvf_1_s = g[kKvf];
+  config_.posture_kp << 0.0, 0.0, g[kKpYaw], g[kKpArm], g[kKpArm], g[kKpArm], g[kKpArm], g[kKpArm], g[kKpArm];
+  config_.posture_kv << g[kKvBase], g[kKvBase], g[kKvYaw], g[kKvArm], g[kKvArm], g[kKvArm], g[kKvArm],
+      g[kKvArm], g[kKvArm];
+  if (wbc_) {
+    wbc_->set_motion_gains(m);
+    wbc_->set_force_gains(config_.force);
+    wbc_->set_posture_gains(config_.posture_kp, config_.posture_kv);
+  }
+}
+
+void WbcController::load_state(const RobotState& s) noexcept {
+  for (int i = 0; i < model_.n; ++i) {
+    state_.q(i) = s.q_rad[static_cast<std::size_t>(i)];
+    state_.qd(i) = s.dq_rad_s[static_cast<std::size_t>(i)];
+  }
+  for (int i = 0; i < 6; ++i) state_.wrench_sensor(i) = s.wrench_sensor_N_Nm[static_cast<std::size_t>(i)];
+  state_.wrench_valid = s.wrench_valid;
+}
+
+std::uint32_t WbcController::prepare(const RobotState& s) noexcept {
+  prepared_ = false;
+  if (!s.ready || !started_) return 0;  // the first ready cycle starts the task in update()
+  load_state(s);
+  (void)wbc_->compute_dynamics(state_);  // a failure is reported by update() (compute_torque)
+  prepared_ = true;
+  return 0;
+}
+
+Command WbcController::update(const RobotState& s, const GainValues& gains, double dt_s) noexcept {
+  Command cmd;
+  const bool prepared = prepared_;
+  prepared_ = false;
+  if (!s.ready) return cmd;  // drives not up (or fault): no torque, the task clock stands still
+  apply_gains(gains);
+  if (!prepared) load_state(s);
+  if (!started_) {
+    dynamics::Workspace& ws = *ws_start_;
+    if (!state_.q.allFinite() ||
+        dynamics::forward_kinematics(model_, ws, state_.q) != dynamics::Status::kOk) {
+      cmd.fault_bits = shm::kFaultDynamics;
+      return cmd;
+    }
+    const dynamics::Transform T = dynamics::frame_pose(ws, config_.ee);
+    try {
+      plan_->rebuild(control::Pose{T.R, T.p});
+    } catch (...) {
+      cmd.fault_bits = shm::kFaultDynamics;
+      return cmd;
+    }
+    started_ = true;
+    t_s_ = 0.0;
+    base_x_ = state_.q(0);
+    base_y_ = state_.q(1);
+  }
+  state_.t_s = t_s_;
+  const control::TaskStep step = plan_->evaluate(t_s_);
+  phase_ = step.phase;
+  if (step.force && !force_on_) {
+    wbc_->set_force_task(plan_->R_world_task(), plan_->motion_axes(), plan_->f_desired());
+    force_on_ = true;
+  }
+  // No fresh wrench: the force loop keeps the last filtered one for up to
+  // the feedback watchdog time, then the robot stops (it must not press blind).
+  ft_stale_cycles_ = s.wrench_valid ? 0 : ft_stale_cycles_ + 1;
+  if (step.force && ft_stale_cycles_ >= ft_timeout_cycles_) cmd.fault_bits |= shm::kFaultFtSensor;
+  target_ = step.target;
+  const dynamics::Status st =
+      prepared ? wbc_->compute_torque(state_, target_, tau_) : wbc_->update(state_, target_, tau_);
+  if (st != dynamics::Status::kOk) {
+    cmd.fault_bits |= shm::kFaultDynamics;
+    return cmd;
+  }
+  for (int i = 0; i < model_.n; ++i) cmd.tau_Nm[static_cast<std::size_t>(i)] = tau_(i);
+  if (wbc_->output().limits.fault()) cmd.fault_bits |= shm::kFaultLimits;
+  measure(step, state_);
+  t_s_ += dt_s;
+  return cmd;
+}
+
+void WbcController::measure(const control::TaskStep& step, const control::RobotState& s) noexcept {
+  const control::ControllerOutput& out = wbc_->output();
+  TaskMetrics& m = metrics_;
+  ++m.cycles;
+  m.task_time_s = t_s_;
+  m.done = step.phase == control::TaskPhase::kDone;
+  if (m.done) done_.store(true, std::memory_order_release);
+  m.final_pos_err_m = out.pose_error.tail<3>().norm();
+  m.final_speed_m_s = out.xdot.tail<3>().norm();
+  const double dx = s.q(0) - base_x_, dy = s.q(1) - base_y_;
+  m.base_travel_m += std::hypot(dx, dy);
+  base_x_ = s.q(0);
+  base_y_ = s.q(1);
+  m.min_gain_scale = std::min(m.min_gain_scale, out.gain_scale);
+  if (out.limits.fault()) ++m.limit_fault_cycles;
+  if (out.limits.torque_clamped != 0) ++m.torque_clamped_cycles;
+  if (out.limits.in_soft_zone != 0) ++m.soft_zone_cycles;
+
+  const Eigen::Vector3d e_p = out.pose_error.tail<3>();
+  const double e_all = e_p.norm();
+  m.sum_pos2_all_m2 += e_all * e_all;
+  m.max_pos_all_m = std::max(m.max_pos_all_m, e_all);
+
+  // σ_w along the motion: the stroke direction in a wipe, else the
+  // reference velocity while it moves.
+  control::Vec6 w = control::Vec6::Zero();
+  bool have_w = false;
+  const bool wipe = plan_->has_force();
+  if (wipe && step.phase == control::TaskPhase::kWipe) {
+    w.tail<3>() = plan_->spec().wipe.stroke_dir;
+    have_w = true;
+  } else if (!wipe && target_.xdot.tail<3>().norm() > 1e-3) {
+    w.tail<3>() = target_.xdot.tail<3>().normalized();
+    have_w = true;
+  }
+  if (have_w) {
+    wbc_->sigma_w(w, sigma_vehicle_, sigma_arm_);
+    ++m.sigma_samples;
+    m.sum_sigma_vehicle += sigma_vehicle_;
+    m.sum_sigma_arm += sigma_arm_;
+    if (!(sigma_vehicle_ <= sigma_arm_ * (1.0 + 1e-9))) ++m.sigma_violations;
+  }
+
+  const Eigen::Vector3d f_at_P = out.wrench_at_P.tail<3>();
+  errors_->add(step, e_p, out.pose_error.head<3>().norm(), f_at_P);
+  m.window = errors_->stats();
+}
+
+void WbcController::fill_telemetry(shm::TelemetrySample& x) const noexcept {
+  if (!started_) return;
+  const control::ControllerOutput& out = wbc_->output();
+  for (int k = 0; k < 3; ++k) {
+    x.p_world_ee_m[static_cast<std::size_t>(k)] = out.p_world_m(k);
+    x.p_world_ee_d_m[static_cast<std::size_t>(k)] = target_.p_world_m(k);
+  }
+  x.quat_world_ee = quat_wxyz(out.R_world);
+  x.quat_world_ee_d = quat_wxyz(target_.R_world);
+  x.sigma_w = sigma_vehicle_;
+  x.sigma_w_arm = sigma_arm_;
+  x.task_phase = static_cast<std::int32_t>(phase_);
+  for (int k = 0; k < 6; ++k) x.wrench_at_P_N_Nm[static_cast<std::size_t>(k)] = out.wrench_at_P(k);
+}
+
+}  // namespace tandem::apps

@@ -1,0 +1,95 @@
+#pragma once
+// The vehicle's controller in tandem-rt: control::WholeBodyController (the
+// operational-space law of [K96] with the vehicle/arm coordination) running
+// the scene's task (control::TaskPlan), gains from the mailbox, and the task
+// metrics the demo summary and the scenario tests check, accumulated in the
+// RT thread without allocation.
+#include <atomic>
+#include <cstdint>
+#include <optional>
+
+#include "control/task_error.hpp"
+#include "control/task_plan.hpp"
+#include "control/whole_body_controller.hpp"
+#include "dynamics/model.hpp"
+#include "dynamics/workspace.hpp"
+#include "robot/robot_io.hpp"
+#include "scene/scene_file.hpp"
+#include "vehicle/vehicle_config.hpp"
+
+namespace tandem::apps {
+
+/// What the task achieved (RT thread writes; read after the thread ended).
+struct TaskMetrics {
+  double task_time_s = 0.0;  ///< time since the drives came up
+  bool done = false;         ///< the task's last phase ended
+  std::uint64_t cycles = 0;
+  // measured window: wipe = strokes (after the press settled); reach/hold =
+  // reference at rest for >= 0.5 s ("after settling"); the force is the
+  // sensed, filtered normal force vs the desired one
+  control::TaskErrorStats window;
+  // whole task (motion included)
+  double sum_pos2_all_m2 = 0.0, max_pos_all_m = 0.0;
+  double base_travel_m = 0.0;
+  // σ_w along the motion (stroke direction, or the reference velocity)
+  std::uint64_t sigma_samples = 0, sigma_violations = 0;
+  double sum_sigma_vehicle = 0.0, sum_sigma_arm = 0.0;
+  std::uint64_t limit_fault_cycles = 0, torque_clamped_cycles = 0, soft_zone_cycles = 0;
+  double min_gain_scale = 1.0;
+  // last cycle: where the hand ended up (beyond-reach targets stop short)
+  double final_pos_err_m = 0.0;
+  double final_speed_m_s = 0.0;
+
+  [[nodiscard]] double rms_pos_all_m() const noexcept;
+};
+
+class WbcController final : public Controller {
+ public:
+  /// Loads the vehicle's model and builds the controller; `scene` = the task
+  /// (none: hold the pose the drives come up in). @throws ConfigError or
+  /// std::runtime_error with the file and reason.
+  WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene);
+  ~WbcController() override;
+  WbcController(const WbcController&) = delete;
+  WbcController& operator=(const WbcController&) = delete;
+
+  [[nodiscard]] std::uint32_t prepare(const RobotState& state) noexcept override;
+  [[nodiscard]] Command update(const RobotState& state, const GainValues& gains,
+                               double dt_s) noexcept override;
+  void fill_telemetry(shm::TelemetrySample& sample) const noexcept override;
+
+  [[nodiscard]] const TaskMetrics& metrics() const noexcept { return metrics_; }
+  /// The task's last phase ended (any thread).
+  [[nodiscard]] bool task_done() const noexcept { return done_.load(std::memory_order_acquire); }
+  [[nodiscard]] const control::TaskPlan* plan() const noexcept { return plan_ ? &*plan_ : nullptr; }
+  [[nodiscard]] const dynamics::Model& model() const noexcept { return model_; }
+
+ private:
+  void apply_gains(const GainValues& g) noexcept;
+  void load_state(const RobotState& s) noexcept;
+  void measure(const control::TaskStep& step, const control::RobotState& s) noexcept;
+
+  dynamics::Model model_;
+  control::ControllerConfig config_;
+  std::optional<control::WholeBodyController> wbc_;
+  std::optional<control::TaskPlan> plan_;
+  std::optional<control::TaskErrorAccumulator> errors_;
+  std::optional<dynamics::Workspace> ws_start_;  ///< start pose at the first ready cycle
+  control::TaskPhase phase_ = control::TaskPhase::kFree;
+  control::RobotState state_;
+  Eigen::VectorXd tau_;
+  control::TaskTarget target_;
+  GainValues gains_{};
+  bool started_ = false;
+  bool prepared_ = false;  ///< prepare() computed this cycle's dynamics
+  std::uint32_t ft_stale_cycles_ = 0;
+  std::uint32_t ft_timeout_cycles_ = 50;
+  bool force_on_ = false;
+  double t_s_ = 0.0;
+  double sigma_vehicle_ = 0.0, sigma_arm_ = 0.0;
+  double base_x_ = 0.0, base_y_ = 0.0;
+  TaskMetrics metrics_;
+  std::atomic<bool> done_{false};
+};
+
+}  // namespace tandem::apps

@@ -1,0 +1,137 @@
+#include "side/shm_rt_link.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "rt/histogram.hpp"
+#include "rt/phase_stats.hpp"
+
+namespace tandem::apps {
+
+namespace {
+template <std::size_t N>
+void copy(const std::array<double, N>& from, double (&to)[N]) {
+  std::copy(from.begin(), from.end(), to);
+}
+}  // namespace
+
+ShmRtLink::ShmRtLink(const std::string& vehicle, const GainValues& file_gains)
+    : tele_shm_(rt::ShmRegion::attach(shm::telemetry_shm_name(vehicle), shm::kTelemetryLayout)),
+      gains_shm_(rt::ShmRegion::attach(shm::gains_shm_name(vehicle), shm::kGainsLayout)),
+      tele_(tele_shm_.as<shm::TelemetryRegion>()),
+      gains_(gains_shm_.as<shm::GainsRegion>()),
+      file_gains_(file_gains) {}
+
+bool ShmRtLink::pop_state(tandem::lcmt_state& out) {
+  shm::TelemetrySample x;
+  if (!tele_->ring.pop(x)) {
+    return false;
+  }
+  out.stamp_us = x.stamp_us;
+  out.mono_ns = x.mono_ns;
+  out.cycle = static_cast<std::int64_t>(x.cycle);
+  copy(x.q_rad, out.q_rad);
+  copy(x.dq_rad_s, out.dq_rad_s);
+  copy(x.tau_cmd_Nm, out.tau_cmd_Nm);
+  copy(x.tau_meas_Nm, out.tau_meas_Nm);
+  copy(x.p_world_ee_m, out.p_world_ee_m);
+  copy(x.quat_world_ee, out.quat_world_ee);
+  copy(x.p_world_ee_d_m, out.p_world_ee_d_m);
+  copy(x.quat_world_ee_d, out.quat_world_ee_d);
+  copy(x.wrench_sensor_N_Nm, out.wrench_sensor_N_Nm);
+  out.sigma_w = x.sigma_w;
+  out.sigma_w_arm = x.sigma_w_arm;
+  copy(x.wrench_at_P_N_Nm, out.wrench_at_P_N_Nm);
+  out.task_phase = static_cast<std::int8_t>(x.task_phase);
+  out.fault_bits = static_cast<std::int64_t>(x.fault_bits);
+  out.gains_version = static_cast<std::int64_t>(x.gains_version);
+  out.ring_dropped = static_cast<std::int64_t>(x.ring_dropped);
+  out.overruns = static_cast<std::int64_t>(x.overruns);
+  return true;
+}
+
+void ShmRtLink::fill_timing(tandem::lcmt_timing& out) {
+  out.num_phases = static_cast<std::int8_t>(rt::kPhaseCount);
+  out.phase.clear();
+  out.p50_us.clear();
+  out.p99_us.clear();
+  out.p999_us.clear();
+  out.max_us.clear();
+  for (std::size_t i = 0; i < rt::kPhaseCount; ++i) {
+    const rt::Percentiles p = rt::percentiles(tele_->timing.hist[i]);
+    out.phase.emplace_back(rt::phase_name(static_cast<rt::Phase>(i)));
+    out.p50_us.push_back(static_cast<float>(p.p50_ns * 1e-3));
+    out.p99_us.push_back(static_cast<float>(p.p99_ns * 1e-3));
+    out.p999_us.push_back(static_cast<float>(p.p999_ns * 1e-3));
+    out.max_us.push_back(static_cast<float>(p.max_ns * 1e-3));
+  }
+  const shm::RtStatus& st = tele_->status;
+  out.overruns = static_cast<std::int64_t>(st.overruns.load(std::memory_order_relaxed));
+  out.max_consecutive_overruns =
+      static_cast<std::int64_t>(st.max_consecutive_overruns.load(std::memory_order_relaxed));
+  out.ring_dropped = static_cast<std::int64_t>(tele_->ring.dropped());
+  out.rt_allocations = static_cast<std::int64_t>(st.rt_allocations.load(std::memory_order_relaxed));
+  out.rt_locks = static_cast<std::int64_t>(st.rt_locks.load(std::memory_order_relaxed));
+}
+
+GainValues ShmRtLink::running_gains(std::int64_t& version) {
+  if (gains_->mailbox.version() == 0) {
+    version = 0;
+    return file_gains_;
+  }
+  // A previous tandem-side wrote gains: they are what tandem-rt runs (or
+  // adopts next cycle). This process is the only writer, so a read can only
+  // fail while an old writer is still finishing; retry briefly.
+  shm::GainsMessage msg;
+  std::uint64_t v = 0;
+  for (int i = 0; i < 1000; ++i) {
+    if (gains_->mailbox.try_read(msg, v, 0) == rt::ReadResult::kOk) {
+      request_seq_ = msg.request_seq;
+      version = static_cast<std::int64_t>(v);
+      return msg.values;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
+  throw rt::ShmError(rt::ShmErrorKind::kSystem, "shm gains mailbox: no consistent read in 100 ms");
+}
+
+std::int64_t ShmRtLink::write_gains(const GainValues& gains) {
+  shm::GainsMessage msg;
+  msg.request_seq = ++request_seq_;
+  msg.values = gains;
+  gains_->mailbox.write(msg);
+  return static_cast<std::int64_t>(gains_->mailbox.version());
+}
+
+std::int64_t ShmRtLink::current_cycle() {
+  // status.cycles counts completed cycles: the one running now has this number.
+  return static_cast<std::int64_t>(tele_->status.cycles.load(std::memory_order_relaxed));
+}
+
+bool ShmRtLink::rt_alive() {
+  return tele_shm_.writer_alive() && tele_->status.running.load(std::memory_order_acquire) == 1;
+}
+
+std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const GainValues& file_gains, double wait_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto deadline = t0 + std::chrono::duration<double>(wait_s);
+  while (true) {
+    try {
+      return std::make_unique<ShmRtLink>(vehicle, file_gains);
+    } catch (const rt::ShmError& e) {
+      // A region tandem-rt is creating right now has no header yet and reads
+      // as a layout mismatch for a moment; a real mismatch persists.
+      const bool creating = e.kind() == rt::ShmErrorKind::kLayoutMismatch &&
+                            std::chrono::steady_clock::now() < t0 + std::chrono::seconds(1);
+      const bool transient =
+          e.kind() == rt::ShmErrorKind::kNotFound || e.kind() == rt::ShmErrorKind::kStale || creating;
+      if (!transient || std::chrono::steady_clock::now() >= deadline) {
+        throw;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+}  // namespace tandem::apps

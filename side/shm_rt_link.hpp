@@ -1,0 +1,45 @@
+#pragma once
+// RtLink over tandem-rt's two shm regions (ipc/shm_layout.hpp):
+// pops the telemetry ring (tandem-side is its only consumer), reads the
+// histograms and status counters, writes validated gain sets into the seqlock
+// mailbox (tandem-side is its only writer).
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "ipc/shm_layout.hpp"
+#include "rt/shm_region.hpp"
+#include "side/rt_link.hpp"
+
+namespace tandem::apps {
+
+class ShmRtLink final : public RtLink {
+ public:
+  /// Attaches to both regions of `vehicle`. `file_gains` are the vehicle
+  /// file's gains, which tandem-rt runs until the mailbox is first written.
+  /// @throws rt::ShmError (not found, layout mismatch, stale).
+  ShmRtLink(const std::string& vehicle, const GainValues& file_gains);
+
+  bool pop_state(tandem::lcmt_state& out) override;
+  void fill_timing(tandem::lcmt_timing& out) override;
+  GainValues running_gains(std::int64_t& version) override;
+  std::int64_t write_gains(const GainValues& gains) override;
+  std::int64_t current_cycle() override;
+  bool rt_alive() override;
+
+ private:
+  rt::ShmRegion tele_shm_;
+  rt::ShmRegion gains_shm_;
+  shm::TelemetryRegion* tele_;
+  shm::GainsRegion* gains_;
+  GainValues file_gains_;
+  std::uint64_t request_seq_ = 0;
+};
+
+/// Attaches to tandem-rt of `vehicle`, retrying for up to `wait_s` while the
+/// regions do not exist yet or are not initialised.
+/// @throws rt::ShmError when the wait ends, or at once on a layout mismatch.
+[[nodiscard]] std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const GainValues& file_gains,
+                                                double wait_s);
+
+}  // namespace tandem::apps

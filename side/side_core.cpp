@@ -1,0 +1,165 @@
+#include "side/side_core.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "gains/lcm_codec.hpp"
+#include "side/channels.hpp"
+#include "tandem/lcmt_fault.hpp"
+
+namespace tandem::apps {
+
+SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, GainsGate gate)
+    : config_(std::move(config)),
+      rt_(rt),
+      lcm_(lcm),
+      gate_(std::move(gate)),
+      ch_state_(channel(config_.vehicle, "STATE")),
+      ch_timing_(channel(config_.vehicle, "TIMING")),
+      ch_fault_(channel(config_.vehicle, "FAULT")),
+      ch_ack_(channel(config_.vehicle, "GAINS_ACK")) {
+  running_ = rt_.running_gains(running_version_);
+  seen_version_ = running_version_;
+}
+
+void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
+  tandem::lcmt_state s;
+  for (int n = 0; n < config_.max_per_step && rt_.pop_state(s); ++n) {
+    last_cycle_ = s.cycle;
+    seen_version_ = s.gains_version;
+    double dq_max = 0.0;
+    for (const double dq : s.dq_rad_s) {
+      dq_max = std::fmax(dq_max, std::fabs(dq));
+    }
+    moving_ = dq_max > config_.moving_threshold;
+    while (!pending_.empty() && s.gains_version >= pending_.front().version) {
+      PendingAck& p = pending_.front();
+      p.ack.cycle_applied = s.cycle;
+      send_ack(p.ack, now_us);
+      pending_.pop_front();
+    }
+    publish_faults(s, now_us);
+    if (config_.decimation <= 1 || s.cycle % config_.decimation == 0) {
+      publish_state(s);
+    }
+  }
+  while (!pending_.empty() && mono_us > pending_.front().deadline_mono_us) {
+    PendingAck& p = pending_.front();
+    p.ack.accepted = false;
+    p.ack.reason_code = static_cast<std::int16_t>(GainsReason::kNotApplied);
+    p.ack.reason = std::string(reason_name(GainsReason::kNotApplied));
+    p.ack.detail = "validated and handed to tandem-rt, but not seen running within " +
+                   std::to_string(config_.ack_timeout_us / 1000) +
+                   " ms; it is still in the mailbox and may be adopted later";
+    ++counters_.gains_rejected;
+    send_ack(p.ack, now_us);
+    pending_.pop_front();
+  }
+  if (mono_us >= next_timing_mono_us_) {
+    next_timing_mono_us_ = mono_us + config_.timing_period_us;
+    publish_timing(now_us);
+  }
+}
+
+void SideCore::on_gains(const void* data, std::size_t size, std::int64_t now_us, std::int64_t mono_us) {
+  const DecodedRequest d = decode_gains_request(data, size, gate_.config().limits);
+  GainsVerdict v;
+  std::int64_t seq = 0;
+  if (d.reason != GainsReason::kOk) {
+    v = GainsVerdict{d.reason, "", d.detail, running_};
+  } else {
+    seq = d.request.seq;
+    if (d.request.op == static_cast<std::int8_t>(GainsOp::kSet) && !rt_.rt_alive()) {
+      v = GainsVerdict{GainsReason::kNoRt, "", "tandem-rt is not running; nothing changed", running_};
+    } else {
+      v = gate_.check(d.request, now_us, running_, moving_);
+    }
+  }
+  tandem::lcmt_gains_ack ack = make_ack(gate_, seq, v, v.ok() ? v.next : running_);
+  const std::int64_t rt_cycle = rt_.current_cycle();
+  ack.cycle_received = rt_cycle >= 0 ? rt_cycle : last_cycle_;
+  count_verdict(v.reason);
+  const bool is_set = d.reason == GainsReason::kOk && d.request.op == static_cast<std::int8_t>(GainsOp::kSet);
+  if (!v.ok() || !is_set) {
+    ack.gains_version = seen_version_;
+    if (v.ok()) {
+      ack.cycle_applied = -1;  // a query changes nothing
+    }
+    send_ack(ack, now_us);
+    return;
+  }
+  running_ = v.next;
+  running_version_ = rt_.write_gains(running_);
+  ack.gains_version = running_version_;
+  pending_.push_back(PendingAck{std::move(ack), running_version_, mono_us + config_.ack_timeout_us});
+}
+
+void SideCore::count_verdict(GainsReason r) {
+  if (r == GainsReason::kOk) {
+    ++counters_.gains_accepted;
+    return;
+  }
+  ++counters_.gains_rejected;
+  if (is_auth_failure(r)) {
+    ++counters_.gains_auth_failed;
+  }
+}
+
+void SideCore::send_ack(tandem::lcmt_gains_ack& ack, std::int64_t now_us) {
+  ack.stamp_us = now_us;
+  if (lcm_.publish(ch_ack_, &ack) != 0) {
+    ++counters_.lcm_errors;
+  }
+}
+
+void SideCore::publish_state(tandem::lcmt_state& s) {
+  s.vehicle = config_.vehicle;
+  s.gains_rejected = counters_.gains_rejected;
+  s.gains_auth_failed = counters_.gains_auth_failed;
+  if (lcm_.publish(ch_state_, &s) != 0) {
+    ++counters_.lcm_errors;
+  } else {
+    ++counters_.published;
+  }
+}
+
+void SideCore::publish_faults(const tandem::lcmt_state& s, std::int64_t now_us) {
+  const auto raised = static_cast<std::uint64_t>(s.fault_bits & ~last_fault_bits_);
+  last_fault_bits_ = s.fault_bits;
+  for (int bit = 0; bit < 64; ++bit) {
+    if ((raised >> bit & 1U) == 0) {
+      continue;
+    }
+    tandem::lcmt_fault f;
+    f.stamp_us = now_us;
+    f.cycle = s.cycle;
+    f.code = bit;
+    f.fault_bits = s.fault_bits;
+    f.vehicle = config_.vehicle;
+    f.detail = "fault bit " + std::to_string(bit) + " raised in cycle " + std::to_string(s.cycle);
+    if (lcm_.publish(ch_fault_, &f) != 0) {
+      ++counters_.lcm_errors;
+    } else {
+      ++counters_.faults_published;
+    }
+  }
+}
+
+void SideCore::publish_timing(std::int64_t now_us) {
+  tandem::lcmt_timing t;
+  rt_.fill_timing(t);
+  t.stamp_us = now_us;
+  t.cycle = last_cycle_;
+  t.vehicle = config_.vehicle;
+  t.side_published = counters_.published;
+  t.side_lcm_errors = counters_.lcm_errors;
+  t.side_cpu_percent = cpu_percent_;
+  t.gains_accepted = counters_.gains_accepted;
+  t.gains_rejected = counters_.gains_rejected;
+  t.gains_auth_failed = counters_.gains_auth_failed;
+  if (lcm_.publish(ch_timing_, &t) != 0) {
+    ++counters_.lcm_errors;
+  }
+}
+
+}  // namespace tandem::apps

@@ -1,0 +1,91 @@
+#pragma once
+// The work of tandem-side, one step at a time and without owning a thread:
+// drain telemetry -> publish STATE (decimated) and FAULT events, answer GAINS
+// requests (validate, hand to tandem-rt, ack with the cycle they took effect),
+// publish TIMING at a fixed interval. main() calls step() in a loop and feeds
+// received GAINS payloads to on_gains().
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <string>
+
+#include "gains/gate.hpp"
+#include "side/rt_link.hpp"
+#include "tandem/lcmt_gains_ack.hpp"
+#include "tandem/lcmt_state.hpp"
+#include "tandem/lcmt_timing.hpp"
+
+namespace tandem::apps {
+
+struct SideConfig {
+  std::string vehicle;
+  int decimation = 1;                       ///< publish every N-th cycle on _STATE
+  std::int64_t timing_period_us = 100'000;  ///< _TIMING at 10 Hz
+  std::int64_t ack_timeout_us = 200'000;    ///< RT must adopt gains within this, else not_applied
+  double moving_threshold = 0.01;           ///< max |dq| (rad/s, m/s) above which the robot moves
+  /// Samples published per step at most. step() runs about every 1 ms, so a
+  /// backlog (after a restart the ring holds 4 s) drains at ~3 kHz instead of
+  /// one burst of thousands of datagrams that overflows subscribers' socket
+  /// buffers (measured: most of a 4096-sample burst lost on loopback).
+  int max_per_step = 3;
+};
+
+struct SideCounters {
+  std::int64_t published = 0;
+  std::int64_t lcm_errors = 0;
+  std::int64_t gains_accepted = 0;
+  std::int64_t gains_rejected = 0;
+  std::int64_t gains_auth_failed = 0;
+  std::int64_t faults_published = 0;
+};
+
+class SideCore {
+ public:
+  SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, GainsGate gate);
+
+  /// Drains every waiting sample, publishes, resolves pending acks and sends
+  /// TIMING when due. `now_us` is CLOCK_REALTIME, `mono_us` CLOCK_MONOTONIC.
+  void step(std::int64_t now_us, std::int64_t mono_us);
+
+  /// One received payload on TANDEM_<VEHICLE>_GAINS.
+  void on_gains(const void* data, std::size_t size, std::int64_t now_us, std::int64_t mono_us);
+
+  /// CPU use of this process over the last timing interval, set by main().
+  void set_cpu_percent(float pct) noexcept { cpu_percent_ = pct; }
+
+  [[nodiscard]] const SideCounters& counters() const noexcept { return counters_; }
+
+ private:
+  struct PendingAck {
+    tandem::lcmt_gains_ack ack;
+    std::int64_t version = 0;
+    std::int64_t deadline_mono_us = 0;
+  };
+
+  void publish_state(tandem::lcmt_state& s);
+  void publish_faults(const tandem::lcmt_state& s, std::int64_t now_us);
+  void publish_timing(std::int64_t now_us);
+  void send_ack(tandem::lcmt_gains_ack& ack, std::int64_t now_us);
+  void count_verdict(GainsReason r);
+
+  SideConfig config_;
+  RtLink& rt_;
+  lcm::LCM& lcm_;
+  GainsGate gate_;
+  std::string ch_state_, ch_timing_, ch_fault_, ch_ack_;
+
+  GainValues running_{};  // the gain set last handed to (or reported by) tandem-rt
+  std::int64_t running_version_ = 0;
+  std::int64_t seen_version_ = 0;  // gains_version in the latest sample
+  std::int64_t last_cycle_ = -1;
+  std::int64_t last_fault_bits_ = 0;
+  bool moving_ = false;
+  std::int64_t next_timing_mono_us_ = 0;
+  float cpu_percent_ = 0.0F;
+  std::deque<PendingAck> pending_;
+  SideCounters counters_;
+};
+
+}  // namespace tandem::apps

@@ -1,0 +1,401 @@
+#include "sim/vehicle/sim_vehicle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <stdexcept>
+
+#include <mujoco/mujoco.h>
+#include <Eigen/Geometry>
+
+#include "control/orientation_error.hpp"
+#include "drivers/motor/canopen.hpp"
+#include "drivers/motor/cst_drive.hpp"
+#include "drivers/motor/drive_scaling.hpp"
+#include "rt/periodic_clock.hpp"
+
+namespace tandem::apps {
+namespace {
+
+using drivers::CanFrame;
+using drivers::PdoObject;
+
+// Brake model of a drive that is not operation-enabled: a critically damped
+// spring-damper at the joint's own inertia M_jj (ω_b = 40 rad/s), so it holds
+// every joint alike and stays stable with the torque held over a 1 ms step
+// (2 ω_b dt = 0.08; fixed gains of 400 N m s/rad went unstable on the wrist).
+constexpr double kBrakeOmega_rad_s = 40.0;
+constexpr std::int64_t kMaxTorquePermille = 1000;
+
+std::int64_t clamp_i16(double v) noexcept {
+  return static_cast<std::int64_t>(std::clamp(std::llround(v), -32768LL, 32767LL));
+}
+
+}  // namespace
+
+struct SimVehicle::Bus {
+  std::string name;
+  std::unique_ptr<drivers::SimBus> bus;
+  std::unique_ptr<drivers::SimBusPort> port;
+  std::uint32_t sync_cob_id = drivers::kSyncCobId;
+  bool sync_seen = false;  ///< a SYNC was consumed and not yet answered
+  std::array<CanFrame, 256> rx{};
+  std::vector<CanFrame> queue;  ///< received, in bus order
+  std::size_t next = 0;         ///< first unconsumed frame of queue
+  std::vector<CanFrame> out;
+};
+
+struct SimVehicle::Drive {
+  std::string name;
+  bool base = false;
+  drivers::SimulatedCia402Node node;
+  std::size_t bus = 0;
+  std::size_t joint = 0;  ///< arm: index in the 9-vector; base: 0 (x, y, θ follow)
+  drivers::DriveScaling scaling;
+  std::int64_t heartbeat_period_ns = 0;
+  std::int64_t next_heartbeat_ns = 0;
+  bool enabled = false;
+  std::array<double, 3> hold{};     ///< brake set point (base: x, y, θ)
+  drivers::PdoValues targets_late;  ///< targets of the previous SYNC (drive_delay_cycles = 1)
+};
+
+SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& layout, const SceneFile& scene,
+                       const SimOptions& options)
+    : vehicle_(vehicle), scene_(scene), options_(options) {
+  period_s_ = static_cast<double>(vehicle.rt.period_ns) * 1e-9;
+  sim::SceneSpec spec = scene.plant;
+  spec.robot_urdf = vehicle.robot.urdf_path;
+  spec.armature.assign(vehicle.robot.armature_kg_m2.begin(), vehicle.robot.armature_kg_m2.end());
+  plant_ = std::make_unique<sim::Plant>(spec);
+  if (plant_->dof() != static_cast<int>(kVehicleDof)) {
+    throw std::runtime_error(vehicle.robot.urdf_path + ": MuJoCo sees " + std::to_string(plant_->dof()) +
+                             " joints, the vehicle file describes " + std::to_string(kVehicleDof));
+  }
+  Eigen::VectorXd q0(static_cast<Eigen::Index>(kVehicleDof));
+  for (std::size_t i = 0; i < kVehicleDof; ++i)
+    q0(static_cast<Eigen::Index>(i)) = scene.q_start ? (*scene.q_start)[i] : vehicle.robot.q_nominal[i];
+  plant_->set_state(q0, Eigen::VectorXd::Zero(q0.size()));
+  tau_ = Eigen::VectorXd::Zero(q0.size());
+  const Eigen::Isometry3d T0 = plant_->T_world_tool();
+  plan_.emplace(scene.task, control::Pose{T0.rotation(), T0.translation()});
+  truth_.emplace(*plan_, period_s_);
+
+  for (const drivers::BusConfig& b : layout.buses) {
+    if (b.interface.rfind("sim:", 0) != 0) {
+      throw std::runtime_error("bus " + b.name + ": interface \"" + b.interface +
+                               "\" is not simulated; tandem-sim serves \"sim:<name>\" interfaces only");
+    }
+    auto bus = std::make_unique<Bus>();
+    bus->name = b.name;
+    bus->sync_cob_id = b.sync_cob_id;
+    drivers::SimBusConfig c;
+    c.rates = {b.bitrate_bps, b.fd ? b.data_bitrate_bps : 0};
+    c.clock = drivers::BusClock::kWall;
+    bus->bus = drivers::SimBus::create(b.interface.substr(4), c);
+    bus->port = bus->bus->attach("plant");
+    const std::size_t bi = buses_.size();
+    for (const std::string& nn : b.nodes) {
+      const drivers::NodeConfig* n = layout.node(nn);
+      if (n == nullptr) continue;  // validate_layout reported it already
+      if (n->kind == drivers::NodeKind::kFtSensor) {
+        ft_ = n->ft;
+        ft_bus_ = bi;
+        ft_name_ = nn;
+        continue;
+      }
+      auto d = std::unique_ptr<Drive>(new Drive{nn,
+                                                n->kind == drivers::NodeKind::kBaseDrive,
+                                                drivers::SimulatedCia402Node(n->pdo),
+                                                bi,
+                                                0,
+                                                n->scaling,
+                                                static_cast<std::int64_t>(n->heartbeat_period_ms) * 1'000'000,
+                                                0,
+                                                false,
+                                                {},
+                                                {}});
+      d->joint = d->base ? 0 : drivers::q_index_of_arm_joint(n->joint);
+      drives_.push_back(std::move(d));
+    }
+    buses_.push_back(std::move(bus));
+  }
+  for (auto& d : drives_) {
+    if (d->base) {
+      d->hold = {q0(0), q0(1), q0(2)};
+    } else {
+      d->hold[0] = q0(static_cast<Eigen::Index>(d->joint));
+    }
+  }
+  // Feedback for the first SYNC.
+  answer_syncs();
+  for (auto& b : buses_) b->out.clear();
+}
+
+SimVehicle::~SimVehicle() = default;
+
+bool SimVehicle::silenced(const std::string& node) const noexcept {
+  return options_.silence_at_s >= 0.0 && node == options_.silence_node &&
+         report_.sim_time_s >= options_.silence_at_s;
+}
+
+void SimVehicle::receive_frames() {
+  for (auto& b : buses_) {
+    for (;;) {
+      std::size_t n = 0;
+      (void)b->port->receive(b->rx, n);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!b->rx[i].error) b->queue.push_back(b->rx[i]);
+      }
+      if (n < b->rx.size()) break;
+    }
+  }
+}
+
+bool SimVehicle::consume_to_sync(std::size_t bi) {
+  // Frames are handled in bus order up to the next SYNC, so every step sees
+  // exactly the targets that preceded its own SYNC, even when several cycles
+  // queued up while this process was not scheduled.
+  Bus& b = *buses_[bi];
+  if (b.sync_seen) return true;
+  while (b.next < b.queue.size()) {
+    const CanFrame f = b.queue[b.next++];
+    if (f.id == b.sync_cob_id && f.len == 0) {
+      b.sync_seen = true;
+      break;
+    }
+    for (auto& d : drives_) {
+      if (d->bus != bi) continue;
+      CanFrame reply[4];
+      const std::size_t k = d->node.on_frame(f, reply);
+      if (!silenced(d->name)) b.out.insert(b.out.end(), reply, reply + k);
+    }
+  }
+  if (b.next == b.queue.size()) {
+    b.queue.clear();
+    b.next = 0;
+  }
+  return b.sync_seen;
+}
+
+void SimVehicle::send_heartbeats(std::int64_t now_ns) {
+  for (auto& d : drives_) {
+    if (d->heartbeat_period_ns <= 0 || now_ns < d->next_heartbeat_ns) continue;
+    d->next_heartbeat_ns = now_ns + d->heartbeat_period_ns;
+    if (!silenced(d->name)) buses_[d->bus]->out.push_back(d->node.heartbeat());
+  }
+}
+
+void SimVehicle::track_enable_state() {
+  bool all = true;
+  for (auto& d : drives_) {
+    const bool en = d->node.device().torque_enabled();
+    if (d->enabled && !en) {
+      // Dropped out: the brake holds where the joint is.
+      const Eigen::VectorXd q = plant_->q();
+      if (d->base) {
+        d->hold = {q(0), q(1), q(2)};
+      } else {
+        d->hold[0] = q(static_cast<Eigen::Index>(d->joint));
+      }
+      if (all_enabled_ && report_.safe_stop_seen_s < 0.0) report_.safe_stop_seen_s = report_.sim_time_s;
+    }
+    d->enabled = en;
+    all = all && en;
+  }
+  if (all && !all_enabled_ && report_.first_enabled_s < 0.0) {
+    report_.first_enabled_s = report_.sim_time_s;
+    all_enabled_ = true;
+  }
+}
+
+double SimVehicle::brake(Eigen::Index joint, double dq, double dqd) {
+  const mjModel* m = plant_->model();
+  const double M_jj =
+      plant_->data()->qM[m->dof_Madr[joint]];  // joint-space inertia diagonal, at the last step
+  return -M_jj * (kBrakeOmega_rad_s * kBrakeOmega_rad_s * dq + 2.0 * kBrakeOmega_rad_s * dqd);
+}
+
+void SimVehicle::step_plant() {
+  track_enable_state();
+  const Eigen::VectorXd q = plant_->q();
+  const Eigen::VectorXd qd = plant_->qd();
+  const bool late = scene_.drive_delay_cycles > 0;
+  for (auto& d : drives_) {
+    const drivers::PdoValues& t = late ? d->targets_late : d->node.targets();
+    if (d->base) {
+      const double th = q(2), c = std::cos(th), s = std::sin(th);
+      if (d->enabled) {
+        const double fx =
+            static_cast<double>(t[PdoObject::kBaseForceX]) * drivers::base_units::kForcePerCount_N;
+        const double fy =
+            static_cast<double>(t[PdoObject::kBaseForceY]) * drivers::base_units::kForcePerCount_N;
+        tau_(0) = c * fx - s * fy;
+        tau_(1) = s * fx + c * fy;
+        tau_(2) = static_cast<double>(t[PdoObject::kBaseMomentZ]) * drivers::base_units::kMomentPerCount_Nm;
+      } else {
+        for (int k = 0; k < 3; ++k) tau_(k) = brake(k, q(k) - d->hold[static_cast<std::size_t>(k)], qd(k));
+      }
+    } else {
+      const auto j = static_cast<Eigen::Index>(d->joint);
+      // The drive limits its torque to 0x6072 (max torque, default 1000 ‰ =
+      // the rated torque; the vehicle file sets rated = tau_max / gear).
+      const std::int64_t permille =
+          std::clamp<std::int64_t>(t[PdoObject::kTargetTorque], -kMaxTorquePermille, kMaxTorquePermille);
+      tau_(j) =
+          d->enabled ? drivers::joint_torque_Nm(d->scaling, permille) : brake(j, q(j) - d->hold[0], qd(j));
+    }
+    d->targets_late = d->node.targets();
+  }
+  plant_->step(tau_, period_s_);
+  ++report_.steps;
+  report_.sim_time_s += period_s_;
+  if (options_.silence_at_s >= 0.0 && report_.silenced_at_s < 0.0 &&
+      report_.sim_time_s >= options_.silence_at_s)
+    report_.silenced_at_s = report_.sim_time_s;
+
+  const Eigen::VectorXd q1 = plant_->q();
+  const Eigen::VectorXd qd1 = plant_->qd();
+  report_.base_travel_m += std::hypot(q1(0) - q(0), q1(1) - q(1));
+  for (Eigen::Index i = 3; i < qd1.size(); ++i)
+    report_.max_joint_speed = std::max(report_.max_joint_speed, std::abs(qd1(i)));
+  const Eigen::Vector3d f_contact_world = plant_->contact_wrench_world().tail<3>();
+  measure_truth(f_contact_world);
+  const double f_contact = f_contact_world.norm();
+  if (f_contact > 0.0) {
+    ++report_.contact_samples;
+    report_.sum_contact_N += f_contact;
+    report_.max_contact_N = std::max(report_.max_contact_N, f_contact);
+  }
+}
+
+void SimVehicle::measure_truth(const Eigen::Vector3d& f_contact_world) {
+  if (report_.first_enabled_s < 0.0) return;
+  const double t = report_.sim_time_s - report_.first_enabled_s;
+  if (t < 0.0 || t >= plan_->duration_s()) return;
+  const control::TaskStep step = plan_->evaluate(t);
+  const Eigen::Isometry3d T = plant_->T_world_tool();
+  const Eigen::Vector3d e = T.translation() - step.target.p_world_m;
+  // The controller's own error measure (control::orientation_error), so the
+  // ground truth and the task report's angles are the same quantity.
+  const double e_ang = control::orientation_error(step.target.R_world, T.rotation()).norm();
+  truth_->add(step, e, e_ang, f_contact_world);
+}
+
+void SimVehicle::answer_syncs() {
+  // Feedback of the current plant state, in drive units (quantized).
+  const Eigen::VectorXd q = plant_->q();
+  const Eigen::VectorXd qd = plant_->qd();
+  for (auto& d : drives_) {
+    drivers::PdoValues& fb = d->node.feedback();
+    if (d->base) {
+      using namespace drivers::base_units;
+      const double th = q(2), c = std::cos(th), s = std::sin(th);
+      fb[PdoObject::kBaseX] = std::llround(q(0) / kPositionPerCount_m);
+      fb[PdoObject::kBaseY] = std::llround(q(1) / kPositionPerCount_m);
+      fb[PdoObject::kBaseTheta] = std::llround(th / kAnglePerCount_rad);
+      fb[PdoObject::kBaseVx] = clamp_i16((c * qd(0) + s * qd(1)) / kVelocityPerCount_m_s);
+      fb[PdoObject::kBaseVy] = clamp_i16((-s * qd(0) + c * qd(1)) / kVelocityPerCount_m_s);
+      fb[PdoObject::kBaseWz] = clamp_i16(qd(2) / kRatePerCount_rad_s);
+    } else {
+      const auto j = static_cast<Eigen::Index>(d->joint);
+      fb[PdoObject::kPositionActual] = drivers::position_counts(d->scaling, q(j));
+      fb[PdoObject::kVelocityActual] = drivers::velocity_counts_s(d->scaling, qd(j));
+      fb[PdoObject::kTorqueActual] = drivers::target_torque_permille(d->scaling, tau_(j));
+    }
+  }
+  for (std::size_t bi = 0; bi < buses_.size(); ++bi) {
+    Bus& b = *buses_[bi];
+    const CanFrame sync = drivers::encode_sync(b.sync_cob_id);
+    for (auto& d : drives_) {
+      if (d->bus != bi) continue;
+      CanFrame reply[drivers::kMaxTpdos];
+      const std::size_t k = d->node.on_frame(sync, reply);
+      if (!silenced(d->name)) b.out.insert(b.out.end(), reply, reply + k);
+    }
+    if (ft_ && ft_bus_ == bi && !silenced(ft_name_)) {
+      const sim::Vec6 w = plant_->sensor_wrench();
+      std::array<std::int32_t, 6> raw{};
+      std::uint8_t status = 0;
+      const double limit = static_cast<double>(ft_->saturation_counts);
+      for (int k = 0; k < 6; ++k) {
+        // Channel order of the codec: forces in frame A, torques in frame B.
+        const double v = k < 3 ? w(3 + k) * ft_->counts_per_N : w(k - 3) * ft_->counts_per_Nm;
+        const double c = std::clamp(std::round(v), -limit, limit);
+        if (std::abs(c) >= limit) status |= drivers::ft_status::kSaturated;
+        raw[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(c);
+      }
+      CanFrame a, bb;
+      drivers::encode_ft_sample(*ft_, raw, ft_seq_++, status, a, bb);
+      b.out.push_back(a);
+      b.out.push_back(bb);
+    }
+    b.sync_seen = false;
+  }
+}
+
+SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
+  const std::int64_t period_ns = vehicle_.rt.period_ns;
+  std::int64_t last_sync_ns = 0;
+  std::int64_t next_step_ns = rt::monotonic_ns() + period_ns;
+  std::int64_t last_pass_ns = 0;
+  while (!stop) {
+    const std::int64_t now = rt::monotonic_ns();
+    if (last_sync_ns != 0 && last_pass_ns != 0) {
+      const double gap_ms = static_cast<double>(now - last_pass_ns) * 1e-6;
+      report_.max_loop_gap_ms = std::max(report_.max_loop_gap_ms, gap_ms);
+      if (gap_ms > 10.0) ++report_.loop_gaps_over_10ms;
+    }
+    last_pass_ns = now;
+    receive_frames();
+    send_heartbeats(now);
+    if (options_.clock == SimClock::kLockStep) {
+      // One plant step per SYNC round (the SYNC consumed on every bus).
+      for (;;) {
+        bool all_sync = true;
+        for (std::size_t bi = 0; bi < buses_.size(); ++bi) all_sync = consume_to_sync(bi) && all_sync;
+        if (!all_sync) break;
+        last_sync_ns = now;
+        ++report_.syncs;
+        step_plant();
+        answer_syncs();
+      }
+    } else {
+      bool any_sync = false;
+      for (std::size_t bi = 0; bi < buses_.size(); ++bi) {
+        while (consume_to_sync(bi)) {
+          any_sync = true;
+          buses_[bi]->sync_seen = false;
+        }
+      }
+      if (now >= next_step_ns) {
+        step_plant();
+        next_step_ns += period_ns;
+        if (next_step_ns < now) next_step_ns = now + period_ns;  // skip, never burst
+      }
+      if (any_sync) {
+        last_sync_ns = now;
+        ++report_.syncs;
+        answer_syncs();
+      }
+    }
+    for (auto& b : buses_) {
+      std::size_t off = 0;
+      while (off < b->out.size()) {
+        std::size_t sent = 0;
+        const std::span<const CanFrame> rest(b->out.data() + off, b->out.size() - off);
+        (void)b->port->send(rest, sent);
+        if (sent == 0) break;  // queue full: the rest goes next pass
+        off += sent;
+      }
+      b->out.erase(b->out.begin(), b->out.begin() + static_cast<std::ptrdiff_t>(off));
+      (void)b->bus->advance();
+    }
+    if (last_sync_ns != 0 && static_cast<double>(now - last_sync_ns) * 1e-9 > idle_timeout_s) break;
+    const timespec nap{0, 20'000};  // 20 us: the frames of a cycle arrive within ~0.5 ms
+    ::clock_nanosleep(CLOCK_MONOTONIC, 0, &nap, nullptr);
+  }
+  report_.truth = truth_->stats();
+  return report_;
+}
+
+}  // namespace tandem::apps

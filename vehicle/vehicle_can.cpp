@@ -1,0 +1,465 @@
+#include "vehicle/vehicle_can.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+namespace tandem::apps {
+namespace {
+
+using drivers::NodeKind;
+using schema::FieldSpec;
+using schema::Type;
+using schema::Values;
+
+const std::vector<FieldSpec> kBusFields{
+    {.key = "interface",
+     .type = Type::kString,
+     .description = "SocketCAN interface (\"can0\") or simulated bus (\"sim:<name>\")"},
+    {.key = "fd", .type = Type::kBool, .def = false, .description = "CAN FD bus (else classical)"},
+    {.key = "bitrate",
+     .type = Type::kInt,
+     .unit = "bit/s",
+     .def = std::int64_t{1'000'000},
+     .min = 10'000,
+     .max = 1'000'000,
+     .description = "nominal (arbitration) bitrate"},
+    {.key = "data_bitrate",
+     .type = Type::kInt,
+     .unit = "bit/s",
+     .def = std::int64_t{0},
+     .min = 0,
+     .max = 8'000'000,
+     .description = "FD data-phase bitrate (FD only, >= bitrate)"},
+    {.key = "load_limit",
+     .type = Type::kFloat,
+     .def = 0.6,
+     .min = 0.01,
+     .max = 1.0,
+     .description = "refuse to start above this worst-case load (fraction of the cycle)"},
+    {.key = "sync_cob_id",
+     .type = Type::kInt,
+     .def = std::int64_t{0x80},
+     .min = 1,
+     .max = 0x7FF,
+     .description = "COB-ID of the SYNC the controller sends every cycle"},
+};
+constexpr std::string_view kBusExtra[] = {"nodes"};
+
+const std::vector<FieldSpec> kPdoFields{
+    {.key = "cob_id", .type = Type::kInt, .min = 1, .max = 0x7FF, .description = "COB-ID of the PDO"},
+    {.key = "fd",
+     .type = Type::kBool,
+     .def = false,
+     .description = "sent as a CAN FD frame with BRS (FD bus only)"},
+};
+constexpr std::string_view kPdoExtra[] = {"map"};
+
+FieldSpec type_field() {
+  return {.key = "type",
+          .type = Type::kEnum,
+          .description = "node kind",
+          .choices = {"cia402_cst", "base_drive", "ft_sensor"}};
+}
+
+std::vector<FieldSpec> drive_fields(bool arm) {
+  std::vector<FieldSpec> f{
+      type_field(),
+      {.key = "node_id", .type = Type::kInt, .min = 1, .max = 127, .description = "CANopen node id"},
+      {.key = "heartbeat_ms",
+       .type = Type::kInt,
+       .unit = "ms",
+       .def = std::int64_t{100},
+       .min = 0,
+       .max = 65535,
+       .description = "producer heartbeat time set on the node (0x1017); 0 = none"},
+      {.key = "heartbeat_timeout_ms",
+       .type = Type::kInt,
+       .unit = "ms",
+       .def = std::int64_t{250},
+       .min = 0,
+       .max = 65535,
+       .description = "heartbeat consumer time: no heartbeat for this long = node fault; 0 = not watched"},
+  };
+  if (arm) {
+    f.push_back({.key = "joint",
+                 .type = Type::kInt,
+                 .def = std::int64_t{0},
+                 .min = 0,
+                 .max = 6,
+                 .description = "arm joint the drive moves (1..6 = q1..q6); 0 = its node id"});
+    f.push_back({.key = "counts_per_rev",
+                 .type = Type::kFloat,
+                 .unit = "counts",
+                 .def = 4096.0,
+                 .min = 1,
+                 .max = 1e9,
+                 .description = "encoder counts per motor revolution"});
+    f.push_back({.key = "gear_ratio",
+                 .type = Type::kFloat,
+                 .def = 1.0,
+                 .min = 1e-3,
+                 .max = 1e4,
+                 .description = "motor revolutions per joint revolution"});
+    f.push_back({.key = "torque_constant_Nm_A",
+                 .type = Type::kFloat,
+                 .unit = "N m/A",
+                 .def = 0.1,
+                 .min = 1e-6,
+                 .max = 100,
+                 .description = "motor torque constant"});
+    f.push_back({.key = "rated_torque_Nm",
+                 .type = Type::kFloat,
+                 .unit = "N m",
+                 .def = 1.0,
+                 .min = 1e-6,
+                 .max = 1e4,
+                 .description = "motor rated torque (0x6076): 1000 per mille of 0x6071/0x6077"});
+  }
+  return f;
+}
+constexpr std::string_view kDriveExtra[] = {"rpdo", "tpdo"};
+
+const std::vector<FieldSpec> kFtFields{
+    type_field(),
+    {.key = "cob_id_a",
+     .type = Type::kInt,
+     .def = std::int64_t{0x1A0},
+     .min = 1,
+     .max = 0x7FF,
+     .description = "frame A: Fx Fy Fz + sequence + status"},
+    {.key = "cob_id_b",
+     .type = Type::kInt,
+     .def = std::int64_t{0x1A1},
+     .min = 1,
+     .max = 0x7FF,
+     .description = "frame B: Tx Ty Tz + sequence + status"},
+    {.key = "cob_id_command",
+     .type = Type::kInt,
+     .def = std::int64_t{0x1A2},
+     .min = 1,
+     .max = 0x7FF,
+     .description = "tare command to the sensor"},
+    {.key = "channel_bits",
+     .type = Type::kInt,
+     .def = std::int64_t{16},
+     .min = 16,
+     .max = 32,
+     .description = "16 (classical frames) or 32 (14-byte FD frames)"},
+    {.key = "counts_per_N",
+     .type = Type::kFloat,
+     .unit = "1/N",
+     .def = 50.0,
+     .min = 1e-6,
+     .max = 1e9,
+     .description = "force channel counts per newton"},
+    {.key = "counts_per_Nm",
+     .type = Type::kFloat,
+     .unit = "1/(N m)",
+     .def = 1000.0,
+     .min = 1e-6,
+     .max = 1e9,
+     .description = "torque channel counts per newton metre"},
+    {.key = "saturation_counts",
+     .type = Type::kInt,
+     .def = std::int64_t{32000},
+     .min = 1,
+     .max = 2147483647,
+     .description = "absolute raw value at or above which a channel is saturated"},
+    {.key = "stale_cycles",
+     .type = Type::kInt,
+     .def = std::int64_t{3},
+     .min = 1,
+     .max = 1000,
+     .description = "cycles without a complete sample before it is stale"},
+};
+
+// Source lines of dotted field paths, so drivers::LayoutIssue fields map
+// back to the file.
+class Lines {
+ public:
+  void set(const std::string& field, const toml::node& n) { lines_[field] = schema::line_of(n); }
+  [[nodiscard]] std::size_t find(std::string field) const {
+    for (;;) {
+      if (auto it = lines_.find(field); it != lines_.end()) return it->second;
+      const auto cut = field.find_last_of(".[ ");
+      if (cut == std::string::npos) return 0;
+      field.resize(cut);
+    }
+  }
+
+ private:
+  std::map<std::string, std::size_t> lines_;
+};
+
+struct Parser {
+  const std::string& file;
+  ConfigIssues& issues;
+  Lines lines;
+  schema::Context ctx{file, &issues};
+
+  void add(const toml::node* n, const std::string& field, const std::string& reason,
+           const std::string& allowed = {}) {
+    issues.add(file, n != nullptr ? schema::line_of(*n) : 0, field, reason, allowed);
+  }
+
+  bool parse_map(const toml::node* node, const std::string& field, drivers::PdoMapping& m) {
+    const toml::array* arr = node != nullptr ? node->as_array() : nullptr;
+    if (arr == nullptr) {
+      add(node, field,
+          node == nullptr ? "missing required field (array of object names)"
+                          : "wrong type: expected an array of strings");
+      return false;
+    }
+    std::string names;
+    for (std::size_t i = 0; i < drivers::kPdoObjectCount; ++i) {
+      names += (i ? ", " : "");
+      names += drivers::info(static_cast<drivers::PdoObject>(i)).name;
+    }
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::node& e = *arr->get(i);
+      const std::string fe = field + "[" + std::to_string(i) + "]";
+      lines.set(fe, e);
+      const auto text = e.value<std::string>();
+      if (!text) {
+        add(&e, fe, "wrong type: expected a string \"object\" or \"object@byte\"");
+        continue;
+      }
+      std::string name = *text;
+      int offset = -1;
+      if (const auto at = name.find('@'); at != std::string::npos) {
+        const std::string off = name.substr(at + 1);
+        name.resize(at);
+        char* end = nullptr;
+        const long v = std::strtol(off.c_str(), &end, 0);
+        if (off.empty() || *end != '\0' || v < 0 || v > 63) {
+          add(&e, fe, "bad byte offset '" + off + "'", "0..63");
+          continue;
+        }
+        offset = static_cast<int>(v);
+      }
+      const auto obj = drivers::pdo_object_by_name(name);
+      if (!obj) {
+        add(&e, fe, "unknown object '" + name + "'", names);
+        continue;
+      }
+      if (m.count >= drivers::kMaxPdoEntries) {
+        add(&e, fe, "too many objects", "at most " + std::to_string(drivers::kMaxPdoEntries));
+        break;
+      }
+      const std::uint8_t packed = m.length();
+      m.entries[m.count] = {*obj, offset < 0 ? packed : static_cast<std::uint8_t>(offset)};
+      ++m.count;
+    }
+    return true;
+  }
+
+  void parse_pdo(const toml::node* node, const std::string& field, drivers::PdoMapping& m) {
+    const toml::table* t = node != nullptr ? node->as_table() : nullptr;
+    if (t == nullptr) {
+      add(node, field, "wrong type: expected an inline table { cob_id = ..., map = [...] }");
+      return;
+    }
+    lines.set(field, *node);
+    Values v;
+    schema::check_table(t, field, kPdoFields, ctx, v, kPdoExtra);
+    m = drivers::PdoMapping{};
+    m.cob_id = static_cast<std::uint32_t>(v.integer(field + ".cob_id"));
+    m.fd = v.boolean(field + ".fd");
+    if (const toml::node* c = t->get("cob_id")) lines.set(field + ".cob_id", *c);
+    if (const toml::node* f = t->get("fd")) lines.set(field + ".fd", *f);
+    lines.set(field + ".map", t->get("map") != nullptr ? *t->get("map") : *node);
+    (void)parse_map(t->get("map"), field + ".map", m);
+  }
+
+  drivers::NodeConfig parse_node(const std::string& name, const toml::node& node) {
+    drivers::NodeConfig n;
+    n.name = name;
+    const std::string p = "nodes." + name;
+    lines.set(p, node);
+    const toml::table* t = node.as_table();
+    if (t == nullptr) {
+      add(&node, p, "wrong type: expected a table [" + p + "]");
+      return n;
+    }
+    const std::string type =
+        t->get("type") != nullptr ? t->get("type")->value_or(std::string{}) : std::string{};
+    n.kind = type == "base_drive"  ? NodeKind::kBaseDrive
+             : type == "ft_sensor" ? NodeKind::kFtSensor
+                                   : NodeKind::kCia402Cst;
+    for (auto&& [k, val] : *t) lines.set(p + "." + std::string(k.str()), val);
+    Values v;
+    if (n.kind == NodeKind::kFtSensor) {
+      schema::check_table(t, p, kFtFields, ctx, v);
+      n.ft.cob_id_a = static_cast<std::uint32_t>(v.integer(p + ".cob_id_a"));
+      n.ft.cob_id_b = static_cast<std::uint32_t>(v.integer(p + ".cob_id_b"));
+      n.ft.cob_id_command = static_cast<std::uint32_t>(v.integer(p + ".cob_id_command"));
+      n.ft.channel_bytes = static_cast<std::uint8_t>(v.integer(p + ".channel_bits") / 8);
+      n.ft.counts_per_N = v.real(p + ".counts_per_N");
+      n.ft.counts_per_Nm = v.real(p + ".counts_per_Nm");
+      n.ft.saturation_counts = static_cast<std::int32_t>(v.integer(p + ".saturation_counts"));
+      n.ft.stale_cycles = static_cast<std::uint32_t>(v.integer(p + ".stale_cycles"));
+      return n;
+    }
+    const bool arm = n.kind == NodeKind::kCia402Cst;
+    static const std::vector<FieldSpec> kArm = drive_fields(true);
+    static const std::vector<FieldSpec> kBase = drive_fields(false);
+    schema::check_table(t, p, arm ? kArm : kBase, ctx, v, kDriveExtra);
+    n.node_id = static_cast<std::uint8_t>(v.integer(p + ".node_id"));
+    n.heartbeat_period_ms = static_cast<std::uint32_t>(v.integer(p + ".heartbeat_ms"));
+    n.pdo = arm ? drivers::default_cst_drive_config(n.node_id, false)
+                : drivers::default_base_drive_config(n.node_id);
+    n.pdo.heartbeat_timeout_ns = v.integer(p + ".heartbeat_timeout_ms") * 1'000'000;
+    if (arm) {
+      const auto joint = v.integer(p + ".joint");
+      n.joint = static_cast<int>(joint != 0 ? joint : static_cast<std::int64_t>(n.node_id));
+      n.scaling.counts_per_rev = v.real(p + ".counts_per_rev");
+      n.scaling.gear_ratio = v.real(p + ".gear_ratio");
+      n.scaling.torque_constant_Nm_A = v.real(p + ".torque_constant_Nm_A");
+      n.scaling.rated_torque_Nm = v.real(p + ".rated_torque_Nm");
+    }
+    if (const toml::node* r = t->get("rpdo")) parse_pdo(r, p + ".rpdo", n.pdo.rpdo);
+    if (const toml::node* tp = t->get("tpdo")) {
+      const toml::array* arr = tp->as_array();
+      if (arr == nullptr || arr->empty() || arr->size() > drivers::kMaxTpdos) {
+        add(tp, p + ".tpdo",
+            "expected an array of 1.." + std::to_string(drivers::kMaxTpdos) + " inline tables");
+      } else {
+        n.pdo.tpdo_count = static_cast<std::uint8_t>(arr->size());
+        for (std::size_t i = 0; i < arr->size(); ++i) {
+          parse_pdo(arr->get(i), p + ".tpdo[" + std::to_string(i) + "]", n.pdo.tpdo[i]);
+        }
+      }
+    }
+    return n;
+  }
+
+  drivers::BusConfig parse_bus(const std::string& name, const toml::node& node) {
+    drivers::BusConfig b;
+    b.name = name;
+    const std::string p = "buses." + name;
+    lines.set(p, node);
+    const toml::table* t = node.as_table();
+    if (t == nullptr) {
+      add(&node, p, "wrong type: expected a table [" + p + "]");
+      return b;
+    }
+    for (auto&& [k, val] : *t) lines.set(p + "." + std::string(k.str()), val);
+    Values v;
+    schema::check_table(t, p, kBusFields, ctx, v, kBusExtra);
+    b.interface = v.text(p + ".interface");
+    b.fd = v.boolean(p + ".fd");
+    b.bitrate_bps = static_cast<std::uint32_t>(v.integer(p + ".bitrate"));
+    b.data_bitrate_bps = static_cast<std::uint32_t>(v.integer(p + ".data_bitrate"));
+    b.load_limit = v.real(p + ".load_limit");
+    b.sync_cob_id = static_cast<std::uint32_t>(v.integer(p + ".sync_cob_id"));
+    const toml::node* nodes = t->get("nodes");
+    const toml::array* arr = nodes != nullptr ? nodes->as_array() : nullptr;
+    if (arr == nullptr) {
+      add(nodes != nullptr ? nodes : &node, p + ".nodes",
+          nodes == nullptr ? "missing required field (array of node names)"
+                           : "wrong type: expected an array of node names");
+      return b;
+    }
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      const toml::node& e = *arr->get(i);
+      lines.set(p + ".nodes[" + std::to_string(i) + "]", e);
+      if (auto s = e.value<std::string>()) {
+        b.nodes.push_back(*s);
+      } else {
+        add(&e, p + ".nodes[" + std::to_string(i) + "]", "wrong type: expected a node name (string)");
+      }
+    }
+    return b;
+  }
+};
+
+const toml::table* section(const toml::table& doc, std::string_view name, Parser& ps) {
+  const toml::node* n = doc.get(name);
+  if (n == nullptr) {
+    // Built by appending: `"literal" + std::string(...)` trips GCC 12's false
+    // -Wrestrict at -O3 (GCC bug 105329).
+    const std::string n_str(name);
+    std::string reason = "missing section [";
+    reason.append(n_str).append("]");
+    std::string allowed = "[";
+    allowed.append(n_str).append(".<name>] tables");
+    ps.issues.add(ps.file, 0, n_str, reason, allowed);
+    return nullptr;
+  }
+  if (const toml::table* t = n->as_table()) return t;
+  ps.add(n, std::string(name), "wrong type: expected a table");
+  return nullptr;
+}
+
+}  // namespace
+
+drivers::BusLayout parse_vehicle_can(const toml::table& doc, const std::string& file, double cycle_hz) {
+  ConfigIssues issues;
+  Parser ps{file, issues, {}};
+  drivers::BusLayout layout;
+  layout.cycle_hz = cycle_hz;
+  if (const toml::table* nodes = section(doc, "nodes", ps)) {
+    for (auto&& [k, v] : *nodes) layout.nodes.push_back(ps.parse_node(std::string(k.str()), v));
+  }
+  if (const toml::table* buses = section(doc, "buses", ps)) {
+    for (auto&& [k, v] : *buses) layout.buses.push_back(ps.parse_bus(std::string(k.str()), v));
+  }
+  // Field-level problems first: a layout built from defaults would only add noise.
+  issues.throw_if_any();
+  for (const drivers::LayoutIssue& i : drivers::validate_layout(layout)) {
+    issues.add(file, ps.lines.find(i.field), i.field, i.reason, i.allowed);
+  }
+  issues.throw_if_any();
+  return layout;
+}
+
+drivers::BusLayout load_vehicle_can(const VehicleConfig& vehicle) {
+  if (!vehicle.doc) throw ConfigError(vehicle.file + ": no parsed document");
+  drivers::BusLayout layout =
+      parse_vehicle_can(*vehicle.doc, vehicle.file, 1e9 / static_cast<double>(vehicle.rt.period_ns));
+  ConfigIssues issues;
+  for (const drivers::LayoutIssue& i : drivers::validate_drive_set(layout)) {
+    const toml::node* at = vehicle.doc->at_path(i.field).node();
+    issues.add(vehicle.file, at != nullptr ? schema::line_of(*at) : 0, i.field, i.reason, i.allowed);
+  }
+  issues.throw_if_any();
+  return layout;
+}
+
+void require_bus_load_within_limits(const drivers::BusLayout& layout, const std::string& file) {
+  const auto loads = drivers::compute_bus_load(layout);
+  if (drivers::all_within_limits(loads)) return;
+  std::string msg = file + ": buses: worst-case bus load above the limit, refusing to start\n";
+  msg += drivers::format_load_table(loads);
+  throw ConfigError(msg);
+}
+
+namespace vehicle_can_schema {
+std::string markdown() {
+  std::string s = "Buses:\n\n";
+  s += schema::markdown_table("buses.<name>", kBusFields);
+  s += "\n`buses.<name>.nodes`: array of node names (each node on exactly one bus).\n\n";
+  s += "Arm drives (`type = \"cia402_cst\"`):\n\n";
+  s += schema::markdown_table("nodes.<name>", drive_fields(true));
+  s += "\nBase drive (`type = \"base_drive\"`):\n\n";
+  s += schema::markdown_table("nodes.<name>", drive_fields(false));
+  s += "\nF/T sensor (`type = \"ft_sensor\"`):\n\n";
+  s += schema::markdown_table("nodes.<name>", kFtFields);
+  s += "\nPDOs of the drives (`rpdo = {...}`, `tpdo = [{...}, ...]`, up to 4 TPDOs):\n\n";
+  s += schema::markdown_table("nodes.<name>.rpdo", kPdoFields);
+  s += "\n`map`: array of object names, or \"name@byte\" for an explicit byte offset.\n";
+  return s;
+}
+}  // namespace vehicle_can_schema
+
+void set_instance_name(VehicleConfig& vehicle, drivers::BusLayout& layout, const std::string& name) {
+  const std::string old_prefix = "sim:" + vehicle.name + "_";
+  set_instance_name(vehicle, name);
+  for (drivers::BusConfig& b : layout.buses) {
+    if (b.interface.rfind(old_prefix, 0) == 0)
+      b.interface = "sim:" + name + "_" + b.interface.substr(old_prefix.size());
+  }
+}
+
+}  // namespace tandem::apps

@@ -1,0 +1,124 @@
+#include "vehicle/vehicle_config.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+namespace tandem::apps {
+namespace {
+
+using schema::Values;
+
+/// Top-level keys that are sections, checked here or by another loader.
+constexpr std::string_view kSections[] = {"rt", "robot", "limits", "gains", "lcm", "buses", "nodes"};
+/// Sections parsed elsewhere (apps/common/vehicle_can.*): accepted, not checked here.
+constexpr std::string_view kForeignSections[] = {"buses", "nodes"};
+
+template <std::size_t N>
+std::array<double, N> to_array(const std::vector<double>& v) {
+  std::array<double, N> a{};
+  std::copy_n(v.begin(), std::min(N, v.size()), a.begin());
+  return a;
+}
+
+void check_cross_fields(const Values& v, const schema::Context& ctx, const std::string& urdf_resolved) {
+  const std::string& name = v.text("name");
+  if (!valid_vehicle_name(name) && v.line("name") != 0) {
+    ctx.issues->add(ctx.file, v.line("name"), "name", "invalid name: \"" + name + "\"",
+                    "[a-z0-9_]+, not empty");
+  }
+  const auto& lo = v.reals("limits.q_min");
+  const auto& hi = v.reals("limits.q_max");
+  if (lo.size() == kVehicleDof && hi.size() == kVehicleDof) {
+    for (std::size_t i = 0; i < kVehicleDof; ++i) {
+      if (!(lo[i] < hi[i])) {
+        ctx.issues->add(ctx.file, v.line("limits.q_max"), "limits.q_max[" + std::to_string(i) + "]",
+                        "not above limits.q_min[" + std::to_string(i) + "]", "q_max > q_min");
+      }
+    }
+  }
+  if (v.line("robot.urdf") != 0 && !std::filesystem::is_regular_file(urdf_resolved)) {
+    ctx.issues->add(ctx.file, v.line("robot.urdf"), "robot.urdf", "file not found: " + urdf_resolved,
+                    "an existing URDF, relative to the vehicle file");
+  }
+}
+
+}  // namespace
+
+VehicleConfig load_vehicle(const std::string& path) {
+  ConfigIssues issues;
+  const schema::Context ctx{path, &issues};
+  std::shared_ptr<const toml::table> doc = schema::parse_file(ctx);
+  issues.throw_if_any();
+
+  Values v;
+  const toml::table& root = *doc;
+  schema::check_table(&root, "", vehicle_schema::top(), ctx, v, kSections);
+  schema::check_table(schema::section(root, "rt", "rt", ctx), "rt", vehicle_schema::rt(), ctx, v);
+  schema::check_table(schema::section(root, "robot", "robot", ctx), "robot", vehicle_schema::robot(), ctx, v);
+  schema::check_table(schema::section(root, "limits", "limits", ctx), "limits", vehicle_schema::limits(), ctx,
+                      v);
+  schema::check_table(schema::section(root, "gains", "gains", ctx), "gains", vehicle_schema::gains(), ctx, v);
+  schema::check_table(schema::section(root, "lcm", "lcm", ctx), "lcm", vehicle_schema::lcm(), ctx, v);
+  for (const std::string_view s : kForeignSections)
+    (void)schema::section(root, s, std::string(s), ctx);  // must be tables
+
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  const std::string urdf = (dir / v.text("robot.urdf")).lexically_normal().string();
+  check_cross_fields(v, ctx, urdf);
+  issues.throw_if_any();
+
+  VehicleConfig c;
+  c.file = path;
+  c.name = v.text("name");
+  c.rt.core = static_cast<int>(v.integer("rt.core"));
+  c.rt.priority = static_cast<int>(v.integer("rt.priority"));
+  c.rt.period_ns = v.integer("rt.period_us") * 1000;
+  c.rt.overrun_limit = static_cast<int>(v.integer("rt.overrun_limit"));
+  c.rt.feedback_timeout_ms = static_cast<int>(v.integer("rt.feedback_timeout_ms"));
+  c.rt.rights = v.text("rt.rights") == "enforce" ? RightsPolicy::kEnforce : RightsPolicy::kBestEffort;
+  c.rt.cpu_dma_latency_us = static_cast<int>(v.integer("rt.cpu_dma_latency_us"));
+
+  c.robot.urdf_path = urdf;
+  c.robot.operational_frame = v.text("robot.operational_frame");
+  c.robot.armature_kg_m2 = to_array<kVehicleDof>(v.reals("robot.armature_kg_m2"));
+  c.robot.effective_mass_cap_kg = v.real("robot.effective_mass_cap_kg");
+  c.robot.char_length_m = v.real("robot.char_length_m");
+  c.robot.q_nominal = to_array<kVehicleDof>(v.reals("robot.q_nominal"));
+  c.robot.sensor_frame = v.text("robot.sensor_frame");
+  c.robot.wrist_frame = v.text("robot.wrist_frame");
+  c.robot.tool_mass_kg = v.real("robot.tool_mass_kg");
+  c.robot.tool_com_sensor_m = to_array<3>(v.reals("robot.tool_com_sensor_m"));
+
+  c.limits.q_min = to_array<kVehicleDof>(v.reals("limits.q_min"));
+  c.limits.q_max = to_array<kVehicleDof>(v.reals("limits.q_max"));
+  c.limits.dq_max = to_array<kVehicleDof>(v.reals("limits.dq_max"));
+  c.limits.tau_max = to_array<kVehicleDof>(v.reals("limits.tau_max"));
+  c.limits.fstar_linear_max_m_s2 = v.real("limits.fstar_linear_max_m_s2");
+  c.limits.fstar_angular_max_rad_s2 = v.real("limits.fstar_angular_max_rad_s2");
+  c.limits.safe_state = v.text("limits.safe_state") == "joint_damping" ? SafeState::kJointDamping
+                                                                       : SafeState::kZeroTorqueBrakes;
+  c.limits.safe_damping_Nms_rad = v.real("limits.safe_damping_Nms_rad");
+
+  for (std::size_t i = 0; i < kNumGains; ++i) {
+    c.gains[i] = v.real("gains." + std::string(kGainFields[i].name));
+  }
+
+  c.lcm.url = v.text("lcm.url");
+  c.lcm.telemetry_decimation = static_cast<int>(v.integer("lcm.telemetry_decimation"));
+  c.doc = std::move(doc);
+  return c;
+}
+
+bool valid_vehicle_name(std::string_view name) noexcept {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+void set_instance_name(VehicleConfig& vehicle, const std::string& name) {
+  if (!valid_vehicle_name(name))
+    throw ConfigError("--name: invalid vehicle name \"" + name + "\" (allowed: [a-z0-9_]+, not empty)");
+  vehicle.name = name;
+}
+
+}  // namespace tandem::apps

@@ -1,0 +1,111 @@
+#pragma once
+// The vehicle file (config/vehicles/<name>.toml): the one place a vehicle is
+// described. load_vehicle() checks every field against the schema in
+// vehicle_schema.cpp and reports all problems at once; the `[buses]` and
+// `[nodes]` sections are accepted here and parsed by their own loader
+// (apps/common/vehicle_can.*) from `VehicleConfig::doc`, which keeps source
+// positions for its messages.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "gains/table.hpp"
+#include "schema/schema.hpp"
+
+namespace tandem::apps {
+
+/// Number of generalized coordinates: x_b, y_b, theta_b, q1..q6 (THEORY 1.4).
+inline constexpr std::size_t kVehicleDof = 9;
+
+enum class RightsPolicy { kEnforce, kBestEffort };
+enum class SafeState { kZeroTorqueBrakes, kJointDamping };
+
+struct RtSettings {
+  int core = 1;
+  int priority = 80;
+  std::int64_t period_ns = 1'000'000;
+  int overrun_limit = 5;         ///< consecutive overruns that raise the fault
+  int feedback_timeout_ms = 20;  ///< drive feedback watchdog
+  RightsPolicy rights = RightsPolicy::kEnforce;
+  int cpu_dma_latency_us = 0;  ///< value held on /dev/cpu_dma_latency; -1 = do not hold
+
+  /// The feedback watchdog's length in control cycles (at least 1).
+  [[nodiscard]] std::uint32_t feedback_timeout_cycles() const noexcept {
+    const std::int64_t c = static_cast<std::int64_t>(feedback_timeout_ms) * 1'000'000LL / period_ns;
+    return static_cast<std::uint32_t>(c < 1 ? 1 : c);
+  }
+};
+
+struct RobotSettings {
+  std::string urdf_path;          ///< resolved relative to the vehicle file's folder
+  std::string operational_frame;  ///< URDF link of the operational point
+  std::array<double, kVehicleDof> armature_kg_m2{};
+  double effective_mass_cap_kg = 0.0;           ///< 0 = 10 x total robot mass (THEORY 3.3)
+  double char_length_m = 0.5;                   ///< unit scaling length of THEORY 3.3
+  std::array<double, kVehicleDof> q_nominal{};  ///< posture q_0, rad (m for x_b, y_b: unused)
+  std::string sensor_frame;                     ///< URDF link of the F/T sensor frame
+  std::string wrist_frame;                      ///< URDF link at the wrist centre
+  double tool_mass_kg = 0.0;                    ///< load beyond the F/T sensor
+  std::array<double, 3> tool_com_sensor_m{};    ///< its centre of mass, sensor frame
+};
+
+struct Limits {
+  std::array<double, kVehicleDof> q_min{};  ///< rad (m for x_b, y_b)
+  std::array<double, kVehicleDof> q_max{};
+  std::array<double, kVehicleDof> dq_max{};   ///< rad/s (m/s)
+  std::array<double, kVehicleDof> tau_max{};  ///< N m (N for x_b, y_b)
+  double fstar_linear_max_m_s2 = 10.0;
+  double fstar_angular_max_rad_s2 = 20.0;
+  SafeState safe_state = SafeState::kZeroTorqueBrakes;
+  double safe_damping_Nms_rad = 0.0;
+};
+
+struct LcmSettings {
+  std::string url;
+  int telemetry_decimation = 1;
+};
+
+struct VehicleConfig {
+  std::string file;  ///< path as given
+  std::string name;  ///< [a-z0-9_]+, used in shm names and LCM channels
+  RtSettings rt;
+  RobotSettings robot;
+  Limits limits;
+  GainValues gains{};  ///< initial gains, indexed like kGainFields
+  LcmSettings lcm;
+  /// The parsed document with source positions, for the [buses]/[nodes] loader.
+  std::shared_ptr<const toml::table> doc;
+};
+
+/// Top-level sections and keys of the vehicle file, with their field tables.
+namespace vehicle_schema {
+[[nodiscard]] std::span<const schema::FieldSpec> top();
+[[nodiscard]] std::span<const schema::FieldSpec> rt();
+[[nodiscard]] std::span<const schema::FieldSpec> robot();
+[[nodiscard]] std::span<const schema::FieldSpec> limits();
+/// Built from kGainFields (gains/table.hpp), the one gains table.
+[[nodiscard]] std::span<const schema::FieldSpec> gains();
+[[nodiscard]] std::span<const schema::FieldSpec> lcm();
+/// Markdown of every table above (docs/vehicle-file.md is generated from it).
+[[nodiscard]] std::string markdown();
+}  // namespace vehicle_schema
+
+/// Loads and checks a vehicle file.
+/// @throws ConfigError listing every problem (syntax, missing, type, range,
+/// unknown key, cross-field), one `file:line: field: reason (allowed: ...)` per line.
+[[nodiscard]] VehicleConfig load_vehicle(const std::string& path);
+
+/// A vehicle name: [a-z0-9_]+, not empty (it names shared memory and LCM channels).
+[[nodiscard]] bool valid_vehicle_name(std::string_view name) noexcept;
+
+/// Runs a vehicle file under another name (`--name` of tandem-rt, tandem-sim,
+/// tandem-side), so that two instances of one file on one machine keep apart:
+/// shared memory, LCM channels and the gains key follow the name.
+/// @throws ConfigError for an invalid name.
+void set_instance_name(VehicleConfig& vehicle, const std::string& name);
+
+}  // namespace tandem::apps
