@@ -1,6 +1,6 @@
 #pragma once
 // Between LCM bytes (lcmt_gains, lcmt_gains_ack) and the plain request /
-// verdict types of apps/common. Decoding never trusts the bytes: every
+// verdict types of gains/gate.hpp. Decoding never trusts the bytes: every
 // failure is classified (garbage, truncated, oversize) for the ack.
 #include <cstddef>
 #include <cstdint>

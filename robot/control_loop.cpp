@@ -128,8 +128,8 @@ void ControlLoop::run() noexcept {
     // The dynamics phase: the controller's model quantities at this state.
     const std::uint32_t dyn_faults = safe ? 0u : controller_.prepare(state);
     const std::int64_t t2 = rt::monotonic_ns();
-    faults_ |= dyn_faults;  // the safe state takes over from the next cycle
-    if (safe) {
+    faults_ |= dyn_faults;          // the safe state takes over from the next cycle
+    if (safe || dyn_faults != 0) {  // no law on dynamics that failed
       cmd = safe_command(state);
     } else {
       cmd = controller_.update(state, gains_, dt_s);

@@ -3,7 +3,7 @@
 // the plant never shares code with our dynamics), plus fixed rigid surfaces
 // (whiteboard, desk), a contact geometry at the tool tip, contact parameters,
 // sensor noise and deliberate model mismatch. Parsed from config/scenes/ by
-// apps/; this struct is plain data.
+// scene/ (scene_file.cpp); this struct is plain data.
 #include <Eigen/Core>
 #include <string>
 #include <vector>

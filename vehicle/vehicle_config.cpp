@@ -10,7 +10,7 @@ using schema::Values;
 
 /// Top-level keys that are sections, checked here or by another loader.
 constexpr std::string_view kSections[] = {"rt", "robot", "limits", "gains", "lcm", "buses", "nodes"};
-/// Sections parsed elsewhere (apps/common/vehicle_can.*): accepted, not checked here.
+/// Sections parsed elsewhere (vehicle/vehicle_can.*): accepted, not checked here.
 constexpr std::string_view kForeignSections[] = {"buses", "nodes"};
 
 template <std::size_t N>

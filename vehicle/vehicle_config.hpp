@@ -3,7 +3,7 @@
 // described. load_vehicle() checks every field against the schema in
 // vehicle_schema.cpp and reports all problems at once; the `[buses]` and
 // `[nodes]` sections are accepted here and parsed by their own loader
-// (apps/common/vehicle_can.*) from `VehicleConfig::doc`, which keeps source
+// (vehicle/vehicle_can.*) from `VehicleConfig::doc`, which keeps source
 // positions for its messages.
 #include <array>
 #include <cstddef>

@@ -41,7 +41,6 @@ struct Options {
   std::optional<int> core;
   std::optional<int> priority;
   std::optional<int> overrun_limit;
-  std::optional<int> feedback_timeout_ms;
   std::string timing_json;
   std::string io = "can";
   std::string scene;
@@ -116,7 +115,6 @@ int run(const Options& opt) {
   if (opt.core) vehicle.rt.core = *opt.core;
   if (opt.priority) vehicle.rt.priority = *opt.priority;
   if (opt.overrun_limit) vehicle.rt.overrun_limit = *opt.overrun_limit;
-  if (opt.feedback_timeout_ms) vehicle.rt.feedback_timeout_ms = *opt.feedback_timeout_ms;
 
   // Everything the loop touches exists before the thread starts.
   std::optional<rt::ShmRegion> tele_shm;
@@ -269,11 +267,6 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"enforce", "best_effort"}));
   app.add_option("--core", opt.core, "override rt.core")->check(CLI::Range(0, 1023));
   app.add_option("--priority", opt.priority, "override rt.priority")->check(CLI::Range(1, 99));
-  app.add_option(
-         "--feedback-timeout-ms", opt.feedback_timeout_ms,
-         "override rt.feedback_timeout_ms, the drive-feedback watchdog (simulation on a shared machine, "
-         "where a stalled plant process is not a silent drive; docs/rt.md)")
-      ->check(CLI::Range(1, 10000));
   app.add_option("--overrun-limit", opt.overrun_limit,
                  "override rt.overrun_limit (tests and demos on a shared machine, where a VM stall is not a "
                  "controller fault)")

@@ -126,12 +126,12 @@ int main(int argc, char** argv) {
     std::printf(
         "tandem-sim %s: %llu steps (%.3f s simulated), %llu SYNC rounds; drives enabled at %.3f s; "
         "base travel %.3f m; contact %llu samples, mean %.2f N, max %.2f N; longest pause of the plant loop "
-        "%.1f ms (%llu over 10 ms)\n",
+        "%.1f ms (%.1f ms of it on the CPU; %llu over 10 ms)\n",
         vehicle.name.c_str(), static_cast<unsigned long long>(r.steps), r.sim_time_s,
         static_cast<unsigned long long>(r.syncs), r.first_enabled_s, r.base_travel_m,
         static_cast<unsigned long long>(r.contact_samples),
         r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0, r.max_contact_N,
-        r.max_loop_gap_ms, static_cast<unsigned long long>(r.loop_gaps_over_10ms));
+        r.max_loop_gap_ms, r.max_loop_gap_cpu_ms, static_cast<unsigned long long>(r.loop_gaps_over_10ms));
     const tandem::control::TaskErrorStats& t = r.truth;
     if (t.samples > 0) {
       std::printf(
@@ -157,6 +157,8 @@ int main(int argc, char** argv) {
                        {"base_travel_m", r.base_travel_m},
                        {"max_joint_speed_rad_s", r.max_joint_speed},
                        {"max_loop_gap_ms", r.max_loop_gap_ms},
+                       {"max_loop_gap_cpu_ms", r.max_loop_gap_cpu_ms},
+                       {"max_loop_gap_end_s", r.max_loop_gap_end_s},
                        {"loop_gaps_over_10ms", r.loop_gaps_over_10ms}};
       j["truth"] = {{"samples", t.samples}};
       tandem::apps::put_task_errors(t, j["truth"]);

@@ -333,19 +333,35 @@ void SimVehicle::answer_syncs() {
   }
 }
 
+namespace {
+/// CPU time of the calling thread (a vDSO-less syscall, once per loop pass).
+std::int64_t thread_cpu_ns() noexcept {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000LL + t.tv_nsec;
+}
+}  // namespace
+
 SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
   const std::int64_t period_ns = vehicle_.rt.period_ns;
   std::int64_t last_sync_ns = 0;
   std::int64_t next_step_ns = rt::monotonic_ns() + period_ns;
   std::int64_t last_pass_ns = 0;
+  std::int64_t last_cpu_ns = 0;
   while (!stop) {
     const std::int64_t now = rt::monotonic_ns();
+    const std::int64_t cpu = thread_cpu_ns();
     if (last_sync_ns != 0 && last_pass_ns != 0) {
       const double gap_ms = static_cast<double>(now - last_pass_ns) * 1e-6;
-      report_.max_loop_gap_ms = std::max(report_.max_loop_gap_ms, gap_ms);
+      if (gap_ms > report_.max_loop_gap_ms) {
+        report_.max_loop_gap_ms = gap_ms;
+        report_.max_loop_gap_cpu_ms = static_cast<double>(cpu - last_cpu_ns) * 1e-6;
+        report_.max_loop_gap_end_s = report_.sim_time_s;
+      }
       if (gap_ms > 10.0) ++report_.loop_gaps_over_10ms;
     }
     last_pass_ns = now;
+    last_cpu_ns = cpu;
     receive_frames();
     send_heartbeats(now);
     if (options_.clock == SimClock::kLockStep) {

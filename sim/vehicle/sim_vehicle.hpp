@@ -58,6 +58,10 @@ struct SimReport {
   // was held, which the controller sees as silent drives.
   double max_loop_gap_ms = 0.0;
   std::uint64_t loop_gaps_over_10ms = 0;
+  /// CPU time this thread used during the longest gap: near 0 when the
+  /// process was held (the host), near the gap when it was busy (its own work).
+  double max_loop_gap_cpu_ms = 0.0;
+  double max_loop_gap_end_s = -1.0;  ///< simulated time when the longest gap ended
   // Ground truth against the scene's task, replayed on the plant's clock
   // from when every drive came up (the controller's task clock starts there
   // too, within a cycle): MuJoCo's tool pose and contact force, not what the

@@ -1,10 +1,12 @@
 // The whole-body controller's update() runs inside the 1 kHz thread: after
 // construction it must not allocate (STYLE.md anti-pattern 2). Counted by
-// replacing the global allocation functions in this test binary.
+// replacing the global allocation functions in this test binary. Also: the
+// split cycle (compute_dynamics + compute_torque) is update().
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #include <numbers>
 
@@ -39,10 +41,13 @@ void operator delete[](void* p, std::size_t) noexcept {
 namespace tandem::control {
 namespace {
 
-TEST(WholeBodyController, UpdateDoesNotAllocate) {
+dynamics::Model vehicle_model() {
   dynamics::ModelOptions opt;
   opt.armature = {0.0, 0.0, 0.0, 0.7840, 2.3248, 0.5769, 0.1908, 0.1707, 0.1941};
-  const dynamics::Model model = dynamics::load_urdf_model("config/robots/xr4000_puma560.urdf", opt);
+  return dynamics::load_urdf_model("config/robots/xr4000_puma560.urdf", opt);
+}
+
+ControllerConfig vehicle_config(const dynamics::Model& model) {
   ControllerConfig c;
   c.q_nominal = VecX::Zero(9);
   c.q_nominal(4) = std::numbers::pi / 4;
@@ -57,6 +62,12 @@ TEST(WholeBodyController, UpdateDoesNotAllocate) {
   c.ee = model.frame("tool");
   c.sensor = model.frame("ft_sensor");
   c.wrist = model.frame("link6");
+  return c;
+}
+
+TEST(WholeBodyController, UpdateDoesNotAllocate) {
+  const dynamics::Model model = vehicle_model();
+  const ControllerConfig c = vehicle_config(model);
   WholeBodyController ctl(model, c);
   RobotState s;
   s.q = c.q_nominal;
@@ -83,6 +94,49 @@ TEST(WholeBodyController, UpdateDoesNotAllocate) {
   EXPECT_TRUE(tau.allFinite());
   EXPECT_LE(sig_all, sig_arm * (1.0 + 1e-9));  // THEORY 5 along world y
   EXPECT_GT(sig_all, 0.0);
+}
+
+// The cycle times the dynamics apart from the law (robot/control_loop.cpp):
+// compute_dynamics() then compute_torque() must be update() to the bit, on
+// a moving state with a force task switched on half-way, and on a state the
+// dynamics refuse (NaN), without allocating.
+TEST(WholeBodyController, SplitCycleIsUpdateToTheBit) {
+  const dynamics::Model model = vehicle_model();
+  const ControllerConfig c = vehicle_config(model);
+  WholeBodyController whole(model, c), split(model, c);
+  RobotState s;
+  s.q = c.q_nominal;
+  s.qd = VecX::Constant(9, 0.1);
+  s.wrench_valid = true;
+  s.wrench_sensor << 0.1, 0.2, 0.3, 1.0, 2.0, 3.0;
+  TaskTarget target;
+  target.p_world_m << 0.5, 0.1, 0.9;
+  Eigen::VectorXd tau_whole = Eigen::VectorXd::Zero(9), tau_split = Eigen::VectorXd::Zero(9);
+  Vec6 axes = Vec6::Ones();
+  axes(5) = 0.0;
+  Vec6 fd = Vec6::Zero();
+  fd(5) = 10.0;
+  const long before = g_allocations.load();
+  for (int k = 0; k < 100; ++k) {
+    if (k == 50) {
+      whole.set_force_task(Mat3::Identity(), axes, fd);
+      split.set_force_task(Mat3::Identity(), axes, fd);
+    }
+    s.q(3) += 1e-3;
+    s.qd(4) = 0.01 * k;
+    ASSERT_EQ(whole.update(s, target, tau_whole), dynamics::Status::kOk);
+    ASSERT_EQ(split.compute_dynamics(s), dynamics::Status::kOk);
+    ASSERT_EQ(split.compute_torque(s, target, tau_split), dynamics::Status::kOk);
+    ASSERT_EQ(tau_whole, tau_split) << "cycle " << k;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  s.q(3) = std::numeric_limits<double>::quiet_NaN();
+  const dynamics::Status st_whole = whole.update(s, target, tau_whole);
+  EXPECT_NE(st_whole, dynamics::Status::kOk);
+  EXPECT_EQ(split.compute_dynamics(s), st_whole);
+  tau_split.setOnes();
+  EXPECT_EQ(split.compute_torque(s, target, tau_split), st_whole) << "the law refuses failed dynamics";
+  EXPECT_TRUE(tau_split.isZero()) << "and commands no torque";
 }
 
 }  // namespace

@@ -29,13 +29,16 @@ ALLOWED = {
     "ipc": {"rt", "gains"},
     "robot": {"ipc", "vehicle", "scene", "gains", "schema", "drivers", "rt", "control", "dynamics"},
     "side": {"ipc", "gains", "schema", "rt", "msgs"},
-    "sim": {"drivers", "rt", "dynamics", "control", "vehicle", "scene", "gains", "schema"},
+    "sim": {"drivers", "rt", "dynamics"},
+    # The simulated vehicle composes the plant with the vehicle and scene
+    # files; the plant itself (sim/) stays drivers + rt + dynamics.
+    "sim/vehicle": {"sim", "drivers", "rt", "dynamics", "control", "vehicle", "scene", "gains", "schema"},
     "apps": None,  # the executables wire any library together
     "tests": None,  # anything
     "bench": None,
 }
 PROJECT_FOLDERS = {"dynamics", "control", "rt", "drivers", "sim", "msgs", "apps", "config", "tests", "bench",
-                   "schema", "gains", "vehicle", "scene", "ipc", "robot", "side"}
+                   "schema", "gains", "vehicle", "scene", "ipc", "robot", "side", "sim/vehicle"}
 
 # Third-party include prefixes a folder must not use ("<prefix").
 # dynamics/urdf/ is the one place urdfdom may be used: building a Model from a
@@ -46,6 +49,7 @@ FORBIDDEN_EXTERNAL = {
     "rt": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium", "linux/can"],
     "drivers": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium"],
     "sim": ["lcm", "kdl", "sodium"],
+    "sim/vehicle": ["lcm", "kdl", "sodium"],
     "schema": ["Eigen", "lcm", "mujoco", "urdf", "kdl", "sodium", "CLI"],
     "gains": ["Eigen", "mujoco", "urdf", "kdl", "CLI"],
     "vehicle": ["lcm", "mujoco", "kdl", "sodium", "CLI"],
@@ -61,7 +65,13 @@ LINK_RE = re.compile(r"tandem::(\w+)")
 SOURCE_SUFFIXES = {".hpp", ".cpp", ".h", ".c", ".hxx", ".inl"}
 
 
+# Sub-folders with a row of their own ("sim/vehicle" is not "sim").
+SUBFOLDERS = {"sim/vehicle"}
+
+
 def folder_of(rel: pathlib.PurePosixPath) -> str:
+    if len(rel.parts) > 2 and "/".join(rel.parts[:2]) in SUBFOLDERS:
+        return "/".join(rel.parts[:2])
     return rel.parts[0] if rel.parts else ""
 
 
@@ -79,7 +89,9 @@ def check_tree(root: pathlib.Path) -> list[str]:
             for m in INCLUDE_RE.finditer(text):
                 line = text.count("\n", 0, m.start()) + 1
                 target = m.group(2)
-                dst = target.split("/")[0]
+                dst = folder_of(pathlib.PurePosixPath(target))
+                if target.startswith("tandem/lcmt_"):  # msgs/ generated into the build tree
+                    dst, target = "msgs", "msgs/" + target
                 if m.group(1) == '"' and "/" in target and dst in PROJECT_FOLDERS:
                     allowed = ALLOWED[src]
                     if allowed is not None and dst != src and dst not in allowed:

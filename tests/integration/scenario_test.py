@@ -7,10 +7,10 @@ the controller's own task report (rt-task.json) and the plant's ground truth
 issue 7. Usage: scenario_test.py SOURCE_DIR BUILD_DIR CASE
 
 On a shared host tandem-sim and tandem-rt run on two cores that stall apart:
-a plant paused for longer than the drive-feedback watchdog looks like silent
-drives, and tandem-rt rightly stops (exit 7). Such a run is recognised (the
-watchdog fired and tandem-sim's own longest pause was at least the watchdog
-time), reported as "host too noisy: ..." and run again, up to 3 times. If the
+a plant held for longer than the drive-feedback watchdog looks like silent
+drives, and tandem-rt rightly stops (exit 7). Such a run is recognised
+(stopped_by_host below), reported as "host too noisy: ..." and run again,
+up to 3 times. If the
 last run was stopped that way too, the case exits 77 (ctest: skipped, named
 in scripts/test's summary). A run that was not stopped by the host is judged
 by its checks; a failure is never turned into a skip.
@@ -57,22 +57,38 @@ def run(scene, tag, extra=()):
     return r.returncode, load("rt-task.json"), load("sim.json"), r.stdout + r.stderr
 
 
-def watchdog_ms(text):
-    """The drive-feedback watchdog this run used: the host's policy as
-    run-scene printed it, else romeo's strict 50 ms."""
-    m = re.search(r"feedback-timeout-ms of this host \(scripts/host-check\): (\d+)", text)
-    return int(m.group(1)) if m else 50
+def watchdog_ms():
+    """The shortest pause of tandem-sim that can fire one of tandem-rt's drive
+    watchdogs (romeo's, never relaxed: docs/rt.md): rt.feedback_timeout_ms,
+    or a heartbeat timeout minus its period."""
+    import tomllib
+    v = tomllib.load(open(os.path.join(SRC, "config/vehicles/romeo.toml"), "rb"))
+    least = v["rt"]["feedback_timeout_ms"]
+    for n in v.get("nodes", {}).values():
+        if n.get("heartbeat_timeout_ms"):
+            least = min(least, n["heartbeat_timeout_ms"] - n.get("heartbeat_ms", 0))
+    return least
 
 
 def stopped_by_host(rc, sim, text):
-    """Why a run that stopped on the drive watchdog was the host's doing, or
-    None: the plant process itself paused at least as long as the watchdog."""
+    """Why a run that stopped on a drive watchdog was the host's doing, or
+    None. All of: tandem-rt stopped on drive-silent; tandem-sim's longest
+    loop pause was at least the watchdog time; tandem-sim was held, not busy,
+    during it (under a quarter of it on its CPU: a slow plant loop of its own
+    is not the host); and the safe stop reached the plant right after that
+    pause (within the watchdog time + 50 ms of simulated time)."""
     gap = sim.get("max_loop_gap_ms") or 0.0
-    wd = watchdog_ms(text)
-    if rc == 7 and "drive-silent" in text and gap >= wd:
+    cpu = sim.get("max_loop_gap_cpu_ms", gap)
+    end, stop = sim.get("max_loop_gap_end_s", -1.0), sim.get("safe_stop_seen_s", -1.0)
+    wd = watchdog_ms()
+    # After the pause the plant works off the SYNC rounds queued meanwhile
+    # (one step each), so the disable that the watchdog sent reaches it up to
+    # the watchdog's cycles later in simulated time.
+    if (rc == 7 and "drive-silent" in text and gap >= wd and cpu < 0.25 * gap and end >= 0 and stop >= 0
+            and -0.01 <= stop - end <= (wd + 50) / 1000):
         node = re.search(r"watchdog: node (\w+) stopped answering", text)
-        return (f"tandem-sim's plant loop paused {gap:.1f} ms >= the {wd} ms drive watchdog, which then "
-                f"stopped tandem-rt (node {node.group(1) if node else '?'})")
+        return (f"tandem-sim's plant loop was held {gap:.1f} ms ({cpu:.1f} ms on its CPU) >= the {wd} ms "
+                f"drive watchdog, which then stopped tandem-rt (node {node.group(1) if node else '?'})")
     return None
 
 
@@ -176,9 +192,8 @@ def beyond_reach():
 
 def silent_drive():
     # Drive j3 stops answering (no TPDO, no heartbeat) 2 s into the reach.
-    # The vehicle's own 50 ms watchdog is what is tested (strict); a stall of
-    # the plant that fires it on another node, or before j3 fell silent, is
-    # the host's doing.
+    # A stall of the plant that fires the watchdog on another node, or
+    # before j3 fell silent, is the host's doing.
     def noise(rc, task, sim, text):
         why = stopped_by_host(rc, sim, text)
         if why is None:
@@ -187,7 +202,7 @@ def silent_drive():
         early = silenced < 0 or stop < silenced
         return why if early or "watchdog: node j3 stopped answering" not in text else None
     rc, task, sim, text = run_on_host(scene_path("reach"), "silent",
-                                      ["--silence", "j3@2.0", "--feedback-timeout", "strict"], noise)
+                                      ["--silence", "j3@2.0"], noise)
     check("tandem-rt stops on the fault (exit 7)", rc == 7, f"rc {rc}")
     check("the watchdog names the node", "watchdog: node j3 stopped answering" in text, "")
     check("fault bits name it", "drive-silent" in text, "")
