@@ -67,7 +67,7 @@ void posture_torque(const RefMat& A, const RefVec& phi0, const RefVec& b, const 
   Gamma0 += b + g;
 }
 
-WrenchFilter::WrenchFilter(double cutoff_hz, double dt_s) noexcept {
+void WrenchFilter::set_cutoff(double cutoff_hz, double dt_s) noexcept {
   // Exact discretization of ẏ = ω_c (u - y) with u held over the sample.
   alpha_ = cutoff_hz > 0.0 ? 1.0 - std::exp(-2.0 * std::numbers::pi * cutoff_hz * dt_s) : 1.0;
 }

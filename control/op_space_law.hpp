@@ -100,7 +100,10 @@ void posture_torque(const RefMat& A, const RefVec& phi0, const RefVec& b, const 
 class WrenchFilter {
  public:
   /// @param cutoff_hz first-order cutoff; <= 0 disables filtering.
-  WrenchFilter(double cutoff_hz, double dt_s) noexcept;
+  WrenchFilter(double cutoff_hz, double dt_s) noexcept { set_cutoff(cutoff_hz, dt_s); }
+  /// A new cutoff from the next sample on; the filtered value is kept (no
+  /// jump in the force loop). RT-safe.
+  void set_cutoff(double cutoff_hz, double dt_s) noexcept;
   /// One sample. RT-safe.
   const Vec6& update(const Vec6& f) noexcept;
   void reset(const Vec6& f) noexcept { y_ = f; }

@@ -89,6 +89,12 @@ class WholeBodyController {
   /// Replace the gains between cycles (from the gains mailbox). RT-safe.
   void set_motion_gains(const MotionGains& g) noexcept { config_.motion = g; }
   void set_force_gains(const ForceGains& g) noexcept { config_.force = g; }
+  /// The sensed wrench's low-pass cut-off, from the next sample. RT-safe.
+  void set_force_filter_hz(double hz) noexcept {
+    config_.force_filter_hz = hz;
+    filter_.set_cutoff(hz, config_.dt_s);
+  }
+  [[nodiscard]] const ControllerConfig& config() const noexcept { return config_; }
   /// Null-space posture gains K_p0, K_v0 (n entries each). RT-safe.
   void set_posture_gains(const VecX& kp, const VecX& kv) noexcept {
     config_.posture_kp = kp;

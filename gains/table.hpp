@@ -22,28 +22,67 @@ struct GainField {
   std::string_view description;
 };
 
-inline constexpr std::array<GainField, 13> kGainFields{{
-    {"task_kp_ang_1_s2", "1/s^2", 0.0, 2500.0, 400.0, true, 200.0, "task stiffness, angular axes"},
-    {"task_kv_ang_1_s", "1/s", 0.0, 200.0, 40.0, true, 20.0, "task damping, angular axes"},
-    {"task_kp_lin_1_s2", "1/s^2", 0.0, 2500.0, 400.0, true, 200.0, "task stiffness, linear axes"},
-    {"task_kv_lin_1_s", "1/s", 0.0, 200.0, 40.0, true, 20.0, "task damping, linear axes"},
-    {"posture_kp_arm_1_s2", "1/s^2", 0.0, 400.0, 25.0, true, 25.0,
-     "null-space posture stiffness, arm joints"},
-    {"posture_kv_arm_1_s", "1/s", 0.0, 80.0, 10.0, true, 10.0, "null-space posture damping, arm joints"},
-    {"base_kv_1_s", "1/s", 0.0, 40.0, 4.0, true, 4.0, "base velocity gain (x, y)"},
-    {"base_kp_yaw_1_s2", "1/s^2", 0.0, 100.0, 1.0, true, 5.0, "base yaw posture stiffness"},
-    {"base_kv_yaw_1_s", "1/s", 0.0, 40.0, 2.0, true, 4.0, "base yaw damping"},
-    {"force_kf", "1", 0.0, 2.0, 0.2, true, 0.1, "force error gain K_f (THEORY.md 4.3 bound)"},
-    {"force_kvf_1_s", "1/s", 0.0, 400.0, 100.0, true, 50.0, "force-space damping K_vf"},
-    {"force_filter_Hz", "Hz", 1.0, 200.0, 30.0, false, 0.0, "force sensor low-pass cut-off"},
-    {"coop_kf", "1", 0.0, 1.0, 0.1, false, 0.0, "per-grasp force gain K_f,i in cooperation"},
-}};
+// The one declaration: X(name, unit, min, max, default, may change while
+// moving, max step per request, description). It gives the table below, the
+// Gain index enum and the typed Gains struct; the vehicle-file keys and the
+// LCM names are the names. Every gain here takes effect in the controller
+// (tests/control and robot tests change each one and see it).
+#define TANDEM_GAINS(X)                                                                                     \
+  X(task_kp_ang_1_s2, "1/s^2", 0.0, 2500.0, 400.0, true, 200.0, "task stiffness, angular axes")             \
+  X(task_kv_ang_1_s, "1/s", 0.0, 200.0, 40.0, true, 20.0, "task damping, angular axes")                     \
+  X(task_kp_lin_1_s2, "1/s^2", 0.0, 2500.0, 400.0, true, 200.0, "task stiffness, linear axes")              \
+  X(task_kv_lin_1_s, "1/s", 0.0, 200.0, 40.0, true, 20.0, "task damping, linear axes")                      \
+  X(posture_kp_arm_1_s2, "1/s^2", 0.0, 400.0, 25.0, true, 25.0, "null-space posture stiffness, arm joints") \
+  X(posture_kv_arm_1_s, "1/s", 0.0, 80.0, 10.0, true, 10.0, "null-space posture damping, arm joints")       \
+  X(base_kv_1_s, "1/s", 0.0, 40.0, 4.0, true, 4.0, "base velocity gain (x, y)")                             \
+  X(base_kp_yaw_1_s2, "1/s^2", 0.0, 100.0, 1.0, true, 5.0, "base yaw posture stiffness")                    \
+  X(base_kv_yaw_1_s, "1/s", 0.0, 40.0, 2.0, true, 4.0, "base yaw damping")                                  \
+  X(force_kf, "1", 0.0, 2.0, 0.2, true, 0.1, "force error gain K_f (THEORY.md 4.3 bound)")                  \
+  X(force_kvf_1_s, "1/s", 0.0, 400.0, 100.0, true, 50.0, "force-space damping K_vf")                        \
+  X(force_filter_Hz, "Hz", 1.0, 200.0, 30.0, false, 0.0, "force sensor low-pass cut-off")
+
+/// Index of each gain in kGainFields and GainValues.
+enum class Gain : std::size_t {
+#define TANDEM_GAIN_ENUM(name, ...) name,
+  TANDEM_GAINS(TANDEM_GAIN_ENUM)
+#undef TANDEM_GAIN_ENUM
+};
+
+inline constexpr std::array kGainFields{
+#define TANDEM_GAIN_FIELD(name, unit, lo, hi, def, moving, step, desc) \
+  GainField{#name, unit, lo, hi, def, moving, step, desc},
+    TANDEM_GAINS(TANDEM_GAIN_FIELD)
+#undef TANDEM_GAIN_FIELD
+};
 
 inline constexpr std::size_t kNumGains = kGainFields.size();
 
 /// One complete gain set, indexed like kGainFields. Trivially copyable, so it
 /// fits a shared-memory mailbox unchanged (STYLE.md 18).
 using GainValues = std::array<double, kNumGains>;
+
+/// The same set with a typed member per gain, for the controller.
+struct Gains {
+#define TANDEM_GAIN_MEMBER(name, unit, lo, hi, def, ...) double name = def;
+  TANDEM_GAINS(TANDEM_GAIN_MEMBER)
+#undef TANDEM_GAIN_MEMBER
+};
+
+[[nodiscard]] constexpr double& at(GainValues& g, Gain k) noexcept {
+  return g[static_cast<std::size_t>(k)];
+}
+[[nodiscard]] constexpr double at(const GainValues& g, Gain k) noexcept {
+  return g[static_cast<std::size_t>(k)];
+}
+
+/// The typed view of a gain set (kGainFields order).
+[[nodiscard]] constexpr Gains to_gains(const GainValues& v) noexcept {
+  Gains g;
+#define TANDEM_GAIN_COPY(name, ...) g.name = at(v, Gain::name);
+  TANDEM_GAINS(TANDEM_GAIN_COPY)
+#undef TANDEM_GAIN_COPY
+  return g;
+}
 
 /// Every field at its default.
 [[nodiscard]] GainValues default_gains() noexcept;

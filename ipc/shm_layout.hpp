@@ -109,7 +109,7 @@ struct GainsRegion {
 };
 
 inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 2, sizeof(TelemetryRegion)};
-inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 1, sizeof(GainsRegion)};
+inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 2, sizeof(GainsRegion)};  // 2: coop_kf removed
 
 [[nodiscard]] inline std::string telemetry_shm_name(const std::string& vehicle) {
   return std::string("/tandem-").append(vehicle).append("-telemetry");

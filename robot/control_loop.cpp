@@ -58,6 +58,7 @@ void ControlLoop::poll_gains() noexcept {
   if (gains_box_.mailbox.try_read(msg, version, gains_version_) == rt::ReadResult::kOk) {
     gains_ = msg.values;
     gains_version_ = version;
+    controller_.set_gains(to_gains(gains_));  // once per version, not per cycle
   }
 }
 
@@ -99,7 +100,8 @@ void ControlLoop::run() noexcept {
   bool safe = false;
   LoopEnd why = LoopEnd::kStopped;
 
-  poll_gains();  // adopt the gains written before start (version 1) for cycle 0
+  controller_.set_gains(to_gains(gains_));  // the vehicle file's, until the mailbox has a version
+  poll_gains();                             // adopt the gains written before start (version 1) for cycle 0
   st.running.store(1, std::memory_order_release);
   // The seccomp filter goes on before the section; its own setup calls
   // (prctl, seccomp, the string of a refusal) are outside it.
@@ -132,7 +134,7 @@ void ControlLoop::run() noexcept {
     if (safe || dyn_faults != 0) {  // no law on dynamics that failed
       cmd = safe_command(state);
     } else {
-      cmd = controller_.update(state, gains_, dt_s);
+      cmd = controller_.update(state, dt_s);
       faults_ |= cmd.fault_bits;  // the safe state takes over from the next cycle
       clamp(cmd);
     }

@@ -46,9 +46,11 @@ class Controller {
   /// every cycle that is not in the safe state and timed as the "dynamics"
   /// phase. Returns fault bits (0: none). RT-safe.
   [[nodiscard]] virtual std::uint32_t prepare(const RobotState& /*state*/) noexcept { return 0; }
+  /// The gains to run with: once before the first cycle and once each time
+  /// the loop adopts a new mailbox version, never per cycle. RT-safe.
+  virtual void set_gains(const Gains& /*gains*/) noexcept {}
   /// One control step (after prepare() on the same state). RT-safe.
-  [[nodiscard]] virtual Command update(const RobotState& state, const GainValues& gains,
-                                       double dt_s) noexcept = 0;
+  [[nodiscard]] virtual Command update(const RobotState& state, double dt_s) noexcept = 0;
   /// Adds the controller's part of the cycle's telemetry (poses, σ_w). RT-safe.
   virtual void fill_telemetry(shm::TelemetrySample& /*sample*/) const noexcept {}
 };
@@ -72,7 +74,7 @@ class NullBus final : public Bus {
 
 class ZeroTorqueController final : public Controller {
  public:
-  [[nodiscard]] Command update(const RobotState&, const GainValues&, double) noexcept override { return {}; }
+  [[nodiscard]] Command update(const RobotState&, double) noexcept override { return {}; }
 };
 
 }  // namespace tandem::apps

@@ -12,14 +12,6 @@
 namespace tandem::apps {
 namespace {
 
-// Gain indices of kGainFields (checked at compile time against the names).
-constexpr std::size_t kKpAng = 0, kKvAng = 1, kKpLin = 2, kKvLin = 3, kKpArm = 4, kKvArm = 5, kKvBase = 6,
-                      kKpYaw = 7, kKvYaw = 8, kKf = 9, kKvf = 10, kFilter = 11;
-static_assert(kGainFields[kKpAng].name == "task_kp_ang_1_s2" &&
-              kGainFields[kKvLin].name == "task_kv_lin_1_s" && kGainFields[kKvBase].name == "base_kv_1_s" &&
-              kGainFields[kKvYaw].name == "base_kv_yaw_1_s" && kGainFields[kKvf].name == "force_kvf_1_s" &&
-              kGainFields[kFilter].name == "force_filter_Hz");
-
 dynamics::Model load_model(const VehicleConfig& v) {
   dynamics::ModelOptions o;
   o.armature.assign(v.robot.armature_kg_m2.begin(), v.robot.armature_kg_m2.end());
@@ -39,7 +31,7 @@ control::ControllerConfig make_config(const VehicleConfig& v, const dynamics::Mo
   }
   control::ControllerConfig c;
   c.dt_s = static_cast<double>(v.rt.period_ns) * 1e-9;
-  c.force_filter_hz = v.gains[kFilter];
+  c.force_filter_hz = at(v.gains, Gain::force_filter_Hz);
   c.q_nominal = vec(v.robot.q_nominal);
   c.posture_kp = dynamics::VecX::Zero(9);
   c.posture_kv = dynamics::VecX::Zero(9);
@@ -79,9 +71,9 @@ double TaskMetrics::rms_pos_all_m() const noexcept {
 
 WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene)
     : model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
-  apply_gains(vehicle.gains);
   ft_timeout_cycles_ = vehicle.rt.feedback_timeout_cycles();
   wbc_.emplace(model_, config_);
+  set_gains(to_gains(vehicle.gains));
   // Built (and so validated) now from the nominal posture; rebuilt in place
   // from the measured pose when the drives come up.
   dynamics::Workspace& ws = ws_start_.emplace(model_);
@@ -101,23 +93,24 @@ WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<S
 
 WbcController::~WbcController() = default;
 
-void WbcController::apply_gains(const GainValues& g) noexcept {
-  if (g == gains_) return;
-  gains_ = g;
+void WbcController::set_gains(const Gains& g) noexcept {
   control::MotionGains m = config_.motion;
-  m.kp_1_s2 << g[kKpAng], g[kKpAng], g[kKpAng], g[kKpLin], g[kKpLin], g[kKpLin];
-  m.kv_1_s << g[kKvAng], g[kKvAng], g[kKvAng], g[kKvLin], g[kKvLin], g[kKvLin];
+  m.kp_1_s2 << g.task_kp_ang_1_s2, g.task_kp_ang_1_s2, g.task_kp_ang_1_s2, g.task_kp_lin_1_s2,
+      g.task_kp_lin_1_s2, g.task_kp_lin_1_s2;
+  m.kv_1_s << g.task_kv_ang_1_s, g.task_kv_ang_1_s, g.task_kv_ang_1_s, g.task_kv_lin_1_s, g.task_kv_lin_1_s,
+      g.task_kv_lin_1_s;
   config_.motion = m;
-  config_.force.kf = g[kKf];
-  config_.force.kvf_1_s = g[kKvf];
-  config_.posture_kp << 0.0, 0.0, g[kKpYaw], g[kKpArm], g[kKpArm], g[kKpArm], g[kKpArm], g[kKpArm], g[kKpArm];
-  config_.posture_kv << g[kKvBase], g[kKvBase], g[kKvYaw], g[kKvArm], g[kKvArm], g[kKvArm], g[kKvArm],
-      g[kKvArm], g[kKvArm];
-  if (wbc_) {
-    wbc_->set_motion_gains(m);
-    wbc_->set_force_gains(config_.force);
-    wbc_->set_posture_gains(config_.posture_kp, config_.posture_kv);
-  }
+  config_.force.kf = g.force_kf;
+  config_.force.kvf_1_s = g.force_kvf_1_s;
+  const double kp_arm = g.posture_kp_arm_1_s2, kv_arm = g.posture_kv_arm_1_s;
+  config_.posture_kp << 0.0, 0.0, g.base_kp_yaw_1_s2, kp_arm, kp_arm, kp_arm, kp_arm, kp_arm, kp_arm;
+  config_.posture_kv << g.base_kv_1_s, g.base_kv_1_s, g.base_kv_yaw_1_s, kv_arm, kv_arm, kv_arm, kv_arm,
+      kv_arm, kv_arm;
+  config_.force_filter_hz = g.force_filter_Hz;
+  wbc_->set_motion_gains(m);
+  wbc_->set_force_gains(config_.force);
+  wbc_->set_posture_gains(config_.posture_kp, config_.posture_kv);
+  wbc_->set_force_filter_hz(g.force_filter_Hz);
 }
 
 void WbcController::load_state(const RobotState& s) noexcept {
@@ -138,12 +131,11 @@ std::uint32_t WbcController::prepare(const RobotState& s) noexcept {
   return 0;
 }
 
-Command WbcController::update(const RobotState& s, const GainValues& gains, double dt_s) noexcept {
+Command WbcController::update(const RobotState& s, double dt_s) noexcept {
   Command cmd;
   const bool prepared = prepared_;
   prepared_ = false;
   if (!s.ready) return cmd;  // drives not up (or fault): no torque, the task clock stands still
-  apply_gains(gains);
   if (!prepared) load_state(s);
   if (!started_) {
     dynamics::Workspace& ws = *ws_start_;

@@ -54,8 +54,10 @@ class WbcController final : public Controller {
   WbcController& operator=(const WbcController&) = delete;
 
   [[nodiscard]] std::uint32_t prepare(const RobotState& state) noexcept override;
-  [[nodiscard]] Command update(const RobotState& state, const GainValues& gains,
-                               double dt_s) noexcept override;
+  void set_gains(const Gains& gains) noexcept override;
+  [[nodiscard]] Command update(const RobotState& state, double dt_s) noexcept override;
+  /// The law's configuration as the gains left it (tests). RT-safe.
+  [[nodiscard]] const control::ControllerConfig& law_config() const noexcept { return wbc_->config(); }
   void fill_telemetry(shm::TelemetrySample& sample) const noexcept override;
 
   [[nodiscard]] const TaskMetrics& metrics() const noexcept { return metrics_; }
@@ -65,7 +67,6 @@ class WbcController final : public Controller {
   [[nodiscard]] const dynamics::Model& model() const noexcept { return model_; }
 
  private:
-  void apply_gains(const GainValues& g) noexcept;
   void load_state(const RobotState& s) noexcept;
   void measure(const control::TaskStep& step, const control::RobotState& s) noexcept;
 
@@ -79,7 +80,6 @@ class WbcController final : public Controller {
   control::RobotState state_;
   Eigen::VectorXd tau_;
   control::TaskTarget target_;
-  GainValues gains_{};
   bool started_ = false;
   bool prepared_ = false;  ///< prepare() computed this cycle's dynamics
   std::uint32_t ft_stale_cycles_ = 0;

@@ -139,5 +139,35 @@ TEST(WholeBodyController, SplitCycleIsUpdateToTheBit) {
   EXPECT_TRUE(tau_split.isZero()) << "and commands no torque";
 }
 
+// force_filter_Hz takes effect while running (issue 14: it was read only at
+// construction): after set_force_filter_hz the sensed wrench at P follows a
+// step at the new cut-off, and setting the old one back restores the old
+// response exactly.
+TEST(WholeBodyController, ForceFilterCutoffChangesWhileRunning) {
+  const dynamics::Model model = vehicle_model();
+  ControllerConfig c = vehicle_config(model);
+  c.force_filter_hz = 30.0;
+  WholeBodyController a(model, c), b(model, c), back(model, c);
+  b.set_force_filter_hz(5.0);
+  back.set_force_filter_hz(5.0);
+  back.set_force_filter_hz(30.0);
+  RobotState s;
+  s.q = c.q_nominal;
+  s.qd = VecX::Zero(9);
+  s.wrench_valid = true;
+  s.wrench_sensor << 0.0, 0.0, 0.0, 0.0, 0.0, 20.0;  // a 20 N step along the sensor's z
+  TaskTarget target;
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(9);
+  for (int k = 0; k < 10; ++k) {
+    ASSERT_EQ(a.update(s, target, tau), dynamics::Status::kOk);
+    ASSERT_EQ(b.update(s, target, tau), dynamics::Status::kOk);
+    ASSERT_EQ(back.update(s, target, tau), dynamics::Status::kOk);
+  }
+  const double fa = a.output().wrench_at_P.tail<3>().norm(), fb = b.output().wrench_at_P.tail<3>().norm();
+  // After 10 ms of a step, a first-order filter holds 1 - exp(-2 pi fc t) of it.
+  EXPECT_GT(fa, fb * 2.0) << "30 Hz follows the step faster than 5 Hz: " << fa << " vs " << fb;
+  EXPECT_EQ(back.output().wrench_at_P, a.output().wrench_at_P) << "the cut-off, not a reset, made the change";
+}
+
 }  // namespace
 }  // namespace tandem::control

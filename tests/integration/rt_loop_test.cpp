@@ -125,7 +125,7 @@ TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
 
 class AllocatingController final : public Controller {
  public:
-  Command update(const RobotState&, const GainValues&, double) noexcept override {
+  Command update(const RobotState&, double) noexcept override {
     sink_ = new int(1);  // the bug the guard must catch
     delete sink_;
     return {};
@@ -154,7 +154,7 @@ TEST(ControlLoop, AllocatingControllerIsCaughtAndStopsSafely) {
 
 class SlowController final : public Controller {
  public:
-  Command update(const RobotState&, const GainValues&, double) noexcept override {
+  Command update(const RobotState&, double) noexcept override {
     const auto end = std::chrono::steady_clock::now() + std::chrono::microseconds(2500);
     while (std::chrono::steady_clock::now() < end) {
     }
@@ -188,7 +188,7 @@ namespace {
 // allowlist; a controller that calls getpid() every cycle is counted.
 class SyscallingController final : public Controller {
  public:
-  Command update(const RobotState&, const GainValues&, double) noexcept override {
+  Command update(const RobotState&, double) noexcept override {
     (void)::getppid();  // a system call the cycle must not make
     return {};
   }

@@ -156,7 +156,7 @@ TEST_F(SideCoreTest, GainsMatrixThroughLcm) {
   std::vector<Case> cases;
   cases.push_back({"NaN", bytes_of(request({"task_kp_lin_1_s2"}, {nan})), "not_finite", "task_kp_lin_1_s2"});
   cases.push_back({"inf", bytes_of(request({"task_kp_lin_1_s2"}, {inf})), "not_finite", "task_kp_lin_1_s2"});
-  cases.push_back({"out of range", bytes_of(request({"coop_kf"}, {3.0})), "out_of_range", "coop_kf"});
+  cases.push_back({"out of range", bytes_of(request({"force_kf"}, {3.0})), "out_of_range", "force_kf"});
   cases.push_back({"unknown", bytes_of(request({"kp"}, {1.0})), "unknown_field", "kp"});
   {
     GainsRequest r = request({"force_kf"}, {0.25}, false);

@@ -187,7 +187,7 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   };
   add("valid but NaN", request({"task_kp_lin_1_s2"}, {nan}), "not_finite", "task_kp_lin_1_s2");
   add("inf", request({"task_kv_lin_1_s"}, {inf}), "not_finite", "task_kv_lin_1_s");
-  add("out of range", request({"coop_kf"}, {3.0}), "out_of_range", "coop_kf");
+  add("out of range", request({"force_kf"}, {3.0}), "out_of_range", "force_kf");
   add("unknown field", request({"kp"}, {1.0}), "unknown_field", "kp");
   {
     GainsRequest r = request({"force_kf"}, {0.25}, false);
@@ -265,11 +265,11 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   EXPECT_NE(out_set.find("accepted: seq"), std::string::npos) << out_set;
   EXPECT_NE(out_set.find("applied at cycle"), std::string::npos) << out_set;
   auto [rc_bad, out_bad] =
-      run({TANDEM_GAINS_BIN, "set", "-v", "romeo", "--key", key, "coop_kf=3"}, dir_ / "g2.log");
+      run({TANDEM_GAINS_BIN, "set", "-v", "romeo", "--key", key, "force_kf=3"}, dir_ / "g2.log");
   EXPECT_EQ(rc_bad, 2) << out_bad;
-  EXPECT_NE(out_bad.find("rejected: out_of_range coop_kf"), std::string::npos) << out_bad;
+  EXPECT_NE(out_bad.find("rejected: out_of_range force_kf"), std::string::npos) << out_bad;
   auto [rc_uns, out_uns] =
-      run({TANDEM_GAINS_BIN, "set", "-v", "romeo", "--unsigned", "coop_kf=0.2"}, dir_ / "g3.log");
+      run({TANDEM_GAINS_BIN, "set", "-v", "romeo", "--unsigned", "force_kf=0.25"}, dir_ / "g3.log");
   EXPECT_EQ(rc_uns, 2) << out_uns;
   EXPECT_NE(out_uns.find("rejected: unsigned"), std::string::npos) << out_uns;
   auto [rc_get, out_get] = run({TANDEM_GAINS_BIN, "get", "-v", "romeo"}, dir_ / "g4.log");

@@ -70,7 +70,12 @@ TEST(GainsCheck, EveryBadRequestHasItsReasonAndChangesNothing) {
       {"step too big", {"task_kp_lin_1_s2"}, {601.0}, GainsReason::kRateLimited, "task_kp_lin_1_s2", false},
       {"at rest only", {"force_filter_Hz"}, {40.0}, GainsReason::kWhileMoving, "force_filter_Hz", true},
       // All-or-nothing: the first field is fine, the second is not.
-      {"partly bad", {"force_kf", "coop_kf"}, {0.25, 7.0}, GainsReason::kOutOfRange, "coop_kf", false},
+      {"partly bad",
+       {"force_kf", "force_kvf_1_s"},
+       {0.25, 700.0},
+       GainsReason::kOutOfRange,
+       "force_kvf_1_s",
+       false},
       {"empty", {}, {}, GainsReason::kEmpty, "", false},
       {"length mismatch", {"force_kf"}, {}, GainsReason::kTruncated, "", false},
   };

@@ -103,7 +103,7 @@ TEST_F(GainsGateTest, MatrixOfBadRequests) {
   std::vector<Case> cases;
   cases.push_back({"NaN", bytes_of(signed_request({"task_kp_lin_1_s2"}, {nan})), GainsReason::kNotFinite});
   cases.push_back({"inf", bytes_of(signed_request({"task_kp_lin_1_s2"}, {inf})), GainsReason::kNotFinite});
-  cases.push_back({"out of range", bytes_of(signed_request({"coop_kf"}, {1.5})), GainsReason::kOutOfRange});
+  cases.push_back({"out of range", bytes_of(signed_request({"force_kf"}, {5.0})), GainsReason::kOutOfRange});
   cases.push_back(
       {"unknown field", bytes_of(signed_request({"kp_everything"}, {1.0})), GainsReason::kUnknownField});
   {
@@ -223,14 +223,14 @@ TEST_F(GainsGateTest, GetNeedsNoSignatureAndChangesNothing) {
 
 TEST_F(GainsGateTest, AckNamesReasonFieldAndRunningGains) {
   GainsGate gate = make_gate();
-  const GainsVerdict v = handle(gate, bytes_of(signed_request({"coop_kf"}, {1.5})));
+  const GainsVerdict v = handle(gate, bytes_of(signed_request({"force_kf"}, {5.0})));
   const tandem::lcmt_gains_ack ack = make_ack(gate, seq_, v, running_);
   EXPECT_FALSE(ack.accepted);
   EXPECT_EQ(ack.reason, "out_of_range");
   EXPECT_EQ(ack.reason_code, static_cast<std::int16_t>(GainsReason::kOutOfRange));
-  EXPECT_EQ(ack.field, "coop_kf");
+  EXPECT_EQ(ack.field, "force_kf");
   EXPECT_EQ(ack.num_gains, static_cast<std::int16_t>(kNumGains));
-  EXPECT_EQ(ack.value[*find_gain("coop_kf")], 0.1);
+  EXPECT_EQ(ack.value[*find_gain("force_kf")], 0.2);
   EXPECT_FALSE(ack.unsigned_mode);
   EXPECT_TRUE(ack.warning.empty());
 }
