@@ -25,6 +25,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 # The four pure libraries: no OS dependency beyond libc/pthread, cross-compile.
+add_subdirectory(error)
 add_subdirectory(rt)
 add_subdirectory(drivers)
 add_subdirectory(dynamics)

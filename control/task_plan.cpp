@@ -28,33 +28,42 @@ TaskTarget to_target(const TaskReference& ref) noexcept {
   return t;
 }
 
-TaskPlan::TaskPlan(const TaskSpec& spec, const Pose& start) : spec_(spec), free_(start), contact_(start) {
-  rebuild(start);
+namespace {
+
+WipePattern wipe_pattern(const WipeSpec& w) noexcept {
+  WipePattern pat;
+  // WipePattern steps along -y of its task frame.
+  pat.R_world_task.col(0) = w.stroke_dir;
+  pat.R_world_task.col(1) = -w.step_dir;
+  pat.R_world_task.col(2) = w.push_dir;
+  pat.p_world_task = w.contact_point_m;
+  pat.R_world_tool = w.R_world_tool;
+  pat.width_m = w.width_m;
+  pat.step_m = w.step_m;
+  pat.strokes = w.strokes;
+  return pat;
 }
 
-void TaskPlan::rebuild(const Pose& start) {
-  const TaskSpec& spec = spec_;
-  free_.reset(start);
-  contact_.reset(start);
-  settle_s_ = 0.0;
+/// A hold of `s` seconds at the end of `t` (none for 0).
+bool hold(Trajectory& t, double s) noexcept {
+  return s == 0.0 || t.append(t.end_pose(), s);
+}
+
+bool finite(const Pose& p) noexcept {
+  return p.R_world.allFinite() && p.p_world.allFinite();
+}
+
+/// Everything about the spec that does not depend on the start pose.
+void check_spec(const TaskSpec& spec) {
+  if (!(spec.final_hold_s >= 0.0) || !std::isfinite(spec.final_hold_s))
+    throw std::invalid_argument("task: the final hold must be >= 0 s");
   switch (spec.kind) {
     case TaskSpec::Kind::kHold:
-      free_.hold(spec.final_hold_s);
       break;
     case TaskSpec::Kind::kReach:
       if (spec.waypoint_count == 0 || spec.waypoint_count > spec.waypoints.size())
         throw std::invalid_argument("task: a reach needs 1.." + std::to_string(spec.waypoints.size()) +
                                     " waypoints");
-      for (std::size_t i = 0; i < spec.waypoint_count; ++i) {
-        Pose to = spec.waypoints[i].pose;
-        if (spec.waypoints_relative) {
-          to.p_world = start.p_world + to.p_world;
-          to.R_world = to.R_world * start.R_world;
-        }
-        free_.move_to(to, spec.limits);
-        if (spec.waypoints[i].hold_s > 0.0) free_.hold(spec.waypoints[i].hold_s);
-      }
-      free_.hold(spec.final_hold_s);
       break;
     case TaskSpec::Kind::kWipe: {
       const WipeSpec& w = spec.wipe;
@@ -66,33 +75,65 @@ void TaskPlan::rebuild(const Pose& start) {
       require_orthogonal(w.stroke_dir, w.step_dir, "wipe stroke_dir and step_dir");
       if (!(w.force_N > 0.0) || !(w.settle_s >= 0.0) || !(w.approach_gap_m >= 0.0))
         throw std::invalid_argument("task: wipe force must be > 0, settle and approach gap >= 0");
+      check_wipe_pattern(wipe_pattern(w));
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+TaskPlan::TaskPlan(const TaskSpec& spec, const Pose& start) : spec_(spec), free_(start), contact_(start) {
+  check_spec(spec_);
+  if (!finite(start)) throw std::invalid_argument("task: the start pose is not finite");
+  if (!rebuild(start))
+    throw std::length_error("task: the plan needs more than " + std::to_string(Trajectory::kMaxSegments) +
+                            " trajectory segments");
+}
+
+bool TaskPlan::rebuild(const Pose& start) noexcept {
+  const TaskSpec& spec = spec_;
+  if (!finite(start)) return false;
+  free_.reset(start);
+  contact_.reset(start);
+  settle_s_ = 0.0;
+  bool ok = true;
+  switch (spec.kind) {
+    case TaskSpec::Kind::kHold:
+      break;
+    case TaskSpec::Kind::kReach:
+      for (std::size_t i = 0; i < spec.waypoint_count && ok; ++i) {
+        Pose to = spec.waypoints[i].pose;
+        if (spec.waypoints_relative) {
+          to.p_world = start.p_world + to.p_world;
+          to.R_world = to.R_world * start.R_world;
+        }
+        ok = free_.append(to, spec.limits);
+        if (ok && spec.waypoints[i].hold_s > 0.0)
+          ok = free_.append(free_.end_pose(), spec.waypoints[i].hold_s);
+      }
+      break;
+    case TaskSpec::Kind::kWipe: {
+      const WipeSpec& w = spec.wipe;
       // Approach to just before the surface in free space; the contact is
       // then found under force control at the approach speed of THEORY 4.3.
-      free_.move_to(Pose{w.R_world_tool, w.contact_point_m - w.approach_gap_m * w.push_dir}, spec.limits);
-      free_.hold(0.5);
+      ok = free_.append(Pose{w.R_world_tool, w.contact_point_m - w.approach_gap_m * w.push_dir},
+                        spec.limits) &&
+           free_.append(free_.end_pose(), 0.5);
       contact_.reset(Pose{w.R_world_tool, w.contact_point_m});
       settle_s_ = w.settle_s;
-      if (w.settle_s > 0.0) contact_.hold(w.settle_s);
-      WipePattern pat;
-      // WipePattern steps along -y of its task frame.
-      pat.R_world_task.col(0) = w.stroke_dir;
-      pat.R_world_task.col(1) = -w.step_dir;
-      pat.R_world_task.col(2) = w.push_dir;
-      pat.p_world_task = w.contact_point_m;
-      pat.R_world_tool = w.R_world_tool;
-      pat.width_m = w.width_m;
-      pat.step_m = w.step_m;
-      pat.strokes = w.strokes;
-      append_wipe(contact_, pat, spec.limits);
-      contact_.hold(spec.final_hold_s);
+      if (ok && w.settle_s > 0.0) ok = contact_.append(contact_.end_pose(), w.settle_s);
+      const WipePattern pat = wipe_pattern(w);
+      ok = ok && append_wipe(contact_, pat, spec.limits) && hold(contact_, spec.final_hold_s);
       R_task_ = pat.R_world_task;
       axes_ = Vec6::Ones();
       axes_(5) = 0.0;
       f_d_.setZero();
       f_d_.tail<3>() = w.force_N * w.push_dir;
-      break;
+      return ok;
     }
   }
+  return ok && hold(free_, spec.final_hold_s);
 }
 
 TaskStep TaskPlan::evaluate(double t_s) const noexcept {

@@ -44,7 +44,7 @@ struct TaskSpec {
   /// Waypoints are offsets from the start pose: p = p_start + p_wp, R = R_wp R_start.
   bool waypoints_relative = false;
   WipeSpec wipe;              ///< kWipe
-  double final_hold_s = 1.0;  ///< at rest at the end before the task reports done
+  double final_hold_s = 1.0;  ///< at rest at the end before the task reports done (0: none)
 };
 
 enum class TaskPhase : std::uint8_t { kFree, kPress, kWipe, kDone };
@@ -62,15 +62,16 @@ struct TaskStep {
 class TaskPlan {
  public:
   /// @throws std::invalid_argument for a malformed spec (non-unit or
-  /// non-orthogonal directions, too many waypoints), std::length_error if
-  /// the trajectory does not fit.
+  /// non-orthogonal directions, too many waypoints, a negative final
+  /// hold) or a start pose that is not finite, std::length_error if the
+  /// trajectory does not fit.
   TaskPlan(const TaskSpec& spec, const Pose& start);
 
   /// The same task from another start pose, rebuilt in place (no
-  /// allocation, no large temporaries: callable from the RT thread once the
-  /// drives report where the robot is). @throws as the constructor only if
-  /// `start` is not finite (check first).
-  void rebuild(const Pose& start);
+  /// allocation, no exception: called on the RT thread once the drives
+  /// report where the robot is). False if `start` is not finite or a move
+  /// from it cannot be timed; the plan is then unusable. RT-safe.
+  [[nodiscard]] bool rebuild(const Pose& start) noexcept;
 
   /// The command at t (s since the task start). RT-safe.
   [[nodiscard]] TaskStep evaluate(double t_s) const noexcept;

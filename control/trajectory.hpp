@@ -1,8 +1,9 @@
 #pragma once
 // Smooth Cartesian trajectories for the operational-space task: a chain of
 // minimum-jerk segments (C² everywhere, at rest at each waypoint) between
-// poses, with constant-axis orientation interpolation. Built before the RT
-// thread starts (the builders may throw); evaluation is RT-safe.
+// poses, with constant-axis orientation interpolation. The throwing builders
+// (move_to, hold) are for configuration time; append() and append_wipe()
+// say no with a false instead, for the RT thread; evaluation is RT-safe.
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
@@ -47,8 +48,8 @@ struct MoveLimits {
   double min_duration_s = 0.2;
 };
 
-/// Shortest minimum-jerk duration honouring `limits` for a move from -> to.
-[[nodiscard]] double min_jerk_duration(const Pose& from, const Pose& to, const MoveLimits& limits);
+/// Shortest minimum-jerk duration honouring `limits` for a move from -> to. RT-safe.
+[[nodiscard]] double min_jerk_duration(const Pose& from, const Pose& to, const MoveLimits& limits) noexcept;
 
 /// A fixed-capacity chain of segments (no allocation after construction).
 class Trajectory {
@@ -71,6 +72,11 @@ class Trajectory {
   void move_to(const Pose& to, double duration_s);
   /// Holds the current end pose for duration_s. @throws as move_to.
   void hold(double duration_s);
+  /// move_to without exceptions: false, and nothing appended, for a
+  /// duration that is not finite and > 0 or a full chain. RT-safe.
+  [[nodiscard]] bool append(const Pose& to, double duration_s) noexcept;
+  /// The same, timed by `limits` (min_jerk_duration). RT-safe.
+  [[nodiscard]] bool append(const Pose& to, const MoveLimits& limits) noexcept;
 
   [[nodiscard]] double duration_s() const noexcept { return total_s_; }
   [[nodiscard]] std::size_t size() const noexcept { return count_; }
@@ -103,8 +109,11 @@ struct WipePattern {
   double standoff_m = 0.0;  ///< offset along the task z (e.g. negative to press)
 };
 
-/// Appends the pattern to `traj` (first a move to the start point).
 /// @throws std::invalid_argument for width/step <= 0 or strokes < 1.
-void append_wipe(Trajectory& traj, const WipePattern& pattern, const MoveLimits& limits);
+void check_wipe_pattern(const WipePattern& pattern);
+/// Appends the pattern to `traj` (first a move to the start point); false
+/// if the pattern fails check_wipe_pattern() or does not fit. RT-safe.
+[[nodiscard]] bool append_wipe(Trajectory& traj, const WipePattern& pattern,
+                               const MoveLimits& limits) noexcept;
 
 }  // namespace tandem::control

@@ -6,6 +6,6 @@ tandem_library(drivers
     motor/canopen.cpp motor/cia402.cpp motor/pdo.cpp motor/drive_scaling.cpp
     motor/cia402_node.cpp motor/cst_drive.cpp motor/sim_drive.cpp motor/sdo_client.cpp
     ft_sensor/ft_codec.cpp
-  DEPS tandem::rt)
+  DEPS tandem::error tandem::rt)
 # shm_open lives in librt on older glibc; harmless on newer ones.
 target_link_libraries(tandem_drivers PUBLIC rt)

@@ -3,7 +3,7 @@
 tandem_library(dynamics
   SOURCES spatial/skew.cpp model.cpp workspace.cpp kinematics.cpp rnea.cpp crba.cpp jacobian.cpp
           op_space.cpp sigma.cpp lambda_inv_recursive.cpp
-  DEPS Eigen3::Eigen)
+  DEPS tandem::error Eigen3::Eigen)
 
 # dynamics/urdf/: Model from a URDF (urdfdom). Configuration time only; not part
 # of the pure build (urdfdom has no arm64 package here).

@@ -12,14 +12,15 @@
 #include <vector>
 
 #include "dynamics/spatial/inertia.hpp"
+#include "error/error.hpp"
 
 namespace tandem::dynamics {
 
 /// Error of a robot description: what() is `file: element: reason`.
 /// Thrown only while a Model is built (configuration time).
-class ModelError : public std::runtime_error {
+class ModelError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ModelError(const std::string& what) : Error(ErrorKind::kConfig, what) {}
 };
 
 enum class JointType : std::uint8_t { kRevolute, kPrismatic };

@@ -6,6 +6,7 @@
 
 #include "drivers/motor/canopen.hpp"
 #include "drivers/motor/sdo_client.hpp"
+#include "error/error.hpp"
 #include "rt/periodic_clock.hpp"
 #include "schema/config_error.hpp"
 
@@ -50,9 +51,8 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
     try {
       port->bus = drivers::open_controller_bus(layout, b);
     } catch (const std::exception& e) {
-      throw std::runtime_error(
-          "bus " + b.name + " (" + b.interface + "): " + e.what() +
-          (b.interface.rfind("sim:", 0) == 0 ? " (is tandem-sim running for this vehicle?)" : ""));
+      throw IoError("bus " + b.name + " (" + b.interface + "): " + e.what() +
+                    (b.interface.rfind("sim:", 0) == 0 ? " (is tandem-sim running for this vehicle?)" : ""));
     }
     const std::size_t pi = ports_.size();
     std::size_t rpdos = 0;
@@ -78,8 +78,8 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
       }
     }
     if (rpdos + 1 > port->tx.size()) {
-      throw std::runtime_error("bus " + b.name + ": " + std::to_string(rpdos) + " drives (allowed: at most " +
-                               std::to_string(kTxFramesPerCycle - 1) + " per bus)");
+      throw ConfigError("bus " + b.name + ": " + std::to_string(rpdos) + " drives (allowed: at most " +
+                        std::to_string(kTxFramesPerCycle - 1) + " per bus)");
     }
     ports_.push_back(std::move(port));
   }
@@ -104,8 +104,7 @@ void CanRobotBus::start() {
       if (cst) drivers::sdo_write(bus, id, 0x6060, 0, kModeCst, 1, timing);  // modes of operation
       drivers::sdo_write(bus, id, 0x1017, 0, heartbeat_ms, 2, timing);       // producer heartbeat time
     } catch (const std::exception& e) {
-      throw std::runtime_error("node " + name + " on bus " + ports_[port]->name +
-                               ": start-up SDO failed: " + e.what());
+      throw IoError("node " + name + " on bus " + ports_[port]->name + ": start-up SDO failed: " + e.what());
     }
   };
   for (auto& a : arms_) configure(a.drive.node(), a.port, a.heartbeat_ms, true, a.name);
@@ -116,7 +115,7 @@ void CanRobotBus::start() {
     const drivers::CanFrame nmt = drivers::encode_nmt(drivers::NmtCommand::kStart, 0);
     std::size_t sent = 0;
     if (p->bus.port->send({&nmt, 1}, sent) != drivers::CanStatus::kOk || sent != 1)
-      throw std::runtime_error("bus " + p->name + ": NMT start not sent");
+      throw IoError("bus " + p->name + ": NMT start not sent");
   }
   for (auto& a : arms_) {
     a.drive.node().start_heartbeat_watch(now);

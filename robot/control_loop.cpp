@@ -88,89 +88,93 @@ void ControlLoop::publish(const RobotState& s, const Command& cmd, const rt::Tic
   (void)telemetry_.ring.push(x);  // full ring: dropped and counted, never waited for
 }
 
-void ControlLoop::run() noexcept {
-  shm::RtStatus& st = telemetry_.status;
-  rt::PhaseStats& stats = telemetry_.timing;
-  RobotState state;
-  Command cmd;
-  std::array<std::int32_t, rt::kPhaseCount> ph{};
-  const double dt_s = static_cast<double>(vehicle_.rt.period_ns) * 1e-9;
-  std::uint64_t max_consecutive = 0;
-  int safe_left = kSafeCycles;
-  bool safe = false;
-  LoopEnd why = LoopEnd::kStopped;
-
+void ControlLoop::begin() noexcept {
   controller_.set_gains(to_gains(gains_));  // the vehicle file's, until the mailbox has a version
   poll_gains();                             // adopt the gains written before start (version 1) for cycle 0
-  st.running.store(1, std::memory_order_release);
+  telemetry_.status.running.store(1, std::memory_order_release);
   // The seccomp filter goes on before the section; its own setup calls
   // (prctl, seccomp, the string of a refusal) are outside it.
-  const bool counting_syscalls =
-      monitor_ != nullptr &&
-      monitor_->attach_to_this_thread(rt::SyscallMonitor::rt_allowlist(), monitor_error_);
-  const rt::ThreadUsage usage_start = rt::thread_usage();  // a syscall: only at the section boundaries
-  const std::uint64_t syscalls_start = counting_syscalls ? monitor_->total() : 0;
+  counting_syscalls_ = monitor_ != nullptr &&
+                       monitor_->attach_to_this_thread(rt::SyscallMonitor::rt_allowlist(), monitor_error_);
+  usage_start_ = rt::thread_usage();  // a syscall: only at the section boundaries
+  syscalls_start_ = counting_syscalls_ ? monitor_->total() : 0;
   base_ = rt::thread_guard_counts();  // everything after this line is the RT section
-  clock_.start();
-  while (true) {
-    const rt::Tick tick = clock_.wait();
-    const std::int64_t t0 = rt::monotonic_ns();
-    ph[static_cast<std::size_t>(rt::Phase::kWakeup)] = clamp_ns(tick.latency_ns);
+}
 
-    const IoStatus rx = bus_.read(state);
-    const std::int64_t t1 = rt::monotonic_ns();
+bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
+  shm::RtStatus& st = telemetry_.status;
+  rt::PhaseStats& stats = telemetry_.timing;
+  RobotState& state = state_;
+  Command& cmd = cmd_;
+  std::array<std::int32_t, rt::kPhaseCount>& ph = phase_ns_;
+  const double dt_s = static_cast<double>(vehicle_.rt.period_ns) * 1e-9;
+  const std::int64_t t0 = rt::monotonic_ns();
+  ph[static_cast<std::size_t>(rt::Phase::kWakeup)] = clamp_ns(tick.latency_ns);
 
-    if (clock_.overrun_fault()) faults_ |= shm::kFaultOverrun;
-    if (rx == IoStatus::kFault) faults_ |= state.fault_bits;
-    if (!safe && (faults_ != 0 || stop_.load(std::memory_order_acquire))) {
-      safe = true;  // never resumes without a restart
-      why = faults_ != 0 ? LoopEnd::kFault : LoopEnd::kStopped;
-      faults_ |= shm::kFaultSafeStop;
-    }
-    // The dynamics phase: the controller's model quantities at this state.
-    const std::uint32_t dyn_faults = safe ? 0u : controller_.prepare(state);
-    const std::int64_t t2 = rt::monotonic_ns();
-    faults_ |= dyn_faults;          // the safe state takes over from the next cycle
-    if (safe || dyn_faults != 0) {  // no law on dynamics that failed
-      cmd = safe_command(state);
-    } else {
-      cmd = controller_.update(state, dt_s);
-      faults_ |= cmd.fault_bits;  // the safe state takes over from the next cycle
-      clamp(cmd);
-    }
-    const std::int64_t t3 = rt::monotonic_ns();
-    (void)bus_.write(cmd);
-    const std::int64_t t4 = rt::monotonic_ns();
+  const IoStatus rx = bus_.read(state);
+  const std::int64_t t1 = rt::monotonic_ns();
 
-    counts_ = rt::thread_guard_counts() - base_;
-    if (counts_.allocations != 0 || counts_.locks != 0) faults_ |= shm::kFaultRtAllocation;
-    ph[static_cast<std::size_t>(rt::Phase::kReceive)] = clamp_ns(t1 - t0);
-    ph[static_cast<std::size_t>(rt::Phase::kDynamics)] = clamp_ns(t2 - t1);
-    ph[static_cast<std::size_t>(rt::Phase::kControl)] = clamp_ns(t3 - t2);
-    ph[static_cast<std::size_t>(rt::Phase::kSend)] = clamp_ns(t4 - t3);
-    publish(state, cmd, tick, ph);
-    poll_gains();
-    heartbeat_.beat();
-    const std::int64_t t5 = rt::monotonic_ns();
-    ph[static_cast<std::size_t>(rt::Phase::kIpc)] = clamp_ns(t5 - t4);
-    ph[static_cast<std::size_t>(rt::Phase::kCycle)] = clamp_ns(t5 - tick.deadline_ns);
-    for (std::size_t i = 0; i < rt::kPhaseCount; ++i) stats.hist[i].record(ph[i]);
-
-    max_consecutive =
-        std::max<std::uint64_t>(max_consecutive, static_cast<std::uint64_t>(clock_.consecutive_overruns()));
-    st.cycles.store(tick.cycle + 1, std::memory_order_relaxed);
-    st.overruns.store(clock_.overruns(), std::memory_order_relaxed);
-    st.max_consecutive_overruns.store(max_consecutive, std::memory_order_relaxed);
-    st.rt_allocations.store(counts_.allocations, std::memory_order_relaxed);
-    st.rt_locks.store(counts_.locks, std::memory_order_relaxed);
-    st.gains_version.store(gains_version_, std::memory_order_relaxed);
-    st.fault_bits.store(faults_, std::memory_order_relaxed);
-    if (safe && --safe_left <= 0) break;
+  if (clock_.overrun_fault()) faults_ |= shm::kFaultOverrun;
+  if (rx == IoStatus::kFault) faults_ |= state.fault_bits;
+  if (!safe_ && (faults_ != 0 || stop_.load(std::memory_order_acquire))) {
+    safe_ = true;  // never resumes without a restart
+    why_ = faults_ != 0 ? LoopEnd::kFault : LoopEnd::kStopped;
+    faults_ |= shm::kFaultSafeStop;
   }
-  if (counting_syscalls) syscalls_ = static_cast<std::int64_t>(monitor_->total() - syscalls_start);
-  usage_ = rt::thread_usage() - usage_start;
-  st.running.store(0, std::memory_order_release);
-  end_.store(why, std::memory_order_release);
+  // The dynamics phase: the controller's model quantities at this state.
+  const std::uint32_t dyn_faults = safe_ ? 0u : controller_.prepare(state);
+  const std::int64_t t2 = rt::monotonic_ns();
+  faults_ |= dyn_faults;           // the safe state takes over from the next cycle
+  if (safe_ || dyn_faults != 0) {  // no law on dynamics that failed
+    cmd = safe_command(state);
+  } else {
+    cmd = controller_.update(state, dt_s);
+    faults_ |= cmd.fault_bits;  // the safe state takes over from the next cycle
+    clamp(cmd);
+  }
+  const std::int64_t t3 = rt::monotonic_ns();
+  (void)bus_.write(cmd);
+  const std::int64_t t4 = rt::monotonic_ns();
+
+  counts_ = rt::thread_guard_counts() - base_;
+  if (counts_.allocations != 0 || counts_.locks != 0) faults_ |= shm::kFaultRtAllocation;
+  ph[static_cast<std::size_t>(rt::Phase::kReceive)] = clamp_ns(t1 - t0);
+  ph[static_cast<std::size_t>(rt::Phase::kDynamics)] = clamp_ns(t2 - t1);
+  ph[static_cast<std::size_t>(rt::Phase::kControl)] = clamp_ns(t3 - t2);
+  ph[static_cast<std::size_t>(rt::Phase::kSend)] = clamp_ns(t4 - t3);
+  publish(state, cmd, tick, ph);
+  poll_gains();
+  heartbeat_.beat();
+  const std::int64_t t5 = rt::monotonic_ns();
+  ph[static_cast<std::size_t>(rt::Phase::kIpc)] = clamp_ns(t5 - t4);
+  ph[static_cast<std::size_t>(rt::Phase::kCycle)] = clamp_ns(t5 - tick.deadline_ns);
+  for (std::size_t i = 0; i < rt::kPhaseCount; ++i) stats.hist[i].record(ph[i]);
+
+  max_consecutive_ =
+      std::max<std::uint64_t>(max_consecutive_, static_cast<std::uint64_t>(clock_.consecutive_overruns()));
+  st.cycles.store(tick.cycle + 1, std::memory_order_relaxed);
+  st.overruns.store(clock_.overruns(), std::memory_order_relaxed);
+  st.max_consecutive_overruns.store(max_consecutive_, std::memory_order_relaxed);
+  st.rt_allocations.store(counts_.allocations, std::memory_order_relaxed);
+  st.rt_locks.store(counts_.locks, std::memory_order_relaxed);
+  st.gains_version.store(gains_version_, std::memory_order_relaxed);
+  st.fault_bits.store(faults_, std::memory_order_relaxed);
+  return !(safe_ && --safe_left_ <= 0);
+}
+
+void ControlLoop::finish() noexcept {
+  if (counting_syscalls_) syscalls_ = static_cast<std::int64_t>(monitor_->total() - syscalls_start_);
+  usage_ = rt::thread_usage() - usage_start_;
+  telemetry_.status.running.store(0, std::memory_order_release);
+  end_.store(why_, std::memory_order_release);
+}
+
+void ControlLoop::run() noexcept {
+  begin();
+  clock_.start();
+  while (cycle(clock_.wait())) {
+  }
+  finish();
 }
 
 }  // namespace tandem::apps

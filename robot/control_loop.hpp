@@ -32,6 +32,19 @@ class ControlLoop {
   void run() noexcept;
   static void run_thunk(void* self) noexcept { static_cast<ControlLoop*>(self)->run(); }
 
+  // run() in its three parts, for a caller that paces the cycles itself
+  // (bench-control): begin() once on the thread that will cycle, cycle()
+  // per period (false: the safe-state cycles are done), finish() once.
+  void begin() noexcept;
+  [[nodiscard]] bool cycle(const rt::Tick& tick) noexcept;
+  void finish() noexcept;
+  /// The last cycle's phase durations (wall ns, rt::Phase order).
+  [[nodiscard]] const std::array<std::int32_t, rt::kPhaseCount>& last_phase_ns() const noexcept {
+    return phase_ns_;
+  }
+  /// Fault bits latched so far (shm::FaultBit).
+  [[nodiscard]] std::uint32_t faults() const noexcept { return faults_; }
+
   /// Any thread (signal handling in main). The loop drives to the safe state and ends.
   void request_stop() noexcept { stop_.store(true, std::memory_order_release); }
   [[nodiscard]] LoopEnd end() const noexcept { return end_.load(std::memory_order_acquire); }
@@ -77,6 +90,16 @@ class ControlLoop {
   rt::SyscallMonitor* monitor_ = nullptr;
   std::string monitor_error_;
   std::int64_t syscalls_ = -1;
+  RobotState state_;
+  Command cmd_;
+  std::array<std::int32_t, rt::kPhaseCount> phase_ns_{};
+  std::uint64_t max_consecutive_ = 0;
+  int safe_left_ = kSafeCycles;
+  bool safe_ = false;
+  LoopEnd why_ = LoopEnd::kStopped;
+  bool counting_syscalls_ = false;
+  rt::ThreadUsage usage_start_{};
+  std::uint64_t syscalls_start_ = 0;
   std::atomic<bool> stop_{false};
   std::atomic<LoopEnd> end_{LoopEnd::kRunning};
 };

@@ -8,6 +8,7 @@
 #include "dynamics/kinematics.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
 #include "ipc/shm_layout.hpp"
+#include "schema/config_error.hpp"
 
 namespace tandem::apps {
 namespace {
@@ -26,8 +27,8 @@ Eigen::VectorXd vec(const std::array<double, kVehicleDof>& a) {
 
 control::ControllerConfig make_config(const VehicleConfig& v, const dynamics::Model& model) {
   if (model.n != static_cast<int>(kVehicleDof)) {
-    throw std::runtime_error(v.robot.urdf_path + ": the model has " + std::to_string(model.n) +
-                             " joints, a vehicle file describes " + std::to_string(kVehicleDof));
+    throw ConfigError(v.robot.urdf_path + ": the model has " + std::to_string(model.n) +
+                      " joints, a vehicle file describes " + std::to_string(kVehicleDof));
   }
   control::ControllerConfig c;
   c.dt_s = static_cast<double>(v.rt.period_ns) * 1e-9;
@@ -78,12 +79,12 @@ WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<S
   // from the measured pose when the drives come up.
   dynamics::Workspace& ws = ws_start_.emplace(model_);
   if (dynamics::forward_kinematics(model_, ws, config_.q_nominal) != dynamics::Status::kOk)
-    throw std::runtime_error(vehicle.file + ": robot.q_nominal: forward kinematics failed");
+    throw ConfigError(vehicle.file + ": robot.q_nominal: forward kinematics failed");
   const dynamics::Transform T = dynamics::frame_pose(ws, config_.ee);
   try {
     plan_.emplace(scene ? scene->task : hold_spec(), control::Pose{T.R, T.p});
   } catch (const std::exception& e) {
-    throw std::runtime_error((scene ? scene->file : std::string("hold task")) + ": task: " + e.what());
+    throw ConfigError((scene ? scene->file : std::string("hold task")) + ": task: " + e.what());
   }
   errors_.emplace(*plan_, config_.dt_s);
   state_.q = dynamics::VecX::Zero(model_.n);
@@ -145,9 +146,7 @@ Command WbcController::update(const RobotState& s, double dt_s) noexcept {
       return cmd;
     }
     const dynamics::Transform T = dynamics::frame_pose(ws, config_.ee);
-    try {
-      plan_->rebuild(control::Pose{T.R, T.p});
-    } catch (...) {
+    if (!plan_->rebuild(control::Pose{T.R, T.p})) {
       cmd.fault_bits = shm::kFaultDynamics;
       return cmd;
     }

@@ -2,7 +2,7 @@
 tandem_library(rt
   SOURCES timespec.cpp periodic_clock.cpp histogram.cpp phase_stats.cpp shm_region.cpp rt_thread.cpp
           thread_usage.cpp syscall_monitor.cpp
-  DEPS Threads::Threads)
+  DEPS tandem::error Threads::Threads)
 
 # Allocation/lock interposition: replaces malloc & co. in every executable that
 # links it, so only tandem-rt and the guard tests do.

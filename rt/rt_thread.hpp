@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "error/error.hpp"
+
 namespace tandem::rt {
 
 enum class RightsPolicy {
@@ -45,9 +47,9 @@ struct RtReport {
 };
 
 /// Thrown by RtThread::start() under kEnforce; what() names every missing right.
-class RightsError : public std::runtime_error {
+class RightsError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit RightsError(const std::string& what) : Error(ErrorKind::kRights, what) {}
 };
 
 /// Process-wide part (main thread): mlockall, malloc tuning + heap prefault,

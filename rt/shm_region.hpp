@@ -16,6 +16,8 @@
 #include <string_view>
 #include <type_traits>
 
+#include "error/error.hpp"
+
 namespace tandem::rt {
 
 inline constexpr std::uint64_t kShmMagic = 0x4853'4D45'444E'4154ULL;  // "TANDEMSH" little-endian
@@ -40,9 +42,9 @@ struct ShmHeader {
 
 enum class ShmErrorKind { kSystem, kNotFound, kLayoutMismatch, kStale, kInUse };
 
-class ShmError : public std::runtime_error {
+class ShmError : public Error {
  public:
-  ShmError(ShmErrorKind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}
+  ShmError(ShmErrorKind kind, const std::string& what) : Error(ErrorKind::kShm, what), kind_(kind) {}
   [[nodiscard]] ShmErrorKind kind() const noexcept { return kind_; }
 
  private:

@@ -3,4 +3,4 @@
 # list parsing, and ConfigError. TOML is read here, nothing robot-specific.
 tandem_library(schema
   SOURCES parse.cpp config_error.cpp schema.cpp
-  DEPS tomlplusplus::tomlplusplus)
+  DEPS tandem::error tomlplusplus::tomlplusplus)

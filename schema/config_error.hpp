@@ -8,12 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "error/error.hpp"
+
 namespace tandem::apps {
 
 /// Base of the configuration error hierarchy: what() is the full report.
-class ConfigError : public std::runtime_error {
+class ConfigError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& what) : Error(ErrorKind::kConfig, what) {}
 };
 
 struct ConfigIssue {

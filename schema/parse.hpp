@@ -7,11 +7,13 @@
 #include <string_view>
 #include <vector>
 
+#include "error/error.hpp"
+
 namespace tandem::apps {
 
-class UsageError : public std::runtime_error {
+class UsageError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit UsageError(const std::string& what) : Error(ErrorKind::kUsage, what) {}
 };
 
 /// Parses "v1,v2,..." into finite doubles. When expected_len is non-zero the

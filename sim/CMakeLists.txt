@@ -2,5 +2,5 @@
 # MuJoCo (and dynamics for scene data only).
 tandem_library(sim
   SOURCES mujoco_model.cpp scene.cpp plant.cpp
-  DEPS tandem::drivers Eigen3::Eigen mujoco::mujoco)
+  DEPS tandem::error tandem::drivers Eigen3::Eigen mujoco::mujoco)
 add_subdirectory(vehicle)

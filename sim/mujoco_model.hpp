@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "error/error.hpp"
+
 struct mjModel_;
 struct mjData_;
 
@@ -11,9 +13,9 @@ namespace tandem::sim {
 
 /// Thrown when a scene or model file cannot be loaded; the message names the
 /// file and MuJoCo's own reason.
-class SceneError : public std::runtime_error {
+class SceneError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SceneError(const std::string& what) : Error(ErrorKind::kConfig, what) {}
 };
 
 struct ModelDeleter {

@@ -1,5 +1,9 @@
 #pragma once
 // tandem-rt exit codes (docs/rt.md). Scripts and tests rely on them.
+#include <exception>
+
+#include "error/error.hpp"
+
 namespace tandem::apps::rt_exit {
 
 inline constexpr int kOk = 0;
@@ -10,6 +14,26 @@ inline constexpr int kRights = 4;         ///< RT rights missing under rights = 
 inline constexpr int kShm = 5;            ///< shared memory in use / cannot be created
 inline constexpr int kCheckRtFailed = 6;  ///< --check-rt saw allocations or locks after start
 inline constexpr int kFault = 7;          ///< the loop stopped on a fault (safe state reached)
-inline constexpr int kIo = 8;             ///< a bus could not be opened, or the vehicle file lacks a drive
+inline constexpr int kIo = 8;             ///< a bus could not be opened, or a node did not answer
+
+/// The exit code of an error that ended the run, by its kind (error/error.hpp);
+/// an exception that is not a tandem::Error is an internal error.
+[[nodiscard]] inline int exit_code(const std::exception& e) noexcept {
+  const Error* t = as_tandem_error(e);
+  if (t == nullptr) return kError;
+  switch (t->kind()) {
+    case ErrorKind::kUsage:
+      return kUsage;
+    case ErrorKind::kConfig:
+      return kConfig;
+    case ErrorKind::kRights:
+      return kRights;
+    case ErrorKind::kShm:
+      return kShm;
+    case ErrorKind::kIo:
+      return kIo;
+  }
+  return kError;
+}
 
 }  // namespace tandem::apps::rt_exit

@@ -102,9 +102,9 @@ int run(const Options& opt) {
     if (opt.name) set_instance_name(vehicle, layout, *opt.name);
     require_bus_load_within_limits(layout, vehicle.file);
     if (!opt.scene.empty()) scene = load_scene(opt.scene);
-  } catch (const ConfigError& e) {
+  } catch (const Error& e) {
     std::cerr << e.what() << "\n";
-    return rt_exit::kConfig;
+    return rt_exit::exit_code(e);
   }
   if (opt.io == "null" && scene) {
     std::cerr << "tandem-rt: --scene needs --io can (the null bus has no robot to run a task on)\n";
@@ -122,9 +122,9 @@ int run(const Options& opt) {
   try {
     tele_shm.emplace(rt::ShmRegion::create(shm::telemetry_shm_name(vehicle.name), shm::kTelemetryLayout));
     gains_shm.emplace(rt::ShmRegion::create(shm::gains_shm_name(vehicle.name), shm::kGainsLayout));
-  } catch (const rt::ShmError& e) {
+  } catch (const Error& e) {
     std::cerr << "tandem-rt: " << e.what() << "\n";
-    return rt_exit::kShm;
+    return rt_exit::exit_code(e);
   }
   for (const auto* r : {&*tele_shm, &*gains_shm}) {
     if (r->stale_pid() != 0) {
@@ -151,19 +151,18 @@ int run(const Options& opt) {
       bus = std::make_unique<NullBus>();
       controller = std::make_unique<ZeroTorqueController>();
     } else {
-      auto c = std::make_unique<CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
-      can = c.get();
-      bus = std::move(c);
+      // The controller first: a robot model or task that does not fit the
+      // vehicle file is a configuration error, whether the buses are up or not.
       auto w = std::make_unique<WbcController>(vehicle, scene);
       wbc = w.get();
       controller = std::move(w);
+      auto c = std::make_unique<CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
+      can = c.get();
+      bus = std::move(c);
     }
-  } catch (const ConfigError& e) {
-    std::cerr << e.what() << "\n";
-    return rt_exit::kConfig;
-  } catch (const std::exception& e) {
+  } catch (const Error& e) {
     std::cerr << "tandem-rt: " << vehicle.name << ": " << e.what() << "\n";
-    return rt_exit::kIo;
+    return rt_exit::exit_code(e);
   }
   ControlLoop loop(vehicle, *bus, *controller, *telemetry, *gains, *tele_shm);
 
@@ -190,9 +189,9 @@ int run(const Options& opt) {
   if (can != nullptr) {
     try {
       can->start();  // NMT start; the drives' heartbeat watchdogs run from here
-    } catch (const std::exception& e) {
+    } catch (const Error& e) {
       std::cerr << "tandem-rt: " << e.what() << "\n";
-      return rt_exit::kIo;
+      return rt_exit::exit_code(e);
     }
   }
   const std::int64_t t0 = rt::monotonic_ns();  // before start: the loop's whole life is inside [t0, t1]
@@ -296,6 +295,6 @@ int main(int argc, char** argv) {
     return tandem::apps::run(opt);
   } catch (const std::exception& e) {
     std::cerr << "tandem-rt: " << e.what() << "\n";
-    return tandem::apps::rt_exit::kError;
+    return tandem::apps::rt_exit::exit_code(e);
   }
 }

@@ -1,4 +1,5 @@
 #include "drivers/can/bus_open.hpp"
+#include "error/error.hpp"
 
 #include <stdexcept>
 
@@ -37,7 +38,7 @@ OpenedBus open_controller_bus(const BusLayout& layout, const BusConfig& bus, con
                            fits ? std::span<const CanFilter>(filters) : std::span<const CanFilter>(), true);
     return o;
   }
-  if (bus.interface.empty()) throw std::runtime_error("bus " + bus.name + ": no interface");
+  if (bus.interface.empty()) throw IoError("bus " + bus.name + ": no interface");
   SocketCanConfig c;
   c.interface = bus.interface;
   c.filters = filters;

@@ -1,4 +1,5 @@
 #include "drivers/can/sim_bus.hpp"
+#include "error/error.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -468,12 +469,12 @@ std::uint32_t arbitration_key(const CanFrame& f) noexcept {
 namespace {
 std::string shm_path(const std::string& name) {
   if (name.empty() || name.size() > 64 || name.find('/') != std::string::npos) {
-    throw std::runtime_error("simbus: bad bus name '" + name + "' (1..64 characters, no '/')");
+    throw IoError("simbus: bad bus name '" + name + "' (1..64 characters, no '/')");
   }
   return "/tandem-canbus-" + name;
 }
 [[noreturn]] void fail(const std::string& what) {
-  throw std::runtime_error("simbus: " + what + ": " + std::strerror(errno));
+  throw IoError("simbus: " + what + ": " + std::strerror(errno));
 }
 }  // namespace
 
@@ -516,7 +517,7 @@ std::unique_ptr<SimBus> SimBus::open(const std::string& name) {
   struct stat st {};
   if (fstat(fd, &st) != 0 || static_cast<std::size_t>(st.st_size) != sizeof(Region)) {
     close(fd);
-    throw std::runtime_error("simbus: " + path + " has the wrong size (built by another tandem version?)");
+    throw IoError("simbus: " + path + " has the wrong size (built by another tandem version?)");
   }
   void* p = mmap(nullptr, sizeof(Region), PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   close(fd);
@@ -526,7 +527,7 @@ std::unique_ptr<SimBus> SimBus::open(const std::string& name) {
   if (r->magic.load(std::memory_order_acquire) != simbus_detail::kMagic ||
       r->version != simbus_detail::kLayoutVersion) {
     munmap(p, sizeof(Region));
-    throw std::runtime_error("simbus: " + path + " layout version mismatch");
+    throw IoError("simbus: " + path + " layout version mismatch");
   }
   return std::unique_ptr<SimBus>(new SimBus(name, r, false));
 }
@@ -534,9 +535,9 @@ std::unique_ptr<SimBus> SimBus::open(const std::string& name) {
 std::unique_ptr<SimBusPort> SimBus::attach(const std::string& node_name, std::span<const CanFilter> filters,
                                            bool receive_errors) {
   if (node_name.empty() || node_name.size() >= sizeof(Node::name)) {
-    throw std::runtime_error("simbus: node name must be 1..31 characters: '" + node_name + "'");
+    throw IoError("simbus: node name must be 1..31 characters: '" + node_name + "'");
   }
-  if (filters.size() > kMaxFilters) throw std::runtime_error("simbus: too many filters for " + node_name);
+  if (filters.size() > kMaxFilters) throw IoError("simbus: too many filters for " + node_name);
   Region& r = *region_;
   simbus_detail::remember_pid();
   simbus_detail::spin_lock(r);
@@ -546,7 +547,7 @@ std::unique_ptr<SimBusPort> SimBus::attach(const std::string& node_name, std::sp
     if (n.in_use.load() != 0) {
       if (node_name == n.name) {
         simbus_detail::unlock(r);
-        throw std::runtime_error("simbus: node '" + node_name + "' is already attached to bus " + name_);
+        throw IoError("simbus: node '" + node_name + "' is already attached to bus " + name_);
       }
     } else if (free_slot < 0) {
       free_slot = static_cast<int>(i);
@@ -554,7 +555,7 @@ std::unique_ptr<SimBusPort> SimBus::attach(const std::string& node_name, std::sp
   }
   if (free_slot < 0) {
     simbus_detail::unlock(r);
-    throw std::runtime_error("simbus: bus " + name_ + " has no free node slot");
+    throw IoError("simbus: bus " + name_ + " has no free node slot");
   }
   Node& n = r.nodes[free_slot];
   std::memset(n.name, 0, sizeof(n.name));

@@ -1,4 +1,5 @@
 #include "drivers/can/socket_can_bus.hpp"
+#include "error/error.hpp"
 
 #include <fcntl.h>
 #include <linux/can.h>
@@ -35,7 +36,7 @@ struct SocketCanBus::Slot {
 namespace {
 
 [[noreturn]] void fail(const std::string& ifname, const char* step) {
-  throw std::runtime_error("socketcan " + ifname + ": " + step + ": " + std::strerror(errno));
+  throw IoError("socketcan " + ifname + ": " + step + ": " + std::strerror(errno));
 }
 
 std::int64_t clock_ns(clockid_t c) noexcept {
@@ -121,7 +122,7 @@ void SocketCanBus::cleanup() noexcept {
 void SocketCanBus::configure() {
   const std::string& ifn = config_.interface;
   if (ifn.empty() || ifn.size() >= IFNAMSIZ) {
-    throw std::runtime_error("socketcan: bad interface name '" + ifn + "'");
+    throw IoError("socketcan: bad interface name '" + ifn + "'");
   }
   cleanup();
   fd_ = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);

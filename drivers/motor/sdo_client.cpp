@@ -1,4 +1,5 @@
 #include "drivers/motor/sdo_client.hpp"
+#include "error/error.hpp"
 
 #include <cstdio>
 #include <ctime>
@@ -22,7 +23,7 @@ SdoResponse transfer(CanBus& bus, std::uint8_t node, const SdoRequest& rq, const
   std::size_t sent = 0;
   const CanStatus s = bus.send({&f, 1}, sent);
   if (s != CanStatus::kOk || sent != 1) {
-    throw std::runtime_error(where(node, rq.index, rq.subindex) + ": request not sent: " + to_string(s));
+    throw IoError(where(node, rq.index, rq.subindex) + ": request not sent: " + to_string(s));
   }
   // Simulated buses in lock-step have no wall-clock relation: the number of
   // polls bounds the wait there as well.
@@ -37,16 +38,15 @@ SdoResponse transfer(CanBus& bus, std::uint8_t node, const SdoRequest& rq, const
         if (r.abort) {
           char code[16];
           std::snprintf(code, sizeof code, "0x%08X", r.value);
-          throw std::runtime_error(where(node, rq.index, rq.subindex) + ": aborted by the node, code " +
-                                   code);
+          throw IoError(where(node, rq.index, rq.subindex) + ": aborted by the node, code " + code);
         }
         return r;
       }
     }
     if (timing.idle) timing.idle();
   }
-  throw std::runtime_error(where(node, rq.index, rq.subindex) + ": no response within " +
-                           std::to_string(timing.timeout_ns / 1'000'000) + " ms");
+  throw IoError(where(node, rq.index, rq.subindex) + ": no response within " +
+                std::to_string(timing.timeout_ns / 1'000'000) + " ms");
 }
 
 }  // namespace
@@ -54,15 +54,14 @@ SdoResponse transfer(CanBus& bus, std::uint8_t node, const SdoRequest& rq, const
 std::uint32_t sdo_read(CanBus& bus, std::uint8_t node_id, std::uint16_t index, std::uint8_t subindex,
                        const SdoTiming& timing) {
   const SdoResponse r = transfer(bus, node_id, SdoRequest{false, index, subindex, 0, 0}, timing);
-  if (r.write_ack) throw std::runtime_error(where(node_id, index, subindex) + ": write ack to a read");
+  if (r.write_ack) throw IoError(where(node_id, index, subindex) + ": write ack to a read");
   return r.value;
 }
 
 void sdo_write(CanBus& bus, std::uint8_t node_id, std::uint16_t index, std::uint8_t subindex,
                std::uint32_t value, std::uint8_t size, const SdoTiming& timing) {
   const SdoResponse r = transfer(bus, node_id, SdoRequest{true, index, subindex, value, size}, timing);
-  if (!r.write_ack)
-    throw std::runtime_error(where(node_id, index, subindex) + ": read data in reply to a write");
+  if (!r.write_ack) throw IoError(where(node_id, index, subindex) + ": read data in reply to a write");
 }
 
 }  // namespace tandem::drivers

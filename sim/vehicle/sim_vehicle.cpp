@@ -13,6 +13,7 @@
 #include "drivers/motor/cst_drive.hpp"
 #include "drivers/motor/drive_scaling.hpp"
 #include "rt/periodic_clock.hpp"
+#include "schema/config_error.hpp"
 
 namespace tandem::apps {
 namespace {
@@ -68,8 +69,8 @@ SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& l
   spec.armature.assign(vehicle.robot.armature_kg_m2.begin(), vehicle.robot.armature_kg_m2.end());
   plant_ = std::make_unique<sim::Plant>(spec);
   if (plant_->dof() != static_cast<int>(kVehicleDof)) {
-    throw std::runtime_error(vehicle.robot.urdf_path + ": MuJoCo sees " + std::to_string(plant_->dof()) +
-                             " joints, the vehicle file describes " + std::to_string(kVehicleDof));
+    throw ConfigError(vehicle.robot.urdf_path + ": MuJoCo sees " + std::to_string(plant_->dof()) +
+                      " joints, the vehicle file describes " + std::to_string(kVehicleDof));
   }
   Eigen::VectorXd q0(static_cast<Eigen::Index>(kVehicleDof));
   for (std::size_t i = 0; i < kVehicleDof; ++i)
@@ -82,8 +83,8 @@ SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& l
 
   for (const drivers::BusConfig& b : layout.buses) {
     if (b.interface.rfind("sim:", 0) != 0) {
-      throw std::runtime_error("bus " + b.name + ": interface \"" + b.interface +
-                               "\" is not simulated; tandem-sim serves \"sim:<name>\" interfaces only");
+      throw ConfigError("bus " + b.name + ": interface \"" + b.interface +
+                        "\" is not simulated; tandem-sim serves \"sim:<name>\" interfaces only");
     }
     auto bus = std::make_unique<Bus>();
     bus->name = b.name;
@@ -342,10 +343,59 @@ std::int64_t thread_cpu_ns() noexcept {
 }
 }  // namespace
 
+bool SimVehicle::serve(std::int64_t now_ns) {
+  receive_frames();
+  send_heartbeats(now_ns);
+  bool answered = false;
+  if (options_.clock == SimClock::kLockStep) {
+    // One plant step per SYNC round (the SYNC consumed on every bus).
+    for (;;) {
+      bool all_sync = true;
+      for (std::size_t bi = 0; bi < buses_.size(); ++bi) all_sync = consume_to_sync(bi) && all_sync;
+      if (!all_sync) break;
+      answered = true;
+      ++report_.syncs;
+      step_plant();
+      answer_syncs();
+    }
+  } else {
+    const std::int64_t period_ns = vehicle_.rt.period_ns;
+    if (next_step_ns_ == 0) next_step_ns_ = now_ns + period_ns;
+    bool any_sync = false;
+    for (std::size_t bi = 0; bi < buses_.size(); ++bi) {
+      while (consume_to_sync(bi)) {
+        any_sync = true;
+        buses_[bi]->sync_seen = false;
+      }
+    }
+    if (now_ns >= next_step_ns_) {
+      step_plant();
+      next_step_ns_ += period_ns;
+      if (next_step_ns_ < now_ns) next_step_ns_ = now_ns + period_ns;  // skip, never burst
+    }
+    if (any_sync) {
+      answered = true;
+      ++report_.syncs;
+      answer_syncs();
+    }
+  }
+  for (auto& b : buses_) {
+    std::size_t off = 0;
+    while (off < b->out.size()) {
+      std::size_t sent = 0;
+      const std::span<const CanFrame> rest(b->out.data() + off, b->out.size() - off);
+      (void)b->port->send(rest, sent);
+      if (sent == 0) break;  // queue full: the rest goes next pass
+      off += sent;
+    }
+    b->out.erase(b->out.begin(), b->out.begin() + static_cast<std::ptrdiff_t>(off));
+    (void)b->bus->advance();
+  }
+  return answered;
+}
+
 SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
-  const std::int64_t period_ns = vehicle_.rt.period_ns;
   std::int64_t last_sync_ns = 0;
-  std::int64_t next_step_ns = rt::monotonic_ns() + period_ns;
   std::int64_t last_pass_ns = 0;
   std::int64_t last_cpu_ns = 0;
   while (!stop) {
@@ -362,56 +412,18 @@ SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
     }
     last_pass_ns = now;
     last_cpu_ns = cpu;
-    receive_frames();
-    send_heartbeats(now);
-    if (options_.clock == SimClock::kLockStep) {
-      // One plant step per SYNC round (the SYNC consumed on every bus).
-      for (;;) {
-        bool all_sync = true;
-        for (std::size_t bi = 0; bi < buses_.size(); ++bi) all_sync = consume_to_sync(bi) && all_sync;
-        if (!all_sync) break;
-        last_sync_ns = now;
-        ++report_.syncs;
-        step_plant();
-        answer_syncs();
-      }
-    } else {
-      bool any_sync = false;
-      for (std::size_t bi = 0; bi < buses_.size(); ++bi) {
-        while (consume_to_sync(bi)) {
-          any_sync = true;
-          buses_[bi]->sync_seen = false;
-        }
-      }
-      if (now >= next_step_ns) {
-        step_plant();
-        next_step_ns += period_ns;
-        if (next_step_ns < now) next_step_ns = now + period_ns;  // skip, never burst
-      }
-      if (any_sync) {
-        last_sync_ns = now;
-        ++report_.syncs;
-        answer_syncs();
-      }
-    }
-    for (auto& b : buses_) {
-      std::size_t off = 0;
-      while (off < b->out.size()) {
-        std::size_t sent = 0;
-        const std::span<const CanFrame> rest(b->out.data() + off, b->out.size() - off);
-        (void)b->port->send(rest, sent);
-        if (sent == 0) break;  // queue full: the rest goes next pass
-        off += sent;
-      }
-      b->out.erase(b->out.begin(), b->out.begin() + static_cast<std::ptrdiff_t>(off));
-      (void)b->bus->advance();
-    }
+    if (serve(now)) last_sync_ns = now;
     if (last_sync_ns != 0 && static_cast<double>(now - last_sync_ns) * 1e-9 > idle_timeout_s) break;
     const timespec nap{0, 20'000};  // 20 us: the frames of a cycle arrive within ~0.5 ms
     ::clock_nanosleep(CLOCK_MONOTONIC, 0, &nap, nullptr);
   }
-  report_.truth = truth_->stats();
-  return report_;
+  return report();
+}
+
+SimReport SimVehicle::report() const {
+  SimReport r = report_;
+  r.truth = truth_->stats();
+  return r;
 }
 
 }  // namespace tandem::apps

@@ -83,6 +83,16 @@ class SimVehicle {
   /// seen, no SYNC arrived for `idle_timeout_s`. Returns the report.
   SimReport run(const volatile bool& stop, double idle_timeout_s);
 
+  /// One pass of run(): takes the frames that arrived, sends heartbeats, and
+  /// answers every complete SYNC round (lock-step: after a plant step), then
+  /// hands the queued frames to the buses. For a caller that paces the
+  /// plant itself (bench-control); true when a SYNC was answered.
+  bool serve(std::int64_t now_ns);
+  /// The report so far (run() returns it at the end).
+  [[nodiscard]] SimReport report() const;
+  /// The MuJoCo plant, for a caller that sets its state between passes.
+  [[nodiscard]] sim::Plant& plant() noexcept { return *plant_; }
+
  private:
   struct Bus;
   struct Drive;
@@ -109,6 +119,7 @@ class SimVehicle {
   void measure_truth(const Eigen::Vector3d& f_contact_world);
   [[nodiscard]] double brake(Eigen::Index joint, double dq, double dqd);
   SimReport report_;
+  std::int64_t next_step_ns_ = 0;  ///< real-time clock: the plant's next 1 ms step
   bool all_enabled_ = false;
   std::optional<control::TaskPlan> plan_;
   std::optional<control::TaskErrorAccumulator> truth_;

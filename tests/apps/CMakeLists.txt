@@ -10,3 +10,5 @@ add_dependencies(vehicle_can_test tandem-canbus)
 # Scene files (issue 7).
 tandem_gtest(scene_file_test SOURCES scene_file_test.cpp LIBS tandem::scene)
 target_compile_options(scene_file_test PRIVATE -Wno-restrict)
+# One error hierarchy mapped to exit codes by kind (issue 14).
+tandem_gtest(exit_code_test SOURCES exit_code_test.cpp LIBS tandem::vehicle tandem::dynamics)

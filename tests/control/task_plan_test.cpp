@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <numbers>
 
 #include "control/task_plan.hpp"
@@ -84,12 +85,36 @@ TEST(TaskPlan, RebuildFromAnotherStartEqualsConstruction) {
   Pose other = start_pose();
   other.p_world += Vec3(0.1, -0.05, 0.02);
   TaskPlan a(reach_spec(), start_pose());
-  a.rebuild(other);
+  ASSERT_TRUE(a.rebuild(other));
   const TaskPlan b(reach_spec(), other);
   ASSERT_DOUBLE_EQ(a.duration_s(), b.duration_s());
   for (double t = 0; t < a.duration_s(); t += 0.05) {
     EXPECT_EQ(a.evaluate(t).target.p_world_m, b.evaluate(t).target.p_world_m) << t;
   }
+}
+
+TEST(TaskPlan, RebuildOnTheRtThreadSaysNoInsteadOfThrowing) {
+  TaskPlan plan(reach_spec(), start_pose());
+  Pose bad = start_pose();
+  static_assert(noexcept(plan.rebuild(bad)));
+  bad.p_world.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(plan.rebuild(bad));
+  bad = start_pose();
+  bad.R_world(1, 2) = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(plan.rebuild(bad));
+  EXPECT_TRUE(plan.rebuild(start_pose()));  // usable again from a finite start
+  const TaskPlan fresh(reach_spec(), start_pose());
+  EXPECT_DOUBLE_EQ(plan.duration_s(), fresh.duration_s());
+}
+
+TEST(TaskPlan, ZeroFinalHoldMeansNoHold) {
+  TaskSpec s = reach_spec();
+  const TaskPlan held(s, start_pose());
+  s.final_hold_s = 0.0;
+  const TaskPlan none(s, start_pose());
+  EXPECT_NEAR(held.duration_s() - none.duration_s(), 3.0, 1e-12);
+  s.final_hold_s = -1.0;
+  EXPECT_THROW(TaskPlan(s, start_pose()), std::invalid_argument);
 }
 
 TEST(TaskPlan, MalformedSpecsAreRefused) {

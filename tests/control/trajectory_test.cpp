@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 
 #include "control/min_jerk.hpp"
 #include "control/orientation_error.hpp"
@@ -99,6 +100,20 @@ TEST(Trajectory, RejectsBadInput) {
   EXPECT_THROW(traj.hold(0.1), std::length_error);
 }
 
+TEST(Trajectory, AppendRefusesTheSameInputWithoutThrowing) {
+  Trajectory traj(pose(0, 0, 1, 0));
+  const Pose to = pose(1, 0, 1, 0);
+  static_assert(noexcept(traj.append(to, 1.0)));
+  EXPECT_FALSE(traj.append(pose(1, 0, 1, 0), 0.0));
+  EXPECT_FALSE(traj.append(pose(1, 0, 1, 0), std::nan("")));
+  EXPECT_FALSE(traj.append(pose(1, 0, 1, 0), std::numeric_limits<double>::infinity()));
+  EXPECT_EQ(traj.size(), 0u);
+  for (std::size_t i = 0; i < Trajectory::kMaxSegments; ++i) ASSERT_TRUE(traj.append(traj.end_pose(), 0.1));
+  EXPECT_FALSE(traj.append(traj.end_pose(), 0.1));
+  EXPECT_EQ(traj.size(), Trajectory::kMaxSegments);
+  EXPECT_NEAR(traj.duration_s(), 0.1 * Trajectory::kMaxSegments, 1e-9);
+}
+
 // Whiteboard-like pattern: vertical board in the world x-z plane, strokes
 // along world x, stepping down along world -z.
 TEST(WipePattern, CoversTheWidthOnThePlane) {
@@ -111,7 +126,7 @@ TEST(WipePattern, CoversTheWidthOnThePlane) {
   w.step_m = 0.15;
   w.strokes = 3;
   Trajectory traj(pose(0, 0.6, 1.2, 0));
-  append_wipe(traj, w, MoveLimits{});
+  ASSERT_TRUE(append_wipe(traj, w, MoveLimits{}));
   EXPECT_EQ(traj.size(), 1u + 3u + 2u);
   double x_min = 1e9, x_max = -1e9;
   // After the approach segment every point lies on the board plane y = 1.
@@ -126,7 +141,10 @@ TEST(WipePattern, CoversTheWidthOnThePlane) {
   EXPECT_NEAR(traj.end_pose().p_world.z(), 1.4 - 0.3, 1e-12);
   WipePattern bad = w;
   bad.strokes = 0;
-  EXPECT_THROW(append_wipe(traj, bad, MoveLimits{}), std::invalid_argument);
+  EXPECT_THROW(check_wipe_pattern(bad), std::invalid_argument);
+  const std::size_t before = traj.size();
+  EXPECT_FALSE(append_wipe(traj, bad, MoveLimits{}));  // and on the RT path, no exception
+  EXPECT_EQ(traj.size(), before);
 }
 
 }  // namespace

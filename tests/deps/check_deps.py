@@ -18,6 +18,7 @@ import tempfile
 
 # folder -> project folders it may include (itself implied). From DESIGN.md.
 ALLOWED = {
+    "error": set(),  # the error hierarchy: the standard library only
     "dynamics": set(),
     "control": {"dynamics"},
     "rt": set(),
@@ -37,13 +38,20 @@ ALLOWED = {
     "tests": None,  # anything
     "bench": None,
 }
-PROJECT_FOLDERS = {"dynamics", "control", "rt", "drivers", "sim", "msgs", "apps", "config", "tests", "bench",
+# Every library may throw (and so include) the one error hierarchy.
+for _deps in ALLOWED.values():
+    if _deps is not None:
+        _deps.add("error")
+ALLOWED["error"] = set()
+PROJECT_FOLDERS = {"error", "dynamics", "control", "rt", "drivers", "sim", "msgs", "apps", "config", "tests", "bench",
                    "schema", "gains", "vehicle", "scene", "ipc", "robot", "side", "sim/vehicle"}
 
 # Third-party include prefixes a folder must not use ("<prefix").
 # dynamics/urdf/ is the one place urdfdom may be used: building a Model from a
 # URDF happens before the RT thread, and the algorithms never see it.
 FORBIDDEN_EXTERNAL = {
+    "error": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "linux/", "sys/", "pthread", "nlohmann", "CLI",
+              "sodium"],
     "dynamics": ["lcm", "mujoco", "toml", "urdf", "kdl", "linux/", "sys/", "pthread", "nlohmann", "CLI", "sodium"],
     "control": ["lcm", "mujoco", "toml", "urdf", "kdl", "linux/", "sys/", "pthread", "nlohmann", "CLI", "sodium"],
     "rt": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium", "linux/can"],

@@ -222,6 +222,21 @@ def no_sim():
     print(r.stderr)
     check("exit 8 (bus not available)", r.returncode == 8, f"rc {r.returncode}")
     check("names the bus and tandem-sim", "bus arm_a" in r.stderr and "is tandem-sim running" in r.stderr, "")
+    # A robot model that does not fit the vehicle file (the 6-joint arm
+    # alone under a 9-joint vehicle) is a configuration error (exit 3),
+    # found before any bus is opened: the error's kind sets the exit code.
+    with tempfile.TemporaryDirectory() as tmp:
+        text = open(os.path.join(SRC, "config/vehicles/romeo.toml")).read()
+        arm = os.path.join(SRC, "config/robots/puma560.urdf")
+        bad = os.path.join(tmp, "arm_only.toml")
+        with open(bad, "w") as f:
+            f.write(text.replace('urdf = "../robots/xr4000_puma560.urdf"', f'urdf = "{arm}"'))
+        r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", bad, "--name",
+                            f"romeo_badurdf{os.getpid()}", "--rights", "best_effort", "--seconds", "1"], cwd=SRC,
+                           capture_output=True, text=True)
+    print(r.stderr)
+    check("exit 3 (configuration) for a URDF that does not fit", r.returncode == 3, f"rc {r.returncode}")
+    check("names the URDF", "puma560.urdf" in r.stderr, "")
 
 
 {"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
