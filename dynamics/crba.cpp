@@ -1,5 +1,6 @@
 #include "dynamics/crba.hpp"
 
+#include "dynamics/detail/fixed_n.hpp"
 #include "dynamics/detail/passes.hpp"
 
 namespace tandem::dynamics {
@@ -82,13 +83,8 @@ void crba_pass(const Model& model, Workspace& ws) noexcept {
     if (par >= 0) ws.Ic[static_cast<std::size_t>(par)] += ws.Ic[k];
     F[k] = ws.Ic[k] * ws.S_world[k];
   }
-  if (n == 9) {
-    assemble_fixed<9>(model, ws, F);
-  } else if (n == 6) {
-    assemble_fixed<6>(model, ws, F);
-  } else {
+  if (!with_fixed_n<1, kMaxDof>(n, [&](auto N) { assemble_fixed<decltype(N)::value>(model, ws, F); }))
     assemble_generic(model, ws, F);
-  }
 }
 
 }  // namespace detail

@@ -1,5 +1,6 @@
 #include "dynamics/op_space.hpp"
 
+#include "dynamics/detail/fixed_n.hpp"
 #include "dynamics/detail/passes.hpp"
 #include "dynamics/detail/task_fixed.hpp"
 
@@ -67,15 +68,21 @@ void null_space_projector(TaskSpace& t) noexcept {
 
 namespace {
 
-/// Fixed-size instantiations for the robots we run, fixed-maximum-size otherwise.
+/// A fixed-size instantiation for every joint count from the task dimension
+/// to kMaxDof; the fixed-maximum-size path only below the task dimension.
 Status dispatch_task_quantities(const Model& model, Workspace& ws) noexcept {
   TaskSpace& t = ws.task;
   const double l = model.length_scale_m, cap = model.effective_mass_cap_kg;
   const int n = model.n;
-  if (n == 9 && t.m == 6) return detail::task_quantities_fixed<9, 6>(ws.A, ws.b, ws.g, l, cap, t);
-  if (n == 9 && t.m == 3) return detail::task_quantities_fixed<9, 3>(ws.A, ws.b, ws.g, l, cap, t);
-  if (n == 6 && t.m == 6) return detail::task_quantities_fixed<6, 6>(ws.A, ws.b, ws.g, l, cap, t);
-  if (n == 6 && t.m == 3) return detail::task_quantities_fixed<6, 3>(ws.A, ws.b, ws.g, l, cap, t);
+  Status s = Status::kOk;
+  if (t.m == 6 && detail::with_fixed_n<6, kMaxDof>(n, [&](auto N) {
+        s = detail::task_quantities_fixed<decltype(N)::value, 6>(ws.A, ws.b, ws.g, l, cap, t);
+      }))
+    return s;
+  if (t.m == 3 && detail::with_fixed_n<3, kMaxDof>(n, [&](auto N) {
+        s = detail::task_quantities_fixed<decltype(N)::value, 3>(ws.A, ws.b, ws.g, l, cap, t);
+      }))
+    return s;
   ws.llt.compute(ws.A);
   if (ws.llt.info() != Eigen::Success) return Status::kNotPositiveDefinite;
   return task_quantities(ws.llt, ws.b, ws.g, l, cap, t);

@@ -4,7 +4,9 @@
 // Usage: bench-dynamics [--quick] [--out FILE.json] [--markdown FILE.md] [benchmark flags]
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -18,10 +20,12 @@
 #include "dynamics/crba.hpp"
 #include "dynamics/jacobian.hpp"
 #include "dynamics/lambda_inv_recursive.hpp"
+#include "dynamics/model.hpp"
 #include "dynamics/op_space.hpp"
 #include "dynamics/rnea.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
 #include "tests/dynamics/oracle/oracle.hpp"
+#include "tests/dynamics/support.hpp"
 
 namespace {
 
@@ -48,18 +52,11 @@ std::map<std::string, std::unique_ptr<Setup>>& setups() {
   return s;
 }
 
-void make_setup(const std::string& key, const std::string& file, const std::string& tip) {
-  auto s = std::make_unique<Setup>();
-  const std::string path = std::string(TANDEM_SOURCE_DIR) + "/config/robots/" + file;
-  s->name = key;
-  // Armature 0: KDL has none, so all three compute the same quantities.
-  s->model = dyn::load_urdf_model(path);
-  s->ws = std::make_unique<dyn::Workspace>(s->model);
-  s->frame = s->model.frame(tip);
-  s->kdl = std::make_unique<tandem::oracle::KdlOracle>(path, tip);
-  s->mj = std::make_unique<tandem::oracle::MujocoOracle>(path, tip, s->model.joint_names);
+/// kStates random states (q = 1.5 u, q̇ = u, q̈ = 5 u, u uniform in [-1, 1])
+/// from `seed`; then `s` joins the setups.
+void add_setup(std::unique_ptr<Setup> s, unsigned seed) {
   s->n = s->model.n;
-  std::mt19937 rng(5);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < kStates; ++k) {
     std::vector<double> q(static_cast<std::size_t>(s->n)), qd(q.size()), qdd(q.size());
@@ -73,7 +70,33 @@ void make_setup(const std::string& key, const std::string& file, const std::stri
     s->qdd.push_back(qdd);
   }
   s->out.resize(static_cast<std::size_t>(s->n * s->n + 64));
+  const std::string key = s->name;
   setups()[key] = std::move(s);
+}
+
+void make_setup(const std::string& key, const std::string& file, const std::string& tip) {
+  auto s = std::make_unique<Setup>();
+  const std::string path = std::string(TANDEM_SOURCE_DIR) + "/config/robots/" + file;
+  s->name = key;
+  // Armature 0: KDL has none, so all three compute the same quantities.
+  s->model = dyn::load_urdf_model(path);
+  s->ws = std::make_unique<dyn::Workspace>(s->model);
+  s->frame = s->model.frame(tip);
+  s->kdl = std::make_unique<tandem::oracle::KdlOracle>(path, tip);
+  s->mj = std::make_unique<tandem::oracle::MujocoOracle>(path, tip, s->model.joint_names);
+  add_setup(std::move(s), 5);
+}
+
+/// The cost-against-joint-count chains: tests/dynamics/support.hpp's
+/// generic chain (tilted axes, the code path a user's robot of that size
+/// takes), seeded by n so that every run builds the same chains.
+void make_chain_setup(int n) {
+  auto s = std::make_unique<Setup>();
+  s->name = "chain" + std::to_string(n);
+  s->model = tandem::dynamics::testing::generic_chain(n, static_cast<unsigned>(1000 + n));
+  s->ws = std::make_unique<dyn::Workspace>(s->model);
+  s->frame = tandem::dynamics::testing::chain_tip(s->model, n);
+  add_setup(std::move(s), static_cast<unsigned>(1000 + n));
 }
 
 Eigen::Map<const Eigen::VectorXd> vec(const std::vector<double>& v) {
@@ -233,8 +256,16 @@ int main(int argc, char** argv) {
                       {"kdl_bundle", kdl_bundle},
                       {"mujoco_rnea", mujoco_rnea},
                       {"mujoco_crba", mujoco_crba}};
+  constexpr int kCurveFirst = 6, kCurveLast = dyn::kMaxDof;
+  for (int n = kCurveFirst; n <= kCurveLast; ++n) make_chain_setup(n);
+  const Reg curve_regs[] = {
+      {"tandem_rnea", tandem_rnea}, {"tandem_crba", tandem_crba}, {"tandem_bundle", tandem_bundle}};
   for (const auto& [key, setup] : setups()) {
+    const bool chain = key.rfind("chain", 0) == 0;
     for (const Reg& r : regs) {
+      if (chain && std::none_of(std::begin(curve_regs), std::end(curve_regs),
+                                [&](const Reg& c) { return std::strcmp(c.name, r.name) == 0; }))
+        continue;
       benchmark::RegisterBenchmark((std::string(r.name) + "/" + key).c_str(), r.fn, setup.get())
           ->Repetitions(reps)
           ->ReportAggregatesOnly(true)
@@ -305,7 +336,30 @@ int main(int argc, char** argv) {
      << ",\n  \"lambda_inv_ns\": {\"cholesky_vehicle9\": " << fmt(3, lc9)
      << ", \"recursive_vehicle9\": " << fmt(3, lr9) << ", \"cholesky_arm6\": " << fmt(3, lc6)
      << ", \"recursive_arm6\": " << fmt(3, lr6)
-     << "},\n  \"all_targets_met\": " << ((all_met && bundle_abs) ? "true" : "false") << "\n}\n";
+     << "},\n  \"all_targets_met\": " << ((all_met && bundle_abs) ? "true" : "false");
+  // Cost against joint count: every n within 1.2x of the straight line
+  // through the 6- and 9-DOF chains (issue 14).
+  md << "\nCost against joint count (generic chains, tilted axes; tandem medians, ns): line = straight line "
+        "through n = 6 and 9\n\n"
+     << "| n | RNEA | CRBA | bundle | bundle on the line | bundle / line | within 1.2x |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  const auto chain = [](int n) { return "chain" + std::to_string(n); };
+  const double c6 = med("tandem", "bundle", chain(6)), c9 = med("tandem", "bundle", chain(9));
+  bool curve_met = c6 > 0 && c9 > 0;
+  js << ",\n  \"curve\": [";
+  for (int n = kCurveFirst; n <= kCurveLast; ++n) {
+    const double bn = med("tandem", "bundle", chain(n));
+    const double line = c6 + (c9 - c6) * (n - 6) / 3.0;
+    const double ratio = line > 0 ? bn / line : 0.0;
+    const bool ok = bn > 0 && ratio <= 1.2;
+    curve_met = curve_met && ok;
+    md << "| " << n << " | " << fmt(0, med("tandem", "rnea", chain(n))) << " | "
+       << fmt(0, med("tandem", "crba", chain(n))) << " | " << fmt(0, bn) << " | " << fmt(0, line) << " | "
+       << fmt(2, ratio) << " | " << (ok ? "yes" : "no") << " |\n";
+    js << (n > kCurveFirst ? ", " : "") << "{\"n\": " << n << ", \"bundle_ns\": " << fmt(3, bn)
+       << ", \"line_ns\": " << fmt(3, line) << ", \"ratio\": " << fmt(4, ratio) << "}";
+  }
+  js << "],\n  \"curve_target_met\": " << (curve_met ? "true" : "false") << "\n}\n";
   std::printf("\n%s", md.str().c_str());
   std::printf("build: %s\n", TANDEM_NATIVE_BUILD ? "-march=native (tandem code; oracle glue baseline x86-64)"
                                                  : "baseline x86-64");

@@ -7,7 +7,7 @@
 namespace tandem::dynamics {
 
 /// Compile-time maximum number of moving joints of a Model.
-inline constexpr int kMaxDof = 12;
+inline constexpr int kMaxDof = 16;
 /// Largest operational task (6-D pose).
 inline constexpr int kMaxTask = 6;
 

@@ -282,6 +282,50 @@ INSTANTIATE_TEST_SUITE_P(Robots, Properties, ::testing::ValuesIn(kRobots),
                            return f.substr(0, f.find('.'));
                          });
 
+// Every joint count 1..kMaxDof has its own fixed-size CRBA assembly and (from
+// the task dimension up) its own fixed-size Λ⁻¹ … p; each is checked on a
+// generic chain against RNEA (A's columns) and the dense formulas (3.1–3.3).
+TEST(EveryJointCount, FixedSizePathsMatchRneaAndDenseFormulas) {
+  for (int n = 1; n <= kMaxDof; ++n) {
+    // A high cap: the few-joint chains (axes near z) are heavy along z at
+    // most states, and the exact identities hold only away from the cap.
+    const Model model = testing::generic_chain(n, static_cast<unsigned>(2000 + n), 1e5);
+    Workspace ws(model);
+    const OpFrame tip = testing::chain_tip(model, n);
+    testing::StateSampler s(model, static_cast<unsigned>(n));
+    int used = 0;
+    for (int k = 0; k < 20; ++k) {
+      const VectorXd q = s.q(), qd = s.qd();
+      const MatrixXd A = A_at(model, ws, q);
+      ASSERT_EQ(rnea(model, ws, q, VectorXd::Zero(n), VectorXd::Zero(n)), Status::kOk);
+      const VectorXd g = ws.tau;
+      for (int j = 0; j < n; ++j) {
+        ASSERT_EQ(rnea(model, ws, q, VectorXd::Zero(n), VectorXd::Unit(n, j)), Status::kOk);
+        ASSERT_LE(rel(VectorXd(ws.tau - g), VectorXd(A.col(j))), 1e-12) << "n " << n << " column " << j;
+      }
+      for (const Task task : {Task::kPose, Task::kPosition}) {
+        const int m = task == Task::kPose ? 6 : 3;
+        if (n < m) continue;
+        ASSERT_EQ(operational_space(model, ws, tip, q, qd, task), Status::kOk) << "n " << n;
+        const TaskSpace& t = ws.task;
+        if (t.m_min < 10.0 / model.effective_mass_cap_kg) continue;
+        ++used;
+        const MatrixXd J = t.J, L = t.Lambda, Jb = t.Jbar, Ainv = MatrixXd(ws.A).inverse();
+        EXPECT_LE(rel(MatrixXd(t.Lambda_inv), MatrixXd(J * Ainv * J.transpose())), 1e-9) << "n " << n;
+        EXPECT_LE((L * MatrixXd(t.Lambda_inv) - MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff(), 1e-9);
+        EXPECT_LE(rel(Jb, MatrixXd(Ainv * J.transpose() * L)), 1e-9) << "n " << n;
+        EXPECT_LE(rel(VectorXd(t.p), VectorXd(Jb.transpose() * VectorXd(ws.g))), 1e-9) << "n " << n;
+        EXPECT_LE(rel(VectorXd(t.mu), VectorXd(Jb.transpose() * VectorXd(ws.b) - L * VectorXd(t.Jdot_qdot))),
+                  1e-9)
+            << "n " << n;
+      }
+    }
+    if (n >= 3) {
+      EXPECT_GT(used, 0) << "n " << n << ": every state at the effective-mass cap";
+    }
+  }
+}
+
 // THEORY.md 5 / test 19: σ_w(vehicle + arm) ≤ σ_w(arm alone) on 10⁴ (q, w).
 TEST(MacroMini, VehicleEffectiveInertiaBoundedByArm) {
   const Model model = load(kRobots[1]);

@@ -1,5 +1,6 @@
 #pragma once
 // Shared helpers of the dynamics tests: robot files, random states (THEORY.md 10).
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -58,6 +59,48 @@ class StateSampler {
   const Model& model_;
   std::mt19937 rng_;
 };
+
+/// prefix + i, built by append: GCC 12 -O3 warns (-Wrestrict, bug 105329)
+/// about `"literal" + std::string`.
+inline std::string indexed(const char* prefix, int i) {
+  std::string s(prefix);
+  s.append(std::to_string(i));
+  return s;
+}
+
+/// A generic serial chain of n revolute joints with tilted axes (none along
+/// z exactly, so no special-cased joint transform), random link offsets and
+/// inertias; the same chain for the same (n, seed). Tip link "l<n>";
+/// chain_tip() is the operational frame (off the last joint's axis).
+/// `cap_kg`: ModelOptions::effective_mass_cap_kg (0: the default).
+inline Model generic_chain(int n, unsigned seed, double cap_kg = 0.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ModelBuilder builder(indexed("generic chain ", n), "l0");
+  for (int i = 1; i <= n; ++i) {
+    Transform T;
+    T.p = Vec3(0.05 * u(rng), 0.05 * u(rng), 0.2 + 0.1 * u(rng));
+    const Vec3 tilt = Vec3(u(rng), u(rng), u(rng)).normalized();
+    T.R = Eigen::AngleAxisd(0.4 * u(rng), tilt).toRotationMatrix();
+    // Axes cycling through z, x, y, each tilted: never exactly a unit axis,
+    // and no chain degenerate by having every axis near one direction.
+    const Vec3 axis = (Vec3::Unit((i + 1) % 3) + 0.4 * Vec3(u(rng), u(rng), u(rng))).normalized();
+    const double m = 3.0 + 2.0 * u(rng);
+    const Vec3 com(0.02 * u(rng), 0.02 * u(rng), 0.1 + 0.05 * u(rng));
+    const Mat3 I_com = Vec3(0.02 + 0.01 * u(rng), 0.02 + 0.01 * u(rng), 0.01).asDiagonal();
+    builder.add_joint(indexed("j", i), JointType::kRevolute, indexed("l", i - 1), indexed("l", i), T, axis,
+                      -M_PI, M_PI, Inertia::from_com(m, com, I_com));
+  }
+  ModelOptions options;
+  options.effective_mass_cap_kg = cap_kg;
+  return std::move(builder).finish(options);
+}
+
+/// The operational frame of generic_chain(): on link l<n>, off the last
+/// axis so that the last joint moves the point too.
+inline OpFrame chain_tip(const Model& chain, int n) {
+  return chain.frame(indexed("l", n), Vec3(0.05, 0.0, 0.15));
+}
 
 /// rel(a, b) = max|a - b| / max(1, max|b|) (THEORY.md 10).
 template <typename A, typename B>

@@ -109,7 +109,9 @@ TEST(UrdfErrors, MoreJointsThanCompileTimeMaximum) {
                       lp = cat(std::string("l"), std::to_string(i - 1));
     body.append(link(li)).append(joint(cat(std::string("j"), std::to_string(i)), "revolute", lp, li));
   }
-  expect_error(robot(body), "joint 'j13'", "more moving joints than the compile-time maximum");
+  expect_error(
+      robot(body), "joint 'j" + std::to_string(kMaxDof + 1) + "'",
+      "more moving joints than the compile-time maximum (allowed: at most " + std::to_string(kMaxDof) + ")");
 }
 
 TEST(UrdfErrors, JointThatMovesNoMass) {
