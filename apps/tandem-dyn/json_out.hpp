@@ -1,8 +1,11 @@
 #pragma once
-// Minimal JSON writer for tandem-dyn: every number with 17 significant digits
-// (exact round trip of a double), matrices as arrays of rows.
+// tandem-dyn's output object: keys in insertion order, numbers as the
+// shortest text that reads back to the same double (nlohmann_json),
+// non-finite numbers as null (JSON has no inf/NaN), matrices as arrays of rows.
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace tandem::apps::dyn {
 
@@ -15,12 +18,10 @@ class JsonObject {
   void vector(const std::string& key, const Eigen::Ref<const Eigen::VectorXd>& v);
   void matrix(const std::string& key, const Eigen::Ref<const Eigen::MatrixXd>& m);
   void strings(const std::string& key, const std::vector<std::string>& v);
-  [[nodiscard]] std::string str() const { return out_ + "\n}\n"; }
+  [[nodiscard]] std::string str() const { return out_.dump(2) + "\n"; }
 
  private:
-  void key_(const std::string& key);
-  std::string out_ = "{";
-  bool first_ = true;
+  nlohmann::ordered_json out_ = nlohmann::ordered_json::object();
 };
 
 }  // namespace tandem::apps::dyn

@@ -1,5 +1,5 @@
 // tandem-dyn end to end: the JSON has every field of issue 3 with numbers that
-// round-trip exactly (17 significant digits), and every bad input gives one
+// round-trip exactly, text fields escaped, and every bad input gives one
 // line on stderr and exit status 2.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -46,6 +47,22 @@ Result run(const std::string& args) {
 const std::string kUrdf = testing::robot_path("xr4000_puma560.urdf");
 const std::string kQ = "0.3,-0.2,0.4,0.1,0.785,-3.14,0.2,0.785,0.1";
 const std::string kQd = "0.1,0.2,-0.1,0.2,-0.3,0.1,0.5,-0.2,0.1";
+
+TEST(TandemDyn, TextFieldsAreEscapedAsJson) {
+  // A path with a quote, a backslash and a tab: the writer before
+  // nlohmann_json escaped only the first two, so the output did not parse.
+  const std::string dir = ::testing::TempDir() + "tandem dyn \"q\" \\ \t" + std::to_string(::getpid());
+  ASSERT_EQ(std::system(("mkdir -p '" + dir + "'").c_str()), 0);
+  const std::string urdf = dir + "/robot.urdf";
+  std::ifstream in(kUrdf);
+  std::ofstream(urdf) << in.rdbuf();
+  const Result r = run("--urdf '" + urdf + "' --frame tool --q " + kQ + " --qd " + kQd + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["urdf"].get<std::string>(), urdf);
+  std::remove(urdf.c_str());
+  std::remove(dir.c_str());
+}
 
 TEST(TandemDyn, JsonHasEveryFieldWithFullPrecision) {
   const Result r =
