@@ -1,8 +1,12 @@
 #include "sim/scene.hpp"
 
+#include <tinyxml.h>
+
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
+#include <string>
 
 #include "sim/mujoco_model.hpp"
 
@@ -15,6 +19,38 @@ std::string vec(const Eigen::Vector3d& v) {
   return s.str();
 }
 
+std::string num(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+/// <tag name="name"/> appended to `parent`; returns it.
+TiXmlElement* add(TiXmlNode& parent, const char* tag, const std::string& name = {}) {
+  TiXmlElement e(tag);
+  if (!name.empty()) e.SetAttribute("name", name);
+  return parent.InsertEndChild(e)->ToElement();
+}
+
+void add_collision_link(TiXmlElement& robot, const std::string& name, const char* shape, const char* attr,
+                        const std::string& value) {
+  TiXmlElement* link = add(robot, "link", name);
+  TiXmlElement* col = add(*link, "collision");
+  add(*col, "origin")->SetAttribute("xyz", "0 0 0");
+  add(*add(*col, "geometry"), shape)->SetAttribute(attr, value);
+}
+
+void add_fixed_joint(TiXmlElement& robot, const std::string& name, const std::string& parent,
+                     const std::string& child, const std::string& xyz, const std::string& rpy) {
+  TiXmlElement* j = add(robot, "joint", name);
+  j->SetAttribute("type", "fixed");
+  add(*j, "parent")->SetAttribute("link", parent);
+  add(*j, "child")->SetAttribute("link", child);
+  TiXmlElement* o = add(*j, "origin");
+  o->SetAttribute("xyz", xyz);
+  if (!rpy.empty()) o->SetAttribute("rpy", rpy);
+}
+
 }  // namespace
 
 std::string scene_urdf(const SceneSpec& spec) {
@@ -22,31 +58,46 @@ std::string scene_urdf(const SceneSpec& spec) {
   if (!in) throw SceneError(spec.robot_urdf + ": cannot read the robot URDF of scene '" + spec.name + "'");
   std::stringstream buf;
   buf << in.rdbuf();
-  std::string text = buf.str();
-  const auto end = text.rfind("</robot>");
-  if (end == std::string::npos) throw SceneError(spec.robot_urdf + ": no </robot> element");
-  const auto root_pos = text.find("<link name=\"");
-  if (root_pos == std::string::npos) throw SceneError(spec.robot_urdf + ": no <link>");
-  const auto name_start = root_pos + 12;
-  const std::string root = text.substr(name_start, text.find('"', name_start) - name_start);
-
-  std::ostringstream add;
-  add << std::setprecision(17);
-  add << "  <!-- scene '" << spec.name << "' (tandem-sim): tool tip and fixed surfaces -->\n";
-  add << "  <link name=\"tandem_tool_tip\"><collision><origin xyz=\"0 0 0\"/><geometry><sphere radius=\""
-      << spec.tool_tip_radius_m << "\"/></geometry></collision></link>\n";
-  add << "  <joint name=\"tandem_tool_tip_joint\" type=\"fixed\"><parent link=\"" << spec.tool_link
-      << "\"/><child link=\"tandem_tool_tip\"/><origin xyz=\"0 0 0\"/></joint>\n";
-  for (const Surface& s : spec.surfaces) {
-    add << "  <link name=\"surface_" << s.name
-        << "\"><collision><origin xyz=\"0 0 0\"/><geometry><box size=\"" << vec(2.0 * s.half_size_m)
-        << "\"/></geometry></collision></link>\n";
-    add << "  <joint name=\"surface_" << s.name << "_joint\" type=\"fixed\"><parent link=\"" << root
-        << "\"/><child link=\"surface_" << s.name << "\"/><origin xyz=\"" << vec(s.p_world_m) << "\" rpy=\""
-        << vec(s.rpy_rad) << "\"/></joint>\n";
+  // Parsed, not searched as text (issue 14): the root link is the link no
+  // joint has as its child, wherever it stands in the file and whatever
+  // the comments say.
+  TiXmlDocument doc;
+  doc.Parse(buf.str().c_str());
+  if (doc.Error())
+    throw SceneError(spec.robot_urdf + ":" + std::to_string(doc.ErrorRow()) +
+                     ": not XML: " + doc.ErrorDesc());
+  TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) throw SceneError(spec.robot_urdf + ": no <robot> element");
+  std::set<std::string> children;
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const TiXmlElement* c = j->FirstChildElement("child");
+    if (c != nullptr && c->Attribute("link") != nullptr) children.insert(c->Attribute("link"));
   }
-  text.insert(end, add.str());
-  return text;
+  std::string root;
+  bool tool_found = false;
+  for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
+    const char* name = l->Attribute("name");
+    if (name == nullptr) continue;
+    if (root.empty() && children.count(name) == 0) root = name;
+    tool_found = tool_found || spec.tool_link == name;
+  }
+  if (root.empty()) throw SceneError(spec.robot_urdf + ": no root <link> (every link is a joint's child)");
+  if (!tool_found)
+    throw SceneError(spec.robot_urdf + ": scene '" + spec.name + "': no link '" + spec.tool_link + "'");
+
+  robot->InsertEndChild(
+      TiXmlComment((" scene '" + spec.name + "' (tandem-sim): tool tip and fixed surfaces ").c_str()));
+  add_collision_link(*robot, "tandem_tool_tip", "sphere", "radius", num(spec.tool_tip_radius_m));
+  add_fixed_joint(*robot, "tandem_tool_tip_joint", spec.tool_link, "tandem_tool_tip", "0 0 0", "");
+  for (const Surface& s : spec.surfaces) {
+    add_collision_link(*robot, "surface_" + s.name, "box", "size", vec(2.0 * s.half_size_m));
+    add_fixed_joint(*robot, "surface_" + s.name + "_joint", root, "surface_" + s.name, vec(s.p_world_m),
+                    vec(s.rpy_rad));
+  }
+  TiXmlPrinter printer;
+  printer.SetIndent("  ");
+  doc.Accept(&printer);
+  return printer.Str();
 }
 
 }  // namespace tandem::sim

@@ -3,7 +3,14 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "sim/scene.hpp"
 
 namespace tandem::sim {
 namespace {
@@ -112,6 +119,39 @@ TEST(Plant, MismatchAndErrors) {
   EXPECT_THROW(Plant{spec}, SceneError);
   spec.robot_urdf = "config/robots/missing.urdf";
   EXPECT_THROW(Plant{spec}, SceneError);
+}
+
+// The scene is spliced into the robot URDF as XML: the surfaces hang from
+// the root link (the one no joint has as child), not from the first
+// `<link name=` of the text, which here is a comment and then a child link.
+TEST(SceneUrdf, SurfacesHangFromTheRootLinkWhereverItStands) {
+  const std::string path = ::testing::TempDir() + "scene_root_" + std::to_string(::getpid()) + ".urdf";
+  std::ofstream(path) << R"(<?xml version="1.0"?>
+<robot name="r">
+  <!-- <link name="decoy"/> -->
+  <link name="arm"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+  <link name="base"/>
+  <link name="tool"><inertial><mass value="0.2"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j2" type="fixed"><parent link="arm"/><child link="tool"/><origin xyz="0 0 0.3"/></joint>
+</robot>
+)";
+  SceneSpec spec;
+  spec.robot_urdf = path;
+  spec.surfaces.push_back(Surface{});
+  const std::string urdf = scene_urdf(spec);
+  const auto joint = urdf.find("<joint name=\"surface_board_joint\"");
+  ASSERT_NE(joint, std::string::npos) << urdf;
+  const auto end = urdf.find("</joint>", joint);
+  const std::string element = urdf.substr(joint, end - joint);
+  EXPECT_NE(element.find("<parent link=\"base\""), std::string::npos) << element;
+  EXPECT_NE(urdf.find("<parent link=\"tool\""), std::string::npos);  // the tool tip on the tool link
+  spec.tool_link = "no_such_link";
+  EXPECT_THROW((void)scene_urdf(spec), SceneError);
+  std::ofstream(path) << "<robot name=\"r\"><link name=\"a\"></robot>";
+  EXPECT_THROW((void)scene_urdf(spec), SceneError);  // not XML: names the file and line
+  std::remove(path.c_str());
 }
 
 }  // namespace
