@@ -20,6 +20,7 @@ nlohmann::json task_json(const std::string& scene, const WbcController& ctl, con
   j["max_pos_all_mm"] = m.max_pos_all_m * 1e3;
   j["base_travel_m"] = m.base_travel_m;
   j["sigma_samples"] = m.sigma_samples;
+  j["sigma_every_cycles"] = WbcController::kSigmaDecimation;
   j["sigma_violations"] = m.sigma_violations;
   j["mean_sigma_vehicle_arm"] =
       m.sigma_samples ? m.sum_sigma_vehicle / static_cast<double>(m.sigma_samples) : 0.0;

@@ -215,7 +215,10 @@ void WbcController::measure(const control::TaskStep& step, const control::RobotS
     w.tail<3>() = target_.xdot.tail<3>().normalized();
     have_w = true;
   }
-  if (have_w) {
+  // σ_w is telemetry and a task statistic, not part of the law: it costs an
+  // arm LLT and an eigenvalue per evaluation, so it runs on every
+  // kSigmaDecimation-th cycle only (the task report's mean is over those).
+  if (have_w && m.cycles % kSigmaDecimation == 0) {
     wbc_->sigma_w(w, sigma_vehicle_, sigma_arm_);
     ++m.sigma_samples;
     m.sum_sigma_vehicle += sigma_vehicle_;

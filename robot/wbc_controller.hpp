@@ -45,6 +45,10 @@ struct TaskMetrics {
 
 class WbcController final : public Controller {
  public:
+  /// σ_w (telemetry and task statistic, not the law) runs on every
+  /// kSigmaDecimation-th cycle: 10 ms at 1 kHz.
+  static constexpr std::uint64_t kSigmaDecimation = 10;
+
   /// Loads the vehicle's model and builds the controller; `scene` = the task
   /// (none: hold the pose the drives come up in). @throws ConfigError or
   /// std::runtime_error with the file and reason.

@@ -123,8 +123,10 @@ def wipe(name):
           f"{task.get('rms_force_err_N')} N")
     check("base travel >= 0.5 m", sim.get("base_travel_m", 0) >= 0.5, f"{sim.get('base_travel_m')} m")
     check("sigma_w(vehicle+arm) <= sigma_w(arm) at every sample",
-          task.get("sigma_violations", 1) == 0 and task.get("sigma_samples", 0) > 10000,
-          f"{task.get('sigma_violations')} violations in {task.get('sigma_samples')} samples")
+          task.get("sigma_violations", 1) == 0
+          and task.get("sigma_samples", 0) > 10000 / task.get("sigma_every_cycles", 1),
+          f"{task.get('sigma_violations')} violations in {task.get('sigma_samples')} samples "
+          f"(one every {task.get('sigma_every_cycles')} cycles)")
     check("no hard limit crossed", task.get("limit_fault_cycles", 1) == 0, f"{task.get('limit_fault_cycles')}")
 
 
