@@ -70,7 +70,10 @@ struct TelemetrySample {
   std::uint32_t fault_bits = 0;
   std::uint32_t consecutive_overruns = 0;
   std::uint64_t gains_version = 0;  ///< mailbox version the cycle ran with (1 = vehicle-file gains)
-  std::uint64_t ring_dropped = 0;   ///< samples dropped (ring full) before this one
+  /// The gains the law ran with this cycle, read back from the controller's
+  /// own configuration (kGainFields order; NaN: the controller has none).
+  GainValues gains_applied{};
+  std::uint64_t ring_dropped = 0;  ///< samples dropped (ring full) before this one
   std::uint64_t overruns = 0;
   std::uint64_t skipped_periods = 0;
   std::uint64_t rt_allocations = 0;  ///< in the RT section since start
@@ -108,7 +111,8 @@ struct GainsRegion {
   rt::SeqlockMailbox<GainsMessage> mailbox;
 };
 
-inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 2, sizeof(TelemetryRegion)};
+inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 3,
+                                                sizeof(TelemetryRegion)};             // 3: gains_applied
 inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 2, sizeof(GainsRegion)};  // 2: coop_kf removed
 
 [[nodiscard]] inline std::string telemetry_shm_name(const std::string& vehicle) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <ctime>
+#include <limits>
 
 #include "rt/timespec.hpp"
 
@@ -75,6 +76,7 @@ void ControlLoop::publish(const RobotState& s, const Command& cmd, const rt::Tic
   x.wrench_sensor_N_Nm = s.wrench_sensor_N_Nm;
   x.quat_world_ee = {1, 0, 0, 0};
   x.quat_world_ee_d = {1, 0, 0, 0};
+  x.gains_applied.fill(std::numeric_limits<double>::quiet_NaN());  // a controller without gains leaves NaN
   controller_.fill_telemetry(x);
   x.fault_bits = faults_ | s.fault_bits;
   x.consecutive_overruns = static_cast<std::uint32_t>(clock_.consecutive_overruns());

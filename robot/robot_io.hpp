@@ -51,7 +51,8 @@ class Controller {
   virtual void set_gains(const Gains& /*gains*/) noexcept {}
   /// One control step (after prepare() on the same state). RT-safe.
   [[nodiscard]] virtual Command update(const RobotState& state, double dt_s) noexcept = 0;
-  /// Adds the controller's part of the cycle's telemetry (poses, σ_w). RT-safe.
+  /// Adds the controller's part of the cycle's telemetry (poses, σ_w, the
+  /// gains read back from its configuration). RT-safe.
   virtual void fill_telemetry(shm::TelemetrySample& /*sample*/) const noexcept {}
 };
 

@@ -231,7 +231,28 @@ void WbcController::measure(const control::TaskStep& step, const control::RobotS
   m.window = errors_->stats();
 }
 
+GainValues WbcController::applied_gains() const noexcept {
+  // From the law's configuration, not from what set_gains() was given: the
+  // telemetry then shows what the cycle really runs with (issue 14).
+  const control::ControllerConfig& c = wbc_->config();
+  GainValues g{};
+  at(g, Gain::task_kp_ang_1_s2) = c.motion.kp_1_s2(0);
+  at(g, Gain::task_kv_ang_1_s) = c.motion.kv_1_s(0);
+  at(g, Gain::task_kp_lin_1_s2) = c.motion.kp_1_s2(3);
+  at(g, Gain::task_kv_lin_1_s) = c.motion.kv_1_s(3);
+  at(g, Gain::posture_kp_arm_1_s2) = c.posture_kp(3);
+  at(g, Gain::posture_kv_arm_1_s) = c.posture_kv(3);
+  at(g, Gain::base_kv_1_s) = c.posture_kv(0);
+  at(g, Gain::base_kp_yaw_1_s2) = c.posture_kp(2);
+  at(g, Gain::base_kv_yaw_1_s) = c.posture_kv(2);
+  at(g, Gain::force_kf) = c.force.kf;
+  at(g, Gain::force_kvf_1_s) = c.force.kvf_1_s;
+  at(g, Gain::force_filter_Hz) = c.force_filter_hz;
+  return g;
+}
+
 void WbcController::fill_telemetry(shm::TelemetrySample& x) const noexcept {
+  x.gains_applied = applied_gains();
   if (!started_) return;
   const control::ControllerOutput& out = wbc_->output();
   for (int k = 0; k < 3; ++k) {

@@ -63,6 +63,8 @@ class WbcController final : public Controller {
   /// The law's configuration as the gains left it (tests). RT-safe.
   [[nodiscard]] const control::ControllerConfig& law_config() const noexcept { return wbc_->config(); }
   void fill_telemetry(shm::TelemetrySample& sample) const noexcept override;
+  /// The gains the law runs with, read back from its configuration. RT-safe.
+  [[nodiscard]] GainValues applied_gains() const noexcept;
 
   [[nodiscard]] const TaskMetrics& metrics() const noexcept { return metrics_; }
   /// The task's last phase ended (any thread).

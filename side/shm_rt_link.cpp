@@ -46,6 +46,8 @@ bool ShmRtLink::pop_state(tandem::lcmt_state& out) {
   out.task_phase = static_cast<std::int8_t>(x.task_phase);
   out.fault_bits = static_cast<std::int64_t>(x.fault_bits);
   out.gains_version = static_cast<std::int64_t>(x.gains_version);
+  out.num_gains = static_cast<std::int16_t>(x.gains_applied.size());
+  out.gains_applied.assign(x.gains_applied.begin(), x.gains_applied.end());
   out.ring_dropped = static_cast<std::int64_t>(x.ring_dropped);
   out.overruns = static_cast<std::int64_t>(x.overruns);
   return true;

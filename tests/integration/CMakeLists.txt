@@ -28,14 +28,14 @@ if(TARGET tandem-rt AND TARGET tandem-side)
     SKIP_RETURN_CODE 77)
 endif()
 
-if(TARGET tandem-rt AND TARGET tandem-side AND TARGET tandem-gains)
+if(TARGET tandem-rt AND TARGET tandem-side AND TARGET tandem-gains AND TARGET tandem-sim)
   add_executable(side_gains_e2e_test side_gains_e2e_test.cpp)
   target_link_libraries(side_gains_e2e_test PRIVATE tandem::flags tandem::side GTest::gtest GTest::gtest_main)
   target_compile_definitions(side_gains_e2e_test PRIVATE
     TANDEM_RT_BIN="$<TARGET_FILE:tandem-rt>" TANDEM_SIDE_BIN="$<TARGET_FILE:tandem-side>"
-    TANDEM_GAINS_BIN="$<TARGET_FILE:tandem-gains>" TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    TANDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  add_dependencies(side_gains_e2e_test tandem-rt tandem-side tandem-gains)
+    TANDEM_GAINS_BIN="$<TARGET_FILE:tandem-gains>" TANDEM_SIM_BIN="$<TARGET_FILE:tandem-sim>"
+    TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TANDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_dependencies(side_gains_e2e_test tandem-rt tandem-side tandem-gains tandem-sim)
   add_test(NAME side.gains_matrix_e2e COMMAND ${TANDEM_NETNS} $<TARGET_FILE:side_gains_e2e_test>)
   set_tests_properties(side.gains_matrix_e2e PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
 endif()

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -121,7 +122,8 @@ class SideGainsE2E : public ::testing::Test {
       lcm_.handleTimeout(20);
     }
     ASSERT_GE(in_.states.size(), 50u) << "no telemetry\n"
-                                      << slurp(dir_ / "rt.log") << slurp(dir_ / "side.log");
+                                      << slurp(dir_ / "rt.log") << slurp(dir_ / "side.log")
+                                      << (fs::exists(dir_ / "sim.log") ? slurp(dir_ / "sim.log") : "");
   }
 
   void pump(int ms) {
@@ -256,6 +258,10 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
     }
   }
   EXPECT_TRUE(at_applied) << "no STATE for cycle " << ack->cycle_applied;
+  // gains_applied is read back from the controller, not echoed from the
+  // mailbox: the null bus's zero-torque controller has none.
+  ASSERT_EQ(in_.states.back().gains_applied.size(), kNumGains);
+  EXPECT_TRUE(std::isnan(in_.states.back().gains_applied[*find_gain("task_kp_lin_1_s2")]));
 
   // The same through tandem-gains: exit codes and what it prints.
   const std::string key = key_path_.string();
@@ -316,6 +322,89 @@ TEST_F(SideGainsE2E, TimingAt10HzWithRtPercentilesAndCounters) {
   ASSERT_FALSE(in_.states.empty());
   EXPECT_GE(t.side_published, 50);
   EXPECT_GE(t.cycle, in_.states.front().cycle);
+}
+
+// Every gain of the table takes effect over LCM (issue 14): tandem-rt on the
+// simulated CAN buses with the whole-body controller holding romeo's pose
+// (tandem-sim behind them), tandem-side, and one signed request per gain.
+// After each ack, the STATE stream shows the new value in gains_applied, which
+// tandem-rt reads back from the law's own configuration (not from the
+// mailbox), and every other gain unchanged. That the law's configuration
+// changes its output is WbcGains.EveryGainTakesEffect (tests/robot).
+class GainsOverCan : public SideGainsE2E {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("tandem_gains_can_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    key_path_ = dir_ / "romeo.key";
+    key_ = generate_gains_key();
+    write_gains_key(key_path_, key_);
+    const std::string vehicle = TANDEM_SOURCE_DIR "/config/vehicles/romeo.toml";
+    const fs::path ready = dir_ / "sim.ready";
+    sim_pid_ =
+        spawn({TANDEM_SIM_BIN, "--vehicle", vehicle, "--scene", TANDEM_SOURCE_DIR "/config/scenes/reach.toml",
+               "--idle-exit", "30", "--ready-file", ready.string()},
+              dir_ / "sim.log");
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!fs::exists(ready) && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::vector<std::string> rt_args = {TANDEM_RT_BIN, "--vehicle", vehicle,     "--rights", "best_effort",
+                                        "--io",        "can",       "--seconds", "60"};
+    for (const std::string& a : tandem::rt::testing::overrun_limit_args()) rt_args.push_back(a);
+    rt_pid_ = spawn(rt_args, dir_ / "rt.log");
+    side_pid_ = spawn({TANDEM_SIDE_BIN, "-c", vehicle, "--gains-key", key_path_.string()}, dir_ / "side.log");
+  }
+  static void TearDownTestSuite() {
+    SideGainsE2E::TearDownTestSuite();  // side, rt, then the directory
+    if (sim_pid_ > 0) {
+      ::kill(sim_pid_, SIGTERM);
+      int st = 0;
+      ::waitpid(sim_pid_, &st, 0);
+    }
+  }
+  /// The first STATE of gains version `version` or later (pumping up to 2 s).
+  std::optional<tandem::lcmt_state> state_of_version(std::int64_t version) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    std::size_t seen = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      for (; seen < in_.states.size(); ++seen)
+        if (in_.states[seen].gains_version >= version) return in_.states[seen];
+      lcm_.handleTimeout(5);
+    }
+    return std::nullopt;
+  }
+  static inline pid_t sim_pid_ = -1;
+};
+
+TEST_F(GainsOverCan, EveryGainChangedOverLcmIsWhatTheLawRunsWith) {
+  std::optional<tandem::lcmt_state> s = state_of_version(in_.states.back().gains_version);
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->gains_applied.size(), kNumGains) << slurp(dir_ / "rt.log") << slurp(dir_ / "sim.log");
+  GainValues running = default_gains();  // romeo.toml holds the defaults
+  for (std::size_t k = 0; k < kNumGains; ++k)
+    ASSERT_EQ(s->gains_applied[k], running[k])
+        << kGainFields[k].name << ": the law does not run the file's gains";
+  for (std::size_t k = 0; k < kNumGains; ++k) {
+    const GainField& f = kGainFields[k];
+    // A change the table allows from the running value: half a step (or
+    // 20 % of the range) towards the far end.
+    const double step = f.max_step > 0 ? 0.5 * f.max_step : 0.2 * (f.max - f.min);
+    const double value = running[k] + step <= f.max ? running[k] + step : running[k] - step;
+    const GainsRequest r = request({std::string(f.name)}, {value});
+    const auto ack = exchange(bytes_of(r), r.seq);
+    ASSERT_TRUE(ack) << f.name << ": no ack";
+    ASSERT_TRUE(ack->accepted) << f.name << ": " << ack->reason << ": " << ack->detail;
+    running[k] = value;
+    s = state_of_version(ack->gains_version);
+    ASSERT_TRUE(s) << f.name << ": no STATE of version " << ack->gains_version;
+    for (std::size_t i = 0; i < kNumGains; ++i) {
+      EXPECT_EQ(s->gains_applied[i], running[i])
+          << "after setting " << f.name << ": " << kGainFields[i].name << " in the law";
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(5));  // distinct seq (µs stamps)
+  }
+  EXPECT_EQ(s->fault_bits, 0) << slurp(dir_ / "rt.log");
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "gains/table.hpp"
 #include "tandem/lcmt_fault.hpp"
 #include "tandem/lcmt_gains.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
@@ -47,17 +48,23 @@ TEST(LcmMessages, StateHasFixedSizeAndRoundTrips) {
   out.q_rad[8] = -1.25;
   out.wrench_sensor_N_Nm[5] = 9.81;
   out.gains_version = 7;
+  out.num_gains = static_cast<std::int16_t>(tandem::apps::kNumGains);
+  out.gains_applied.assign(tandem::apps::kNumGains, 0.5);
+  out.gains_applied.back() = 30.0;
   const auto buf = encode(out);
-  // Fixed-size arrays: the encoded size does not depend on the values, so
-  // 1 kHz publishing never reallocates (8 hash + 4+7 name + 109 doubles + 10
-  // int64 + the int8 task phase).
-  EXPECT_EQ(buf.size(), 8u + 4u + 7u + 1u + 8u * (3 + 4 * 9 + 3 + 4 + 3 + 4 + 6 + 1 + 1 + 6 + 6));
+  // The encoded size does not depend on the values (tandem-side always sends
+  // the whole gains table), so 1 kHz publishing never reallocates: 8 hash +
+  // 4+7 name + 109 doubles + 10 int64 + the int8 task phase + the int16
+  // gains count and its doubles.
+  EXPECT_EQ(buf.size(), 8u + 4u + 7u + 1u + 8u * (3 + 4 * 9 + 3 + 4 + 3 + 4 + 6 + 1 + 1 + 6 + 6) + 2u +
+                            8u * tandem::apps::kNumGains);
   tandem::lcmt_state in{};
   ASSERT_EQ(in.decode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
   EXPECT_EQ(in.cycle, 42);
   EXPECT_EQ(in.q_rad[8], -1.25);
   EXPECT_EQ(in.wrench_sensor_N_Nm[5], 9.81);
   EXPECT_EQ(in.gains_version, 7);
+  EXPECT_EQ(in.gains_applied, out.gains_applied);
 }
 
 TEST(LcmMessages, GainsRequestAndAckRoundTrip) {
