@@ -87,8 +87,10 @@ TaskPlan::TaskPlan(const TaskSpec& spec, const Pose& start) : spec_(spec), free_
   check_spec(spec_);
   if (!finite(start)) throw std::invalid_argument("task: the start pose is not finite");
   if (!rebuild(start))
-    throw std::length_error("task: the plan needs more than " + std::to_string(Trajectory::kMaxSegments) +
-                            " trajectory segments");
+    throw std::length_error(
+        "task: the plan cannot be built from the start pose: a move that cannot be timed "
+        "(check the move limits) or more than " +
+        std::to_string(Trajectory::kMaxSegments) + " trajectory segments");
 }
 
 bool TaskPlan::rebuild(const Pose& start) noexcept {

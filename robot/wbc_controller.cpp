@@ -73,7 +73,13 @@ double TaskMetrics::rms_pos_all_m() const noexcept {
 WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene)
     : model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
   ft_timeout_cycles_ = vehicle.rt.feedback_timeout_cycles();
-  wbc_.emplace(model_, config_);
+  try {
+    wbc_.emplace(model_, config_);
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {  // control/ checks its configuration with std::invalid_argument
+    throw ConfigError(vehicle.file + ": robot: " + e.what());
+  }
   set_gains(to_gains(vehicle.gains));
   // Built (and so validated) now from the nominal posture; rebuilt in place
   // from the measured pose when the drives come up.

@@ -45,7 +45,8 @@ enum class ShmErrorKind { kSystem, kNotFound, kLayoutMismatch, kStale, kInUse };
 class ShmError : public Error {
  public:
   ShmError(ShmErrorKind kind, const std::string& what) : Error(ErrorKind::kShm, what), kind_(kind) {}
-  [[nodiscard]] ShmErrorKind kind() const noexcept { return kind_; }
+  /// Which shared-memory failure (Error::kind() is ErrorKind::kShm for all).
+  [[nodiscard]] ShmErrorKind shm_kind() const noexcept { return kind_; }
 
  private:
   ShmErrorKind kind_;

@@ -124,10 +124,10 @@ std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const GainValues& 
     } catch (const rt::ShmError& e) {
       // A region tandem-rt is creating right now has no header yet and reads
       // as a layout mismatch for a moment; a real mismatch persists.
-      const bool creating = e.kind() == rt::ShmErrorKind::kLayoutMismatch &&
+      const bool creating = e.shm_kind() == rt::ShmErrorKind::kLayoutMismatch &&
                             std::chrono::steady_clock::now() < t0 + std::chrono::seconds(1);
       const bool transient =
-          e.kind() == rt::ShmErrorKind::kNotFound || e.kind() == rt::ShmErrorKind::kStale || creating;
+          e.shm_kind() == rt::ShmErrorKind::kNotFound || e.shm_kind() == rt::ShmErrorKind::kStale || creating;
       if (!transient || std::chrono::steady_clock::now() >= deadline) {
         throw;
       }

@@ -18,7 +18,11 @@ class JsonObject {
   void vector(const std::string& key, const Eigen::Ref<const Eigen::VectorXd>& v);
   void matrix(const std::string& key, const Eigen::Ref<const Eigen::MatrixXd>& m);
   void strings(const std::string& key, const std::vector<std::string>& v);
-  [[nodiscard]] std::string str() const { return out_.dump(2) + "\n"; }
+  /// Text that is not UTF-8 (a path, say) is written with U+FFFD in place
+  /// of the bad bytes rather than refused.
+  [[nodiscard]] std::string str() const {
+    return out_.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+  }
 
  private:
   nlohmann::ordered_json out_ = nlohmann::ordered_json::object();

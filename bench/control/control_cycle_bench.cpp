@@ -1,6 +1,6 @@
 // bench-control: the whole compute of one 1 kHz cycle of the 9-DOF vehicle,
-// as tandem-rt runs it (ControlLoop::cycle: receive + decode the 17 feedback
-// frames -> state -> dynamics -> law -> limits -> encode + send the command
+// as tandem-rt runs it (ControlLoop::cycle: receive + decode the feedback
+// frames of the vehicle file's three buses -> state -> dynamics -> law -> limits -> encode + send the command
 // frames -> telemetry push, gains poll, heartbeat), against the
 // operational-space dynamics bundle alone, in the same run and on the same
 // states: bench-dynamics' 64 random states (seed 5), clamped into the

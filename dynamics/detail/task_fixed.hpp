@@ -1,8 +1,10 @@
 #pragma once
 // THEORY.md 3.3 steps 1–6 with compile-time sizes (n joints, m task rows),
-// instantiated in op_space.cpp for the robots we run (n = 6, 9; m = 3, 6);
-// other n take the fixed-maximum-size path. Same quantities as
-// task_quantities() and arm_inverse_inertia(); not a public API.
+// instantiated in op_space.cpp for every n from m to kMaxDof (m = 3, 6;
+// detail/fixed_n.hpp); n < m takes the fixed-maximum-size path. The arm
+// part for σ_w (arm_inverse_inertia_fixed) is instantiated for a 6-joint
+// arm only; other arms take the fixed-maximum-size path there. Same
+// quantities as task_quantities() and arm_inverse_inertia(); not a public API.
 #include <limits>
 
 #include "dynamics/detail/small_cholesky.hpp"

@@ -3,6 +3,8 @@
 // its documented exit codes.
 #include <gtest/gtest.h>
 
+#include <iterator>
+#include <new>
 #include <stdexcept>
 
 #include "apps/tandem-rt/exit_codes.hpp"

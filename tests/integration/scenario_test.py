@@ -239,6 +239,21 @@ def no_sim():
     print(r.stderr)
     check("exit 3 (configuration) for a URDF that does not fit", r.returncode == 3, f"rc {r.returncode}")
     check("names the URDF", "puma560.urdf" in r.stderr, "")
+    # An operational frame the control law refuses (on no moving body): the
+    # law's own check (std::invalid_argument in control/) is a configuration
+    # error too, exit 3 (it was 1 once the exit code followed the error kind).
+    with tempfile.TemporaryDirectory() as tmp:
+        bad = os.path.join(tmp, "world_frame.toml")
+        with open(bad, "w") as f:
+            f.write(text.replace('urdf = "../robots/xr4000_puma560.urdf"',
+                                 f'urdf = "{os.path.join(SRC, "config/robots/xr4000_puma560.urdf")}"')
+                    .replace('operational_frame = "tool"', 'operational_frame = "world_frame"'))
+        r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", bad, "--name",
+                            f"romeo_badframe{os.getpid()}", "--rights", "best_effort", "--seconds", "1"], cwd=SRC,
+                           capture_output=True, text=True)
+    print(r.stderr)
+    check("exit 3 (configuration) for an operational frame the law refuses", r.returncode == 3,
+          f"rc {r.returncode}")
 
 
 {"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,

@@ -44,7 +44,7 @@ TEST(ShmRegion, LayoutMismatchNamesBothLayouts) {
     (void)ShmRegion::attach(name, v2);
     FAIL() << "attach to another layout must fail";
   } catch (const ShmError& e) {
-    EXPECT_EQ(e.kind(), ShmErrorKind::kLayoutMismatch);
+    EXPECT_EQ(e.shm_kind(), ShmErrorKind::kLayoutMismatch);
     EXPECT_EQ(std::string(e.what()),
               "shm " + name +
                   ": layout mismatch: region holds \"test.payload\" v1 (payload 16 B), "
@@ -59,7 +59,7 @@ TEST(ShmRegion, MissingRegion) {
     (void)ShmRegion::attach(unique_name("absent"), kV1);
     FAIL();
   } catch (const ShmError& e) {
-    EXPECT_EQ(e.kind(), ShmErrorKind::kNotFound);
+    EXPECT_EQ(e.shm_kind(), ShmErrorKind::kNotFound);
     EXPECT_NE(std::string(e.what()).find("no such region"), std::string::npos);
   }
 }
@@ -82,7 +82,7 @@ TEST(ShmRegion, StaleRegionOfADeadWriterIsDetectedAndRecreated) {
     (void)ShmRegion::attach(name, kV1);
     FAIL() << "a peer must not attach to a dead writer's region";
   } catch (const ShmError& e) {
-    EXPECT_EQ(e.kind(), ShmErrorKind::kStale);
+    EXPECT_EQ(e.shm_kind(), ShmErrorKind::kStale);
     EXPECT_EQ(std::string(e.what()),
               "shm " + name + ": stale region: writer pid " + std::to_string(child) + " is not running");
   }
@@ -114,7 +114,7 @@ TEST(ShmRegion, LiveWriterIsNotReplaced) {
     (void)ShmRegion::create(name, kV1);
     ADD_FAILURE() << "a running writer's region must not be taken over";
   } catch (const ShmError& e) {
-    EXPECT_EQ(e.kind(), ShmErrorKind::kInUse);
+    EXPECT_EQ(e.shm_kind(), ShmErrorKind::kInUse);
     EXPECT_EQ(std::string(e.what()),
               "shm " + name + ": in use by running writer pid " + std::to_string(child));
   }
