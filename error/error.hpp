@@ -18,22 +18,6 @@ enum class ErrorKind {
   kIo,      ///< a bus or device that cannot be opened or does not answer
 };
 
-[[nodiscard]] constexpr const char* to_string(ErrorKind k) noexcept {
-  switch (k) {
-    case ErrorKind::kUsage:
-      return "usage";
-    case ErrorKind::kConfig:
-      return "configuration";
-    case ErrorKind::kRights:
-      return "rights";
-    case ErrorKind::kShm:
-      return "shared memory";
-    case ErrorKind::kIo:
-      return "i/o";
-  }
-  return "?";
-}
-
 class Error : public std::runtime_error {
  public:
   Error(ErrorKind kind, const std::string& what) : std::runtime_error(what), kind_(kind) {}

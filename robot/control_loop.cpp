@@ -31,6 +31,7 @@ ControlLoop::ControlLoop(const VehicleConfig& vehicle, Bus& bus, Controller& con
       gains_box_(gains),
       heartbeat_(heartbeat),
       clock_(vehicle.rt.period_ns, vehicle.rt.overrun_limit),
+      dt_s_(static_cast<double>(vehicle.rt.period_ns) * 1e-9),
       gains_(vehicle.gains) {}
 
 Command ControlLoop::safe_command(const RobotState& s) const noexcept {
@@ -109,7 +110,6 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
   RobotState& state = state_;
   Command& cmd = cmd_;
   std::array<std::int32_t, rt::kPhaseCount>& ph = phase_ns_;
-  const double dt_s = static_cast<double>(vehicle_.rt.period_ns) * 1e-9;
   const std::int64_t t0 = rt::monotonic_ns();
   ph[static_cast<std::size_t>(rt::Phase::kWakeup)] = clamp_ns(tick.latency_ns);
 
@@ -130,7 +130,7 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
   if (safe_ || dyn_faults != 0) {  // no law on dynamics that failed
     cmd = safe_command(state);
   } else {
-    cmd = controller_.update(state, dt_s);
+    cmd = controller_.update(state, dt_s_);
     faults_ |= cmd.fault_bits;  // the safe state takes over from the next cycle
     clamp(cmd);
   }

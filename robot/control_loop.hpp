@@ -81,6 +81,7 @@ class ControlLoop {
   const shm::GainsRegion& gains_box_;
   rt::ShmRegion& heartbeat_;
   rt::PeriodicClock clock_;
+  double dt_s_;  ///< the period, s
   GainValues gains_;
   std::uint64_t gains_version_ = 0;
   std::uint32_t faults_ = 0;

@@ -118,6 +118,7 @@ void WbcController::set_gains(const Gains& g) noexcept {
   wbc_->set_force_gains(config_.force);
   wbc_->set_posture_gains(config_.posture_kp, config_.posture_kv);
   wbc_->set_force_filter_hz(g.force_filter_Hz);
+  applied_ = read_back_gains();  // once per version; telemetry copies it every cycle
 }
 
 void WbcController::load_state(const RobotState& s) noexcept {
@@ -237,7 +238,7 @@ void WbcController::measure(const control::TaskStep& step, const control::RobotS
   m.window = errors_->stats();
 }
 
-GainValues WbcController::applied_gains() const noexcept {
+GainValues WbcController::read_back_gains() const noexcept {
   // From the law's configuration, not from what set_gains() was given: the
   // telemetry then shows what the cycle really runs with (issue 14).
   const control::ControllerConfig& c = wbc_->config();
@@ -258,7 +259,7 @@ GainValues WbcController::applied_gains() const noexcept {
 }
 
 void WbcController::fill_telemetry(shm::TelemetrySample& x) const noexcept {
-  x.gains_applied = applied_gains();
+  x.gains_applied = applied_;
   if (!started_) return;
   const control::ControllerOutput& out = wbc_->output();
   for (int k = 0; k < 3; ++k) {

@@ -63,8 +63,9 @@ class WbcController final : public Controller {
   /// The law's configuration as the gains left it (tests). RT-safe.
   [[nodiscard]] const control::ControllerConfig& law_config() const noexcept { return wbc_->config(); }
   void fill_telemetry(shm::TelemetrySample& sample) const noexcept override;
-  /// The gains the law runs with, read back from its configuration. RT-safe.
-  [[nodiscard]] GainValues applied_gains() const noexcept;
+  /// The gains the law runs with, read back from its configuration when
+  /// set_gains() last ran. RT-safe.
+  [[nodiscard]] const GainValues& applied_gains() const noexcept { return applied_; }
 
   [[nodiscard]] const TaskMetrics& metrics() const noexcept { return metrics_; }
   /// The task's last phase ended (any thread).
@@ -93,6 +94,8 @@ class WbcController final : public Controller {
   bool force_on_ = false;
   double t_s_ = 0.0;
   double sigma_vehicle_ = 0.0, sigma_arm_ = 0.0;
+  [[nodiscard]] GainValues read_back_gains() const noexcept;
+  GainValues applied_{};  ///< read_back_gains() after the last set_gains()
   double base_x_ = 0.0, base_y_ = 0.0;
   TaskMetrics metrics_;
   std::atomic<bool> done_{false};

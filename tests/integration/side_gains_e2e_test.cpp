@@ -79,13 +79,17 @@ std::pair<int, std::string> run(const std::vector<std::string>& argv, const fs::
 
 class SideGainsE2E : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("tandem_side_e2e_" + std::to_string(::getpid()));
+  /// A fresh directory <tmp>/<prefix><pid> holding a new signing key.
+  static void make_dir_and_key(const std::string& prefix) {
+    dir_ = fs::temp_directory_path() / (prefix + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     key_path_ = dir_ / "romeo.key";
     key_ = generate_gains_key();
     write_gains_key(key_path_, key_);
+  }
+  static void SetUpTestSuite() {
+    make_dir_and_key("tandem_side_e2e_");
     // The host's overrun policy (docs/rt.md): a VM stall must not end the run.
     std::vector<std::string> rt_args = {
         TANDEM_RT_BIN, "--vehicle",   TANDEM_SOURCE_DIR "/config/vehicles/romeo.toml",
@@ -334,12 +338,7 @@ TEST_F(SideGainsE2E, TimingAt10HzWithRtPercentilesAndCounters) {
 class GainsOverCan : public SideGainsE2E {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("tandem_gains_can_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    key_path_ = dir_ / "romeo.key";
-    key_ = generate_gains_key();
-    write_gains_key(key_path_, key_);
+    make_dir_and_key("tandem_gains_can_");
     const std::string vehicle = TANDEM_SOURCE_DIR "/config/vehicles/romeo.toml";
     const fs::path ready = dir_ / "sim.ready";
     sim_pid_ =
