@@ -23,7 +23,7 @@ SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, GainsGate gate)
 }
 
 void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
-  tandem::lcmt_state s{};
+  tandem::lcmt_state& s = sample_;
   for (int n = 0; n < config_.max_per_step && rt_.pop_state(s); ++n) {
     last_cycle_ = s.cycle;
     seen_version_ = s.gains_version;

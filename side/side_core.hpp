@@ -86,6 +86,9 @@ class SideCore {
   float cpu_percent_ = 0.0F;
   std::deque<PendingAck> pending_;
   SideCounters counters_;
+  // One sample object for every pop: its joint vectors keep their capacity,
+  // so draining 1000 samples a second allocates nothing after the first.
+  tandem::lcmt_state sample_{};
 };
 
 }  // namespace tandem::apps

@@ -41,6 +41,11 @@ if(TARGET tandem-rt AND TARGET tandem-side AND TARGET tandem-gains AND TARGET ta
 endif()
 
 # --- issue 7: the closed loop as processes over the simulated CAN bus -----
+# The one judgement of "the host stopped this run" (scripts/host_noise.py)
+# that the scenario tests and scripts/demo (run-scene --retry-held) share.
+add_test(NAME scenario.host_noise_judgement
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/host_noise_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(scenario.host_noise_judgement PROPERTIES LABELS unit TIMEOUT 60)
 if(TARGET tandem-rt AND TARGET tandem-sim)
   # case@vehicle: the case with config/vehicles/<vehicle>.toml (default romeo,
   # 9 joints); mercutio carries a 7-joint arm (10 joints, issue 14).

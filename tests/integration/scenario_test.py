@@ -6,19 +6,16 @@ the controller's own task report (rt-task.json) and the plant's ground truth
 (sim.json: MuJoCo's tool pose and contact force), against the thresholds of
 issue 7. Usage: scenario_test.py SOURCE_DIR BUILD_DIR CASE
 
-On a shared host tandem-sim and tandem-rt run on two cores that stall apart:
-a plant held for longer than the drive-feedback watchdog looks like silent
-drives, and tandem-rt rightly stops (exit 7); a tandem-rt held for 20 ms or
-more leaves the plant on a stale command (RT_HELD_MS). Such a run is recognised
-(stopped_by_host below), reported as "host too noisy: ..." and run again,
-up to 3 times. If the
-last run was stopped that way too, the case exits 77 (ctest: skipped, named
-in scripts/test's summary). A run that was not stopped by the host is judged
+On a shared host tandem-sim and tandem-rt run on two cores that stall apart.
+A run that scripts/host_noise.py judges the host's doing (the same judgement
+scripts/run-scene --retry-held and so scripts/demo make) is reported as
+"host too noisy: ..." and run again, up to 3 times. If the last run was
+stopped that way too, the case exits 77 (ctest: skipped, named in
+scripts/test's summary). A run that was not stopped by the host is judged
 by its checks; a failure is never turned into a skip.
 """
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -26,6 +23,7 @@ import tempfile
 SRC, BUILD, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
 # A vehicle file is read on top of its robot type: vehicle_toml merges the two as tandem does.
 sys.path.insert(0, os.path.join(SRC, "scripts"))
+import host_noise  # noqa: E402
 import vehicle_toml  # noqa: E402
 # "<case>@<vehicle>" runs the case with config/vehicles/<vehicle>.toml
 # (default romeo, 9 joints; mercutio has a 7-joint arm: 10).
@@ -64,64 +62,12 @@ def run(scene, tag, extra=()):
     def load(name):
         p = os.path.join(out, name)
         return json.load(open(p)) if os.path.exists(p) else {}
-    sim = load("sim.json")
-    # tandem-rt's longest wake-up latency: how long the host held its RT thread.
-    phases = load("rt-timing.json").get("phases", {})
-    sim["rt_wakeup_max_ms"] = phases.get("wakeup", {}).get("max_us", 0.0) / 1e3
-    sim["rt_cycle_p50_ms"] = phases.get("cycle", {}).get("p50_us", 1e9) / 1e3
+    sim = host_noise.run_figures(out)
     return r.returncode, load("rt-task.json"), sim, r.stdout + r.stderr
 
 
-def watchdog_ms():
-    """The shortest pause of tandem-sim that can fire one of tandem-rt's drive
-    watchdogs (the vehicle file's, never relaxed: docs/rt.md):
-    rt.feedback_timeout_ms, or a heartbeat timeout minus its period."""
-    v = vehicle_toml.load(VEHICLE_FILE)
-    least = v["rt"]["feedback_timeout_ms"]
-    for n in v.get("nodes", {}).values():
-        if n.get("heartbeat_timeout_ms"):
-            least = min(least, n["heartbeat_timeout_ms"] - n.get("heartbeat_ms", 0))
-    return least
-
-
-# A run whose RT thread the host held for this long (20 control periods) is
-# the host's doing too, whatever its exit code (a held controller misses
-# feedback, so its own figures can look fine while the plant's do not): the plant, in lock-step with the SYNCs
-# the held controller no longer sends on time, or on its own clock, runs on
-# a stale command (issue 13 saw a whiteboard run press 1611 N into the board
-# that way). A real-time host never holds it (scripts/host-check). Limit: a
-# controller that itself blocks for 20 ms now and then, with a fast median,
-# looks the same; the RT guard (allocations, locks) and --check-rt (system
-# calls) are what catch that.
-RT_HELD_MS = 20.0
-
-
 def stopped_by_host(rc, sim, text):
-    """Why a run that stopped on a drive watchdog was the host's doing, or
-    None. All of: tandem-rt stopped on drive-silent; tandem-sim's longest
-    loop pause was at least the watchdog time; tandem-sim was held, not busy,
-    during it (under a quarter of it on its CPU: a slow plant loop of its own
-    is not the host); and the safe stop reached the plant right after that
-    pause (within the watchdog time + 50 ms of simulated time)."""
-    gap = sim.get("max_loop_gap_ms") or 0.0
-    cpu = sim.get("max_loop_gap_cpu_ms", gap)
-    end, stop = sim.get("max_loop_gap_end_s", -1.0), sim.get("safe_stop_seen_s", -1.0)
-    wd = watchdog_ms()
-    # After the pause the plant works off the SYNC rounds queued meanwhile
-    # (one step each), so the disable that the watchdog sent reaches it up to
-    # the watchdog's cycles later in simulated time.
-    held = sim.get("rt_wakeup_max_ms", 0.0)
-    # ... while its median cycle stayed well inside the period: a controller
-    # slow on its own is not the host.
-    if held >= RT_HELD_MS and sim.get("rt_cycle_p50_ms", 1e9) < 0.5:
-        return (f"tandem-rt's RT thread was held {held:.1f} ms by the host (wake-up latency >= {RT_HELD_MS:.0f} "
-                f"control periods): the plant ran on a stale command meanwhile")
-    if (rc == 7 and "drive-silent" in text and gap >= wd and cpu < 0.25 * gap and end >= 0 and stop >= 0
-            and -0.01 <= stop - end <= (wd + 50) / 1000):
-        node = re.search(r"watchdog: node (\w+) stopped answering", text)
-        return (f"tandem-sim's plant loop was held {gap:.1f} ms ({cpu:.1f} ms on its CPU) >= the {wd} ms "
-                f"drive watchdog, which then stopped tandem-rt (node {node.group(1) if node else '?'})")
-    return None
+    return host_noise.stopped_by_host(rc, sim, text, VEHICLE_FILE)
 
 
 def run_on_host(scene, tag, extra=(), noise=None):
