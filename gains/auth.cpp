@@ -10,7 +10,7 @@
 
 #include "schema/config_error.hpp"
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 static_assert(kGainsKeyBytes == crypto_auth_KEYBYTES);
 static_assert(kGainsMacBytes == crypto_auth_BYTES);
@@ -19,7 +19,7 @@ namespace {
 
 void init_sodium() {
   if (sodium_init() < 0) {
-    throw ConfigError("libsodium: sodium_init failed");
+    throw schema::ConfigError("libsodium: sodium_init failed");
   }
 }
 
@@ -47,7 +47,7 @@ GainsKey generate_gains_key() {
 
 void write_gains_key(const std::filesystem::path& path, const GainsKey& key) {
   if (std::filesystem::exists(path)) {
-    throw ConfigError(path.string() + ": key file exists; refusing to overwrite (delete it first)");
+    throw schema::ConfigError(path.string() + ": key file exists; refusing to overwrite (delete it first)");
   }
   std::array<char, 2 * kGainsKeyBytes + 1> hex{};
   sodium_bin2hex(hex.data(), hex.size(), key.data(), key.size());
@@ -57,7 +57,7 @@ void write_gains_key(const std::filesystem::path& path, const GainsKey& key) {
   f << hex.data() << '\n';
   f.close();
   if (!f) {
-    throw ConfigError(path.string() + ": cannot write key file");
+    throw schema::ConfigError(path.string() + ": cannot write key file");
   }
   std::filesystem::permissions(path,
                                std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
@@ -66,10 +66,12 @@ void write_gains_key(const std::filesystem::path& path, const GainsKey& key) {
 GainsKey read_gains_key(const std::filesystem::path& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
-    throw ConfigError(path.string() + ": gains key file not found (create it with `tandem-gains keygen`)");
+    throw schema::ConfigError(path.string() +
+                              ": gains key file not found (create it with `tandem-gains keygen`)");
   }
   if ((st.st_mode & 077) != 0) {
-    throw ConfigError(path.string() + ": gains key file is readable by group or others (chmod 600 it)");
+    throw schema::ConfigError(path.string() +
+                              ": gains key file is readable by group or others (chmod 600 it)");
   }
   std::ifstream f(path);
   std::string text;
@@ -79,7 +81,7 @@ GainsKey read_gains_key(const std::filesystem::path& path) {
   if (text.size() != 2 * kGainsKeyBytes ||
       sodium_hex2bin(key.data(), key.size(), text.data(), text.size(), nullptr, &len, nullptr) != 0 ||
       len != kGainsKeyBytes) {
-    throw ConfigError(path.string() + ": gains key file must hold exactly 64 hex digits");
+    throw schema::ConfigError(path.string() + ": gains key file must hold exactly 64 hex digits");
   }
   return key;
 }
@@ -126,8 +128,8 @@ SequenceStore::SequenceStore(std::filesystem::path path) : path_(std::move(path)
   std::ifstream f(path_);
   long long v = 0;
   if (!(f >> v) || v < 0) {
-    throw ConfigError(path_.string() +
-                      ": gains sequence file is garbled (expected one non-negative integer)");
+    throw schema::ConfigError(path_.string() +
+                              ": gains sequence file is garbled (expected one non-negative integer)");
   }
   last_ = v;
 }
@@ -143,10 +145,10 @@ void SequenceStore::advance(std::int64_t seq) {
     f << seq << '\n';
     f.flush();
     if (!f) {
-      throw ConfigError(tmp.string() + ": cannot write gains sequence file");
+      throw schema::ConfigError(tmp.string() + ": cannot write gains sequence file");
     }
   }
   std::filesystem::rename(tmp, path_);
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

@@ -11,7 +11,7 @@
 
 #include "gains/request.hpp"
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 inline constexpr std::size_t kGainsKeyBytes = 32;  // crypto_auth_KEYBYTES
 inline constexpr std::size_t kGainsMacBytes = 32;  // crypto_auth_BYTES
@@ -59,4 +59,4 @@ class SequenceStore {
   std::int64_t last_ = 0;
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

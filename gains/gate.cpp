@@ -2,13 +2,13 @@
 
 #include "schema/config_error.hpp"
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 GainsGate::GainsGate(GainsGateConfig config, SequenceStore seq)
     : config_(std::move(config)), seq_(std::move(seq)) {
   if (!config_.key && !config_.allow_unsigned) {
-    throw ConfigError("gains: vehicle '" + config_.vehicle +
-                      "' has no gains key file and unsigned requests are not allowed");
+    throw schema::ConfigError("gains: vehicle '" + config_.vehicle +
+                              "' has no gains key file and unsigned requests are not allowed");
   }
 }
 
@@ -67,4 +67,4 @@ GainsVerdict GainsGate::check(const GainsRequest& req, std::int64_t now_us, cons
   return check_gain_values(req, current, moving);
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

@@ -12,7 +12,7 @@
 #include "gains/auth.hpp"
 #include "gains/request.hpp"
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 struct GainsLimits {
   std::size_t max_message_bytes = 4096;   ///< encoded request size
@@ -56,4 +56,4 @@ class GainsGate {
   SequenceStore seq_;
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

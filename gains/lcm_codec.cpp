@@ -3,7 +3,7 @@
 #include <exception>
 #include <string>
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 namespace {
 
@@ -103,4 +103,4 @@ tandem::lcmt_gains_ack make_ack(const GainsGate& gate, std::int64_t seq, const G
   return a;
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

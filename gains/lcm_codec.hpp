@@ -11,7 +11,7 @@
 #include "tandem/lcmt_gains.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 struct DecodedRequest {
   GainsReason reason = GainsReason::kOk;  ///< kOk, kGarbage, kTruncated or kOversize
@@ -39,4 +39,4 @@ template <class Msg>
 [[nodiscard]] tandem::lcmt_gains_ack make_ack(const GainsGate& gate, std::int64_t seq, const GainsVerdict& v,
                                               const GainValues& running);
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <optional>
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 std::string_view reason_name(GainsReason r) noexcept {
   switch (r) {
@@ -115,4 +115,4 @@ GainsVerdict check_gain_values(const GainsRequest& req, const GainValues& curren
   return GainsVerdict{GainsReason::kOk, "", "", next};
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

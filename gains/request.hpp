@@ -11,7 +11,7 @@
 
 #include "gains/table.hpp"
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 /// Why a request was refused (or kOk). Values are part of the LCM protocol
 /// (lcmt_gains_ack.reason_code): append only, never renumber.
@@ -72,4 +72,4 @@ struct GainsVerdict {
 /// problem nothing of the request is taken (next == current).
 [[nodiscard]] GainsVerdict check_gain_values(const GainsRequest& req, const GainValues& current, bool moving);
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

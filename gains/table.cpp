@@ -1,6 +1,6 @@
 #include "gains/table.hpp"
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 namespace {
 // The table must be self-consistent; a bad edit fails the build, not a vehicle.
@@ -39,4 +39,4 @@ std::optional<std::size_t> find_gain(std::string_view name) noexcept {
   return std::nullopt;
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

@@ -9,7 +9,7 @@
 #include <optional>
 #include <string_view>
 
-namespace tandem::apps {
+namespace tandem::gains {
 
 struct GainField {
   std::string_view name;         ///< e.g. "task_kp_lin_1_s2"
@@ -90,4 +90,4 @@ struct Gains {
 /// Index of `name` in kGainFields, or nullopt for an unknown name.
 [[nodiscard]] std::optional<std::size_t> find_gain(std::string_view name) noexcept;
 
-}  // namespace tandem::apps
+}  // namespace tandem::gains

@@ -29,7 +29,7 @@
 #include "rt/shm_region.hpp"
 #include "rt/spsc_ring.hpp"
 
-namespace tandem::apps::shm {
+namespace tandem::shm {
 
 /// Joint capacity of a sample: x_b, y_b, theta_b and up to 13 arm joints
 /// (the vehicle file's and the dynamics' maximum; robot/ asserts they agree).
@@ -76,7 +76,7 @@ struct TelemetrySample {
   std::uint64_t gains_version = 0;  ///< mailbox version the cycle ran with (1 = vehicle-file gains)
   /// The gains the law ran with this cycle, read back from the controller's
   /// own configuration (kGainFields order; NaN: the controller has none).
-  GainValues gains_applied{};
+  gains::GainValues gains_applied{};
   std::uint64_t ring_dropped = 0;  ///< samples dropped (ring full) before this one
   std::uint64_t overruns = 0;
   std::uint64_t skipped_periods = 0;
@@ -107,7 +107,7 @@ struct TelemetryRegion {
 /// One complete gain set as tandem-side validated it.
 struct GainsMessage {
   std::uint64_t request_seq = 0;  ///< tandem-side's request number (for the ack)
-  GainValues values{};            ///< indexed like kGainFields
+  gains::GainValues values{};     ///< indexed like gains::kGainFields
 };
 static_assert(std::is_trivially_copyable_v<GainsMessage>);
 
@@ -126,4 +126,4 @@ inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 2, sizeof(GainsRegio
   return std::string("/tandem-").append(vehicle).append("-gains");
 }
 
-}  // namespace tandem::apps::shm
+}  // namespace tandem::shm

@@ -10,7 +10,7 @@
 #include "rt/periodic_clock.hpp"
 #include "schema/config_error.hpp"
 
-namespace tandem::apps {
+namespace tandem::robot {
 namespace {
 constexpr std::uint32_t kModeCst = 10;  ///< 0x6060 value: cyclic synchronous torque (CiA 402)
 /// Frames sent per bus and cycle: one RPDO per drive, then the SYNC (the
@@ -53,7 +53,7 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
     : timeout_cycles_(feedback_timeout_cycles) {
   // The vehicle file's loader has reported every issue with its file:line;
   // a layout built otherwise (tests, tools) is checked the same way here.
-  ConfigIssues issues;
+  schema::ConfigIssues issues;
   for (const auto check : {drivers::validate_layout, drivers::validate_drive_set}) {
     for (const drivers::LayoutIssue& i : check(layout))
       issues.add("bus layout", 0, i.field, i.reason, i.allowed);
@@ -112,8 +112,9 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
       }
     }
     if (rpdos + 1 > port->tx.size()) {
-      throw ConfigError("bus " + b.name + ": " + std::to_string(rpdos) + " drives (allowed: at most " +
-                        std::to_string(kTxFramesPerCycle - 1) + " per bus)");
+      throw schema::ConfigError("bus " + b.name + ": " + std::to_string(rpdos) +
+                                " drives (allowed: at most " + std::to_string(kTxFramesPerCycle - 1) +
+                                " per bus)");
     }
     ports_.push_back(std::move(port));
   }
@@ -291,4 +292,4 @@ CanIoStats CanRobotBus::stats() const {
   return s;
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

@@ -24,7 +24,7 @@
 #include "drivers/motor/cst_drive.hpp"
 #include "robot/robot_io.hpp"
 
-namespace tandem::apps {
+namespace tandem::robot {
 
 /// Counters of the CAN side since start (RT thread writes, read after join).
 struct CanIoStats {
@@ -94,4 +94,4 @@ class CanRobotBus final : public Bus {
   int silent_index_ = -2;  ///< -2 none, -1 base, >= 0 arm drive
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

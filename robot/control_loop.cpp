@@ -6,9 +6,10 @@
 
 #include "rt/timespec.hpp"
 
-namespace tandem::apps {
+namespace tandem::robot {
 
-static_assert(shm::kMaxJoints == kMaxJoints, "a telemetry sample holds every joint a vehicle file may have");
+static_assert(shm::kMaxJoints == vehicle::kMaxJoints,
+              "a telemetry sample holds every joint a vehicle file may have");
 
 namespace {
 
@@ -24,7 +25,7 @@ std::int32_t clamp_ns(std::int64_t ns) noexcept {
 
 }  // namespace
 
-ControlLoop::ControlLoop(const VehicleConfig& vehicle, Bus& bus, Controller& controller,
+ControlLoop::ControlLoop(const vehicle::VehicleConfig& vehicle, Bus& bus, Controller& controller,
                          shm::TelemetryRegion& telemetry, const shm::GainsRegion& gains,
                          rt::ShmRegion& heartbeat) noexcept
     : vehicle_(vehicle),
@@ -41,7 +42,7 @@ ControlLoop::ControlLoop(const VehicleConfig& vehicle, Bus& bus, Controller& con
 
 Command ControlLoop::safe_command(const RobotState& s) const noexcept {
   Command c;
-  if (vehicle_.limits.safe_state == SafeState::kJointDamping) {
+  if (vehicle_.limits.safe_state == vehicle::SafeState::kJointDamping) {
     for (std::size_t i = 0; i < vehicle_.n_joints; ++i)
       c.tau_Nm[i] = -vehicle_.limits.safe_damping_Nms_rad * s.dq_rad_s[i];
     clamp(c);
@@ -65,7 +66,7 @@ void ControlLoop::poll_gains() noexcept {
   if (gains_box_.mailbox.try_read(msg, version, gains_version_) == rt::ReadResult::kOk) {
     gains_ = msg.values;
     gains_version_ = version;
-    controller_.set_gains(to_gains(gains_));  // once per version, not per cycle
+    controller_.set_gains(gains::to_gains(gains_));  // once per version, not per cycle
   }
 }
 
@@ -98,8 +99,8 @@ void ControlLoop::publish(const RobotState& s, const Command& cmd, const rt::Tic
 }
 
 void ControlLoop::begin() noexcept {
-  controller_.set_gains(to_gains(gains_));  // the vehicle file's, until the mailbox has a version
-  poll_gains();                             // adopt the gains written before start (version 1) for cycle 0
+  controller_.set_gains(gains::to_gains(gains_));  // the vehicle file's, until the mailbox has a version
+  poll_gains();  // adopt the gains written before start (version 1) for cycle 0
   telemetry_.status.running.store(1, std::memory_order_release);
   // The seccomp filter goes on before the section; its own setup calls
   // (prctl, seccomp, the string of a refusal) are outside it.
@@ -185,4 +186,4 @@ void ControlLoop::run() noexcept {
   finish();
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

@@ -15,15 +15,16 @@
 #include "rt/thread_usage.hpp"
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps {
+namespace tandem::robot {
 
 /// How the loop ended.
 enum class LoopEnd : std::uint32_t { kRunning, kStopped, kFault };
 
 class ControlLoop {
  public:
-  ControlLoop(const VehicleConfig& vehicle, Bus& bus, Controller& controller, shm::TelemetryRegion& telemetry,
-              const shm::GainsRegion& gains, rt::ShmRegion& heartbeat) noexcept;
+  ControlLoop(const vehicle::VehicleConfig& vehicle, Bus& bus, Controller& controller,
+              shm::TelemetryRegion& telemetry, const shm::GainsRegion& gains,
+              rt::ShmRegion& heartbeat) noexcept;
   ControlLoop(const ControlLoop&) = delete;
   ControlLoop& operator=(const ControlLoop&) = delete;
 
@@ -74,7 +75,7 @@ class ControlLoop {
                const std::array<std::int32_t, rt::kPhaseCount>& phase_ns) noexcept;
   void poll_gains() noexcept;
 
-  const VehicleConfig& vehicle_;
+  const vehicle::VehicleConfig& vehicle_;
   Bus& bus_;
   Controller& controller_;
   shm::TelemetryRegion& telemetry_;
@@ -82,7 +83,7 @@ class ControlLoop {
   rt::ShmRegion& heartbeat_;
   rt::PeriodicClock clock_;
   double dt_s_;  ///< the period, s
-  GainValues gains_;
+  gains::GainValues gains_;
   std::uint64_t gains_version_ = 0;
   std::uint32_t faults_ = 0;
   rt::GuardCounts base_{};
@@ -105,4 +106,4 @@ class ControlLoop {
   std::atomic<LoopEnd> end_{LoopEnd::kRunning};
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

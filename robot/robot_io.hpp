@@ -9,7 +9,7 @@
 #include "gains/table.hpp"
 #include "ipc/shm_layout.hpp"
 
-namespace tandem::apps {
+namespace tandem::robot {
 
 enum class IoStatus { kOk, kTimeout, kFault };
 
@@ -52,7 +52,7 @@ class Controller {
   [[nodiscard]] virtual std::uint32_t prepare(const RobotState& /*state*/) noexcept { return 0; }
   /// The gains to run with: once before the first cycle and once each time
   /// the loop adopts a new mailbox version, never per cycle. RT-safe.
-  virtual void set_gains(const Gains& /*gains*/) noexcept {}
+  virtual void set_gains(const gains::Gains& /*gains*/) noexcept {}
   /// One control step (after prepare() on the same state). RT-safe.
   [[nodiscard]] virtual Command update(const RobotState& state, double dt_s) noexcept = 0;
   /// Adds the controller's part of the cycle's telemetry (poses, σ_w, the
@@ -82,4 +82,4 @@ class ZeroTorqueController final : public Controller {
   [[nodiscard]] Command update(const RobotState&, double) noexcept override { return {}; }
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

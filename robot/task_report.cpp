@@ -4,7 +4,7 @@
 
 #include <cstdio>
 
-namespace tandem::apps {
+namespace tandem::robot {
 
 nlohmann::json task_json(const std::string& scene, const WbcController& ctl, const CanIoStats& can) {
   const TaskMetrics& m = ctl.metrics();
@@ -16,7 +16,7 @@ nlohmann::json task_json(const std::string& scene, const WbcController& ctl, con
   j["cycles"] = m.cycles;
   const control::TaskErrorStats& w = m.window;
   j["measured_samples"] = w.samples;
-  put_task_errors(w, j);
+  scene::put_task_errors(w, j);
   j["rms_pos_all_mm"] = m.rms_pos_all_m() * 1e3;
   j["max_pos_all_mm"] = m.max_pos_all_m * 1e3;
   j["base_travel_m"] = m.base_travel_m;
@@ -77,4 +77,4 @@ std::string task_summary(const nlohmann::json& j) {
   return buf;
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

@@ -7,10 +7,10 @@
 #include "robot/can_robot_bus.hpp"
 #include "robot/wbc_controller.hpp"
 
-namespace tandem::apps {
+namespace tandem::robot {
 
 [[nodiscard]] nlohmann::json task_json(const std::string& scene, const WbcController& ctl,
                                        const CanIoStats& can);
 [[nodiscard]] std::string task_summary(const nlohmann::json& task);
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

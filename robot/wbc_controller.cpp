@@ -10,10 +10,10 @@
 #include "ipc/shm_layout.hpp"
 #include "schema/config_error.hpp"
 
-namespace tandem::apps {
+namespace tandem::robot {
 namespace {
 
-dynamics::Model load_model(const VehicleConfig& v) {
+dynamics::Model load_model(const vehicle::VehicleConfig& v) {
   dynamics::ModelOptions o;
   o.armature.assign(v.robot.armature_kg_m2.begin(), v.robot.armature_kg_m2.end());
   o.effective_mass_cap_kg = v.robot.effective_mass_cap_kg;
@@ -21,21 +21,22 @@ dynamics::Model load_model(const VehicleConfig& v) {
   return dynamics::load_urdf_model(v.robot.urdf_path, o);
 }
 
-static_assert(kMaxJoints <= static_cast<std::size_t>(dynamics::kMaxDof),
+static_assert(vehicle::kMaxJoints <= static_cast<std::size_t>(dynamics::kMaxDof),
               "the dynamics take every joint count a vehicle file may have");
 
 Eigen::VectorXd vec(const std::vector<double>& a) {
   return Eigen::Map<const Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
 }
 
-control::ControllerConfig make_config(const VehicleConfig& v, const dynamics::Model& model) {
+control::ControllerConfig make_config(const vehicle::VehicleConfig& v, const dynamics::Model& model) {
   if (model.n != static_cast<int>(v.n_joints)) {
-    throw ConfigError(v.robot.urdf_path + ": the model has " + std::to_string(model.n) + " joints, " +
-                      v.file + " describes " + std::to_string(v.n_joints) + " (its per-joint arrays)");
+    throw schema::ConfigError(v.robot.urdf_path + ": the model has " + std::to_string(model.n) + " joints, " +
+                              v.file + " describes " + std::to_string(v.n_joints) +
+                              " (its per-joint arrays)");
   }
   control::ControllerConfig c;
   c.dt_s = static_cast<double>(v.rt.period_ns) * 1e-9;
-  c.force_filter_hz = at(v.gains, Gain::force_filter_Hz);
+  c.force_filter_hz = at(v.gains, gains::Gain::force_filter_Hz);
   c.q_nominal = vec(v.robot.q_nominal);
   c.posture_kp = dynamics::VecX::Zero(model.n);
   c.posture_kv = dynamics::VecX::Zero(model.n);
@@ -55,7 +56,7 @@ control::ControllerConfig make_config(const VehicleConfig& v, const dynamics::Mo
   dynamics::VecX q0 = c.q_nominal;
   q0.head<3>().setZero();
   if (dynamics::forward_kinematics(model, ws, q0) != dynamics::Status::kOk)
-    throw ConfigError(v.file + ": robot.q_nominal: forward kinematics failed");
+    throw schema::ConfigError(v.file + ": robot.q_nominal: forward kinematics failed");
   const Eigen::Vector3d w = dynamics::frame_pose(ws, c.wrist).p;
   c.psi0_rad = std::atan2(w.y(), w.x());
   c.tool_mass_kg = v.robot.tool_mass_kg;
@@ -83,7 +84,8 @@ double TaskMetrics::rms_pos_all_m() const noexcept {
   return cycles ? std::sqrt(sum_pos2_all_m2 / static_cast<double>(cycles)) : 0.0;
 }
 
-WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene)
+WbcController::WbcController(const vehicle::VehicleConfig& vehicle,
+                             const std::optional<scene::SceneFile>& scene)
     : model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
   ft_timeout_cycles_ = vehicle.rt.feedback_timeout_cycles();
   try {
@@ -91,26 +93,26 @@ WbcController::WbcController(const VehicleConfig& vehicle, const std::optional<S
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {  // control/ checks its configuration with std::invalid_argument
-    throw ConfigError(vehicle.file + ": robot: " + e.what());
+    throw schema::ConfigError(vehicle.file + ": robot: " + e.what());
   }
-  set_gains(to_gains(vehicle.gains));
+  set_gains(gains::to_gains(vehicle.gains));
   // Built (and so validated) now from the nominal posture; rebuilt in place
   // from the measured pose when the drives come up.
   dynamics::Workspace& ws = ws_start_.emplace(model_);
   if (dynamics::forward_kinematics(model_, ws, config_.q_nominal) != dynamics::Status::kOk)
-    throw ConfigError(vehicle.file + ": robot.q_nominal: forward kinematics failed");
+    throw schema::ConfigError(vehicle.file + ": robot.q_nominal: forward kinematics failed");
   const dynamics::Transform T = dynamics::frame_pose(ws, config_.ee);
   try {
     plan_.emplace(scene ? scene->task : hold_spec(), control::Pose{T.R, T.p});
   } catch (const std::exception& e) {
-    throw ConfigError((scene ? scene->file : std::string("hold task")) + ": task: " + e.what());
+    throw schema::ConfigError((scene ? scene->file : std::string("hold task")) + ": task: " + e.what());
   }
   errors_.emplace(*plan_, config_.dt_s);
 }
 
 WbcController::~WbcController() = default;
 
-void WbcController::set_gains(const Gains& g) noexcept {
+void WbcController::set_gains(const gains::Gains& g) noexcept {
   control::MotionGains m = config_.motion;
   m.kp_1_s2 << g.task_kp_ang_1_s2, g.task_kp_ang_1_s2, g.task_kp_ang_1_s2, g.task_kp_lin_1_s2,
       g.task_kp_lin_1_s2, g.task_kp_lin_1_s2;
@@ -249,23 +251,23 @@ void WbcController::measure(const control::TaskStep& step, const control::RobotS
   m.window = errors_->stats();
 }
 
-GainValues WbcController::read_back_gains() const noexcept {
+gains::GainValues WbcController::read_back_gains() const noexcept {
   // From the law's configuration, not from what set_gains() was given: the
   // telemetry then shows what the cycle really runs with (issue 14).
   const control::ControllerConfig& c = wbc_->config();
-  GainValues g{};
-  at(g, Gain::task_kp_ang_1_s2) = c.motion.kp_1_s2(0);
-  at(g, Gain::task_kv_ang_1_s) = c.motion.kv_1_s(0);
-  at(g, Gain::task_kp_lin_1_s2) = c.motion.kp_1_s2(3);
-  at(g, Gain::task_kv_lin_1_s) = c.motion.kv_1_s(3);
-  at(g, Gain::posture_kp_arm_1_s2) = c.posture_kp(3);
-  at(g, Gain::posture_kv_arm_1_s) = c.posture_kv(3);
-  at(g, Gain::base_kv_1_s) = c.posture_kv(0);
-  at(g, Gain::base_kp_yaw_1_s2) = c.posture_kp(2);
-  at(g, Gain::base_kv_yaw_1_s) = c.posture_kv(2);
-  at(g, Gain::force_kf) = c.force.kf;
-  at(g, Gain::force_kvf_1_s) = c.force.kvf_1_s;
-  at(g, Gain::force_filter_Hz) = c.force_filter_hz;
+  gains::GainValues g{};
+  at(g, gains::Gain::task_kp_ang_1_s2) = c.motion.kp_1_s2(0);
+  at(g, gains::Gain::task_kv_ang_1_s) = c.motion.kv_1_s(0);
+  at(g, gains::Gain::task_kp_lin_1_s2) = c.motion.kp_1_s2(3);
+  at(g, gains::Gain::task_kv_lin_1_s) = c.motion.kv_1_s(3);
+  at(g, gains::Gain::posture_kp_arm_1_s2) = c.posture_kp(3);
+  at(g, gains::Gain::posture_kv_arm_1_s) = c.posture_kv(3);
+  at(g, gains::Gain::base_kv_1_s) = c.posture_kv(0);
+  at(g, gains::Gain::base_kp_yaw_1_s2) = c.posture_kp(2);
+  at(g, gains::Gain::base_kv_yaw_1_s) = c.posture_kv(2);
+  at(g, gains::Gain::force_kf) = c.force.kf;
+  at(g, gains::Gain::force_kvf_1_s) = c.force.kvf_1_s;
+  at(g, gains::Gain::force_filter_Hz) = c.force_filter_hz;
   return g;
 }
 
@@ -285,4 +287,4 @@ void WbcController::fill_telemetry(shm::TelemetrySample& x) const noexcept {
   for (int k = 0; k < 6; ++k) x.wrench_at_P_N_Nm[static_cast<std::size_t>(k)] = out.wrench_at_P(k);
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

@@ -17,7 +17,7 @@
 #include "scene/scene_file.hpp"
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps {
+namespace tandem::robot {
 
 /// What the task achieved (RT thread writes; read after the thread ended).
 struct TaskMetrics {
@@ -52,20 +52,20 @@ class WbcController final : public Controller {
   /// Loads the vehicle's model and builds the controller; `scene` = the task
   /// (none: hold the pose the drives come up in). @throws ConfigError or
   /// std::runtime_error with the file and reason.
-  WbcController(const VehicleConfig& vehicle, const std::optional<SceneFile>& scene);
+  WbcController(const vehicle::VehicleConfig& vehicle, const std::optional<scene::SceneFile>& scene);
   ~WbcController() override;
   WbcController(const WbcController&) = delete;
   WbcController& operator=(const WbcController&) = delete;
 
   [[nodiscard]] std::uint32_t prepare(const RobotState& state) noexcept override;
-  void set_gains(const Gains& gains) noexcept override;
+  void set_gains(const gains::Gains& gains) noexcept override;
   [[nodiscard]] Command update(const RobotState& state, double dt_s) noexcept override;
   /// The law's configuration as the gains left it (tests). RT-safe.
   [[nodiscard]] const control::ControllerConfig& law_config() const noexcept { return wbc_->config(); }
   void fill_telemetry(shm::TelemetrySample& sample) const noexcept override;
   /// The gains the law runs with, read back from its configuration when
   /// set_gains() last ran. RT-safe.
-  [[nodiscard]] const GainValues& applied_gains() const noexcept { return applied_; }
+  [[nodiscard]] const gains::GainValues& applied_gains() const noexcept { return applied_; }
 
   [[nodiscard]] const TaskMetrics& metrics() const noexcept { return metrics_; }
   /// The task's last phase ended (any thread).
@@ -93,11 +93,11 @@ class WbcController final : public Controller {
   bool force_on_ = false;
   double t_s_ = 0.0;
   double sigma_vehicle_ = 0.0, sigma_arm_ = 0.0;
-  [[nodiscard]] GainValues read_back_gains() const noexcept;
-  GainValues applied_{};  ///< read_back_gains() after the last set_gains()
+  [[nodiscard]] gains::GainValues read_back_gains() const noexcept;
+  gains::GainValues applied_{};  ///< read_back_gains() after the last set_gains()
   double base_x_ = 0.0, base_y_ = 0.0;
   TaskMetrics metrics_;
   std::atomic<bool> done_{false};
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::robot

@@ -7,7 +7,7 @@
 
 #include "schema/schema.hpp"
 
-namespace tandem::apps {
+namespace tandem::scene {
 namespace {
 
 using schema::FieldSpec;
@@ -22,12 +22,12 @@ constexpr double kUnitX[] = {1, 0, 0};
 constexpr double kUnitY[] = {0, 1, 0};
 constexpr double kUnitZ[] = {0, 0, 1};
 
-const std::vector<FieldSpec> kTop{
+const std::vector<schema::FieldSpec> kTop{
     {.key = "name", .type = Type::kString, .description = "scene name (out/demo-<name>/)"},
     {.key = "description", .type = Type::kString, .def = std::string_view(""), .description = "one line"},
 };
 
-const std::vector<FieldSpec> kPlant{
+const std::vector<schema::FieldSpec> kPlant{
     {.key = "timestep_s",
      .type = Type::kFloat,
      .unit = "s",
@@ -110,7 +110,7 @@ const std::vector<FieldSpec> kPlant{
      .description = "viscous friction on every arm joint of the plant"},
 };
 
-const std::vector<FieldSpec> kSurface{
+const std::vector<schema::FieldSpec> kSurface{
     {.key = "name", .type = Type::kString},
     {.key = "center_m",
      .type = Type::kFloats,
@@ -135,7 +135,7 @@ const std::vector<FieldSpec> kSurface{
      .length = 3},
 };
 
-const std::vector<FieldSpec> kTask{
+const std::vector<schema::FieldSpec> kTask{
     {.key = "kind",
      .type = Type::kEnum,
      .def = std::string_view("hold"),
@@ -148,7 +148,7 @@ const std::vector<FieldSpec> kTask{
     {.key = "final_hold_s", .type = Type::kFloat, .unit = "s", .def = 1.0, .min = 0, .max = 600},
 };
 
-const std::vector<FieldSpec> kWaypoint{
+const std::vector<schema::FieldSpec> kWaypoint{
     {.key = "dp_m",
      .type = Type::kFloats,
      .unit = "m",
@@ -168,7 +168,7 @@ const std::vector<FieldSpec> kWaypoint{
     {.key = "hold_s", .type = Type::kFloat, .unit = "s", .def = 0.0, .min = 0, .max = 600},
 };
 
-const std::vector<FieldSpec> kWipe{
+const std::vector<schema::FieldSpec> kWipe{
     {.key = "push_dir",
      .type = Type::kFloats,
      .def = std::span<const double>(kUnitX),
@@ -231,7 +231,7 @@ Eigen::Matrix3d rpy_matrix(const Eigen::Vector3d& rpy_rad) {
 
 /// [[name]] arrays of tables: each element checked against `fields`.
 std::vector<Values> check_array(const toml::table& parent, std::string_view key, const std::string& dotted,
-                                std::span<const FieldSpec> fields, const schema::Context& ctx) {
+                                std::span<const schema::FieldSpec> fields, const schema::Context& ctx) {
   std::vector<Values> out;
   const toml::node* n = parent.get(key);
   if (n == nullptr) return out;
@@ -265,7 +265,7 @@ void check_unit(const Values& v, const std::string& key, const schema::Context& 
 }  // namespace
 
 SceneFile load_scene(const std::string& path) {
-  ConfigIssues issues;
+  schema::ConfigIssues issues;
   const schema::Context ctx{path, &issues};
   std::shared_ptr<const toml::table> doc = schema::parse_file(ctx);
   issues.throw_if_any();
@@ -403,4 +403,4 @@ std::string markdown() {
 }
 }  // namespace scene_schema
 
-}  // namespace tandem::apps
+}  // namespace tandem::scene

@@ -13,7 +13,7 @@
 #include "control/task_plan.hpp"
 #include "sim/scene.hpp"
 
-namespace tandem::apps {
+namespace tandem::scene {
 
 struct SceneFile {
   std::string file;
@@ -35,4 +35,4 @@ namespace scene_schema {
 [[nodiscard]] std::string markdown();
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::scene

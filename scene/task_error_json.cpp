@@ -2,7 +2,7 @@
 
 #include <numbers>
 
-namespace tandem::apps {
+namespace tandem::scene {
 
 void put_task_errors(const control::TaskErrorStats& s, nlohmann::json& j) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -16,4 +16,4 @@ void put_task_errors(const control::TaskErrorStats& s, nlohmann::json& j) {
   j["mean_force_N"] = s.mean_force_N();
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::scene

@@ -7,10 +7,10 @@
 
 #include "control/task_error.hpp"
 
-namespace tandem::apps {
+namespace tandem::scene {
 
 /// Adds rms/max_pos_mm, rms/max_ang_deg, force_samples, rms/max_force_err_N
 /// and mean_force_N to `j`; the caller names the sample count.
 void put_task_errors(const control::TaskErrorStats& s, nlohmann::json& j);
 
-}  // namespace tandem::apps
+}  // namespace tandem::scene

@@ -1,6 +1,6 @@
 #include "schema/config_error.hpp"
 
-namespace tandem::apps {
+namespace tandem::schema {
 
 std::string ConfigIssue::format() const {
   // Appends only: GCC 12 at -O3 reports a false -Wrestrict on
@@ -27,4 +27,4 @@ void ConfigIssues::throw_if_any() const {
   if (!issues_.empty()) throw ConfigError(report());
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::schema

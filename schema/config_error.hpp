@@ -10,7 +10,7 @@
 
 #include "error/error.hpp"
 
-namespace tandem::apps {
+namespace tandem::schema {
 
 /// Base of the configuration error hierarchy: what() is the full report.
 class ConfigError : public Error {
@@ -51,4 +51,4 @@ class ConfigIssues {
   std::vector<ConfigIssue> issues_;
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::schema

@@ -2,7 +2,7 @@
 
 #include <utility>
 
-namespace tandem::apps::schema {
+namespace tandem::schema {
 
 void merge_under(toml::table& doc, toml::table& base) {
   for (auto&& [key, node] : base) {
@@ -15,4 +15,4 @@ void merge_under(toml::table& doc, toml::table& base) {
   }
 }
 
-}  // namespace tandem::apps::schema
+}  // namespace tandem::schema

@@ -4,7 +4,7 @@
 // types"). Configuration time only.
 #include <toml++/toml.h>
 
-namespace tandem::apps::schema {
+namespace tandem::schema {
 
 /// Adds `base` under `doc`: a key of `base` that `doc` lacks is moved into
 /// `doc`; a key both hold as tables is merged the same way, key by key; any
@@ -14,4 +14,4 @@ namespace tandem::apps::schema {
 /// emptied nodes.
 void merge_under(toml::table& doc, toml::table& base);
 
-}  // namespace tandem::apps::schema
+}  // namespace tandem::schema

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-namespace tandem::apps {
+namespace tandem::schema {
 
 std::vector<double> parse_doubles(std::string_view text, std::string_view option, std::size_t expected_len) {
   std::vector<double> out;
@@ -34,4 +34,4 @@ std::vector<double> parse_doubles(std::string_view text, std::string_view option
   return out;
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::schema

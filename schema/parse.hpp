@@ -9,7 +9,7 @@
 
 #include "error/error.hpp"
 
-namespace tandem::apps {
+namespace tandem::schema {
 
 class UsageError : public Error {
  public:
@@ -22,4 +22,4 @@ class UsageError : public Error {
 [[nodiscard]] std::vector<double> parse_doubles(std::string_view text, std::string_view option,
                                                 std::size_t expected_len = 0);
 
-}  // namespace tandem::apps
+}  // namespace tandem::schema

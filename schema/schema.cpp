@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace tandem::apps::schema {
+namespace tandem::schema {
 namespace {
 
 std::string num(double v) {
@@ -340,4 +340,4 @@ std::string markdown_table(std::string_view prefix, std::span<const FieldSpec> f
   return s;
 }
 
-}  // namespace tandem::apps::schema
+}  // namespace tandem::schema

@@ -23,7 +23,7 @@
 
 #include "schema/config_error.hpp"
 
-namespace tandem::apps::schema {
+namespace tandem::schema {
 
 enum class Type {
   kInt,     ///< TOML integer
@@ -131,4 +131,4 @@ void check_table(const toml::table* table, std::string_view prefix, std::span<co
 /// so the documentation is generated from the one declaration.
 [[nodiscard]] std::string markdown_table(std::string_view prefix, std::span<const FieldSpec> fields);
 
-}  // namespace tandem::apps::schema
+}  // namespace tandem::schema

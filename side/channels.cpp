@@ -3,7 +3,7 @@
 #include <cctype>
 #include <cstdlib>
 
-namespace tandem::apps {
+namespace tandem::side {
 
 std::string channel(std::string_view vehicle, std::string_view suffix) {
   std::string out = "TANDEM_";
@@ -20,4 +20,4 @@ std::string default_gains_key_path(std::string_view vehicle) {
   return std::string(home != nullptr ? home : ".") + "/.config/tandem/keys/" + std::string(vehicle) + ".key";
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::side

@@ -3,7 +3,7 @@
 #include <string>
 #include <string_view>
 
-namespace tandem::apps {
+namespace tandem::side {
 
 /// Loopback multicast, nothing leaves the host (ttl=0); tests and the demo.
 inline constexpr std::string_view kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
@@ -19,4 +19,4 @@ inline constexpr std::string_view kTeamTaskChannel = "TANDEM_TEAM_TASK";
 /// $HOME/.config/tandem/keys/<vehicle>.key.
 [[nodiscard]] std::string default_gains_key_path(std::string_view vehicle);
 
-}  // namespace tandem::apps
+}  // namespace tandem::side

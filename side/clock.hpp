@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstdint>
 
-namespace tandem::apps {
+namespace tandem::side {
 
 [[nodiscard]] inline std::int64_t realtime_us() noexcept {
   return std::chrono::duration_cast<std::chrono::microseconds>(
@@ -18,4 +18,4 @@ namespace tandem::apps {
       .count();
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::side

@@ -9,7 +9,7 @@
 #include "tandem/lcmt_state.hpp"
 #include "tandem/lcmt_timing.hpp"
 
-namespace tandem::apps {
+namespace tandem::side {
 
 class RtLink {
  public:
@@ -27,11 +27,11 @@ class RtLink {
   virtual void fill_timing(tandem::lcmt_timing& out) = 0;
 
   /// The gain set tandem-rt started with or last adopted, and its version.
-  [[nodiscard]] virtual GainValues running_gains(std::int64_t& version) = 0;
+  [[nodiscard]] virtual gains::GainValues running_gains(std::int64_t& version) = 0;
 
   /// Hands a validated gain set to the RT thread, which adopts it at a cycle
   /// boundary and echoes the returned version in lcmt_state.gains_version.
-  [[nodiscard]] virtual std::int64_t write_gains(const GainValues& gains) = 0;
+  [[nodiscard]] virtual std::int64_t write_gains(const gains::GainValues& gains) = 0;
 
   /// The cycle tandem-rt is in now (not the latest sample read): what a
   /// request's arrival is measured against. -1 if unknown.
@@ -41,4 +41,4 @@ class RtLink {
   [[nodiscard]] virtual bool rt_alive() = 0;
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::side

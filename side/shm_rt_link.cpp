@@ -7,7 +7,7 @@
 #include "rt/histogram.hpp"
 #include "rt/phase_stats.hpp"
 
-namespace tandem::apps {
+namespace tandem::side {
 
 namespace {
 template <std::size_t N>
@@ -16,7 +16,7 @@ void copy(const std::array<double, N>& from, double (&to)[N]) {
 }
 }  // namespace
 
-ShmRtLink::ShmRtLink(const std::string& vehicle, const GainValues& file_gains)
+ShmRtLink::ShmRtLink(const std::string& vehicle, const gains::GainValues& file_gains)
     : tele_shm_(rt::ShmRegion::attach(shm::telemetry_shm_name(vehicle), shm::kTelemetryLayout)),
       gains_shm_(rt::ShmRegion::attach(shm::gains_shm_name(vehicle), shm::kGainsLayout)),
       tele_(tele_shm_.as<shm::TelemetryRegion>()),
@@ -79,7 +79,7 @@ void ShmRtLink::fill_timing(tandem::lcmt_timing& out) {
   out.rt_locks = static_cast<std::int64_t>(st.rt_locks.load(std::memory_order_relaxed));
 }
 
-GainValues ShmRtLink::running_gains(std::int64_t& version) {
+gains::GainValues ShmRtLink::running_gains(std::int64_t& version) {
   if (gains_->mailbox.version() == 0) {
     version = 0;
     return file_gains_;
@@ -100,7 +100,7 @@ GainValues ShmRtLink::running_gains(std::int64_t& version) {
   throw rt::ShmError(rt::ShmErrorKind::kSystem, "shm gains mailbox: no consistent read in 100 ms");
 }
 
-std::int64_t ShmRtLink::write_gains(const GainValues& gains) {
+std::int64_t ShmRtLink::write_gains(const gains::GainValues& gains) {
   shm::GainsMessage msg;
   msg.request_seq = ++request_seq_;
   msg.values = gains;
@@ -117,7 +117,8 @@ bool ShmRtLink::rt_alive() {
   return tele_shm_.writer_alive() && tele_->status.running.load(std::memory_order_acquire) == 1;
 }
 
-std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const GainValues& file_gains, double wait_s) {
+std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const gains::GainValues& file_gains,
+                                  double wait_s) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto deadline = t0 + std::chrono::duration<double>(wait_s);
   while (true) {
@@ -138,4 +139,4 @@ std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const GainValues& 
   }
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::side

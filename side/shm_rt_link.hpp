@@ -11,19 +11,19 @@
 #include "rt/shm_region.hpp"
 #include "side/rt_link.hpp"
 
-namespace tandem::apps {
+namespace tandem::side {
 
 class ShmRtLink final : public RtLink {
  public:
   /// Attaches to both regions of `vehicle`. `file_gains` are the vehicle
   /// file's gains, which tandem-rt runs until the mailbox is first written.
   /// @throws rt::ShmError (not found, layout mismatch, stale).
-  ShmRtLink(const std::string& vehicle, const GainValues& file_gains);
+  ShmRtLink(const std::string& vehicle, const gains::GainValues& file_gains);
 
   bool pop_state(tandem::lcmt_state& out) override;
   void fill_timing(tandem::lcmt_timing& out) override;
-  GainValues running_gains(std::int64_t& version) override;
-  std::int64_t write_gains(const GainValues& gains) override;
+  gains::GainValues running_gains(std::int64_t& version) override;
+  std::int64_t write_gains(const gains::GainValues& gains) override;
   std::int64_t current_cycle() override;
   bool rt_alive() override;
 
@@ -32,14 +32,14 @@ class ShmRtLink final : public RtLink {
   rt::ShmRegion gains_shm_;
   shm::TelemetryRegion* tele_;
   shm::GainsRegion* gains_;
-  GainValues file_gains_;
+  gains::GainValues file_gains_;
   std::uint64_t request_seq_ = 0;
 };
 
 /// Attaches to tandem-rt of `vehicle`, retrying for up to `wait_s` while the
 /// regions do not exist yet or are not initialised.
 /// @throws rt::ShmError when the wait ends, or at once on a layout mismatch.
-[[nodiscard]] std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const GainValues& file_gains,
-                                                double wait_s);
+[[nodiscard]] std::unique_ptr<RtLink> attach_rt(const std::string& vehicle,
+                                                const gains::GainValues& file_gains, double wait_s);
 
-}  // namespace tandem::apps
+}  // namespace tandem::side

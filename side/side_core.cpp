@@ -7,9 +7,9 @@
 #include "side/channels.hpp"
 #include "tandem/lcmt_fault.hpp"
 
-namespace tandem::apps {
+namespace tandem::side {
 
-SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, GainsGate gate)
+SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGate gate)
     : config_(std::move(config)),
       rt_(rt),
       lcm_(lcm),
@@ -46,8 +46,8 @@ void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
   while (!pending_.empty() && mono_us > pending_.front().deadline_mono_us) {
     PendingAck& p = pending_.front();
     p.ack.accepted = false;
-    p.ack.reason_code = static_cast<std::int16_t>(GainsReason::kNotApplied);
-    p.ack.reason = std::string(reason_name(GainsReason::kNotApplied));
+    p.ack.reason_code = static_cast<std::int16_t>(gains::GainsReason::kNotApplied);
+    p.ack.reason = std::string(gains::reason_name(gains::GainsReason::kNotApplied));
     p.ack.detail = "validated and handed to tandem-rt, but not seen running within " +
                    std::to_string(config_.ack_timeout_us / 1000) +
                    " ms; it is still in the mailbox and may be adopted later";
@@ -62,24 +62,26 @@ void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
 }
 
 void SideCore::on_gains(const void* data, std::size_t size, std::int64_t now_us, std::int64_t mono_us) {
-  const DecodedRequest d = decode_gains_request(data, size, gate_.config().limits);
-  GainsVerdict v;
+  const gains::DecodedRequest d = gains::decode_gains_request(data, size, gate_.config().limits);
+  gains::GainsVerdict v;
   std::int64_t seq = 0;
-  if (d.reason != GainsReason::kOk) {
-    v = GainsVerdict{d.reason, "", d.detail, running_};
+  if (d.reason != gains::GainsReason::kOk) {
+    v = gains::GainsVerdict{d.reason, "", d.detail, running_};
   } else {
     seq = d.request.seq;
-    if (d.request.op == static_cast<std::int8_t>(GainsOp::kSet) && !rt_.rt_alive()) {
-      v = GainsVerdict{GainsReason::kNoRt, "", "tandem-rt is not running; nothing changed", running_};
+    if (d.request.op == static_cast<std::int8_t>(gains::GainsOp::kSet) && !rt_.rt_alive()) {
+      v = gains::GainsVerdict{gains::GainsReason::kNoRt, "", "tandem-rt is not running; nothing changed",
+                              running_};
     } else {
       v = gate_.check(d.request, now_us, running_, moving_);
     }
   }
-  tandem::lcmt_gains_ack ack = make_ack(gate_, seq, v, v.ok() ? v.next : running_);
+  tandem::lcmt_gains_ack ack = gains::make_ack(gate_, seq, v, v.ok() ? v.next : running_);
   const std::int64_t rt_cycle = rt_.current_cycle();
   ack.cycle_received = rt_cycle >= 0 ? rt_cycle : last_cycle_;
   count_verdict(v.reason);
-  const bool is_set = d.reason == GainsReason::kOk && d.request.op == static_cast<std::int8_t>(GainsOp::kSet);
+  const bool is_set =
+      d.reason == gains::GainsReason::kOk && d.request.op == static_cast<std::int8_t>(gains::GainsOp::kSet);
   if (!v.ok() || !is_set) {
     ack.gains_version = seen_version_;
     if (v.ok()) {
@@ -94,13 +96,13 @@ void SideCore::on_gains(const void* data, std::size_t size, std::int64_t now_us,
   pending_.push_back(PendingAck{std::move(ack), running_version_, mono_us + config_.ack_timeout_us});
 }
 
-void SideCore::count_verdict(GainsReason r) {
-  if (r == GainsReason::kOk) {
+void SideCore::count_verdict(gains::GainsReason r) {
+  if (r == gains::GainsReason::kOk) {
     ++counters_.gains_accepted;
     return;
   }
   ++counters_.gains_rejected;
-  if (is_auth_failure(r)) {
+  if (gains::is_auth_failure(r)) {
     ++counters_.gains_auth_failed;
   }
 }
@@ -162,4 +164,4 @@ void SideCore::publish_timing(std::int64_t now_us) {
   }
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::side

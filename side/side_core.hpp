@@ -17,7 +17,7 @@
 #include "tandem/lcmt_state.hpp"
 #include "tandem/lcmt_timing.hpp"
 
-namespace tandem::apps {
+namespace tandem::side {
 
 struct SideConfig {
   std::string vehicle;
@@ -43,7 +43,7 @@ struct SideCounters {
 
 class SideCore {
  public:
-  SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, GainsGate gate);
+  SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGate gate);
 
   /// Drains every waiting sample, publishes, resolves pending acks and sends
   /// TIMING when due. `now_us` is CLOCK_REALTIME, `mono_us` CLOCK_MONOTONIC.
@@ -68,15 +68,15 @@ class SideCore {
   void publish_faults(const tandem::lcmt_state& s, std::int64_t now_us);
   void publish_timing(std::int64_t now_us);
   void send_ack(tandem::lcmt_gains_ack& ack, std::int64_t now_us);
-  void count_verdict(GainsReason r);
+  void count_verdict(gains::GainsReason r);
 
   SideConfig config_;
   RtLink& rt_;
   lcm::LCM& lcm_;
-  GainsGate gate_;
+  gains::GainsGate gate_;
   std::string ch_state_, ch_timing_, ch_fault_, ch_ack_;
 
-  GainValues running_{};  // the gain set last handed to (or reported by) tandem-rt
+  gains::GainValues running_{};  // the gain set last handed to (or reported by) tandem-rt
   std::int64_t running_version_ = 0;
   std::int64_t seen_version_ = 0;  // gains_version in the latest sample
   std::int64_t last_cycle_ = -1;
@@ -91,4 +91,4 @@ class SideCore {
   tandem::lcmt_state sample_{};
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::side

@@ -6,7 +6,7 @@
 
 #include "schema/merge.hpp"
 
-namespace tandem::apps {
+namespace tandem::vehicle {
 namespace {
 
 constexpr const char* kWhere = "a robot-type file, relative to the vehicle file's folder";
@@ -71,4 +71,4 @@ std::shared_ptr<toml::table> load_vehicle_document(const schema::Context& ctx) {
   return doc;
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::vehicle

@@ -9,7 +9,7 @@
 
 #include "schema/schema.hpp"
 
-namespace tandem::apps {
+namespace tandem::vehicle {
 
 /// Parses the vehicle file `ctx.file` and, if it names a robot type, merges
 /// that file under it (schema::merge_under: the vehicle's keys win). Every
@@ -21,4 +21,4 @@ namespace tandem::apps {
 /// to `ctx.issues` and the merged document is returned.
 [[nodiscard]] std::shared_ptr<toml::table> load_vehicle_document(const schema::Context& ctx);
 
-}  // namespace tandem::apps
+}  // namespace tandem::vehicle

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <map>
 
-namespace tandem::apps {
+namespace tandem::vehicle {
 namespace {
 
 using drivers::NodeKind;
@@ -12,7 +12,7 @@ using schema::FieldSpec;
 using schema::Type;
 using schema::Values;
 
-const std::vector<FieldSpec> kBusFields{
+const std::vector<schema::FieldSpec> kBusFields{
     {.key = "interface",
      .type = Type::kString,
      .description = "SocketCAN interface (\"can0\") or simulated bus (\"sim:<name>\")"},
@@ -46,7 +46,7 @@ const std::vector<FieldSpec> kBusFields{
 };
 constexpr std::string_view kBusExtra[] = {"nodes"};
 
-const std::vector<FieldSpec> kPdoFields{
+const std::vector<schema::FieldSpec> kPdoFields{
     {.key = "cob_id", .type = Type::kInt, .min = 1, .max = 0x7FF, .description = "COB-ID of the PDO"},
     {.key = "fd",
      .type = Type::kBool,
@@ -55,15 +55,15 @@ const std::vector<FieldSpec> kPdoFields{
 };
 constexpr std::string_view kPdoExtra[] = {"map"};
 
-FieldSpec type_field() {
+schema::FieldSpec type_field() {
   return {.key = "type",
           .type = Type::kEnum,
           .description = "node kind",
           .choices = {"cia402_cst", "base_drive", "ft_sensor"}};
 }
 
-std::vector<FieldSpec> drive_fields(bool arm) {
-  std::vector<FieldSpec> f{
+std::vector<schema::FieldSpec> drive_fields(bool arm) {
+  std::vector<schema::FieldSpec> f{
       type_field(),
       {.key = "node_id", .type = Type::kInt, .min = 1, .max = 127, .description = "CANopen node id"},
       {.key = "heartbeat_ms",
@@ -121,7 +121,7 @@ std::vector<FieldSpec> drive_fields(bool arm) {
 }
 constexpr std::string_view kDriveExtra[] = {"rpdo", "tpdo"};
 
-const std::vector<FieldSpec> kFtFields{
+const std::vector<schema::FieldSpec> kFtFields{
     type_field(),
     {.key = "cob_id_a",
      .type = Type::kInt,
@@ -205,7 +205,7 @@ class Lines {
 
 struct Parser {
   const std::string& file;
-  ConfigIssues& issues;
+  schema::ConfigIssues& issues;
   schema::Context ctx{file, &issues};
   Lines lines{ctx};
 
@@ -314,8 +314,8 @@ struct Parser {
       return n;
     }
     const bool arm = n.kind == NodeKind::kCia402Cst;
-    static const std::vector<FieldSpec> kArm = drive_fields(true);
-    static const std::vector<FieldSpec> kBase = drive_fields(false);
+    static const std::vector<schema::FieldSpec> kArm = drive_fields(true);
+    static const std::vector<schema::FieldSpec> kBase = drive_fields(false);
     schema::check_table(t, p, arm ? kArm : kBase, ctx, v, kDriveExtra);
     n.node_id = static_cast<std::uint8_t>(v.integer(p + ".node_id"));
     n.heartbeat_period_ms = static_cast<std::uint32_t>(v.integer(p + ".heartbeat_ms"));
@@ -408,7 +408,7 @@ const toml::table* section(const toml::table& doc, std::string_view name, Parser
 
 drivers::BusLayout parse_vehicle_can(const toml::table& doc, const std::string& file, double cycle_hz,
                                      int arm_joints) {
-  ConfigIssues issues;
+  schema::ConfigIssues issues;
   Parser ps{file, issues};
   drivers::BusLayout layout;
   layout.cycle_hz = cycle_hz;
@@ -430,11 +430,11 @@ drivers::BusLayout parse_vehicle_can(const toml::table& doc, const std::string& 
 }
 
 drivers::BusLayout load_vehicle_can(const VehicleConfig& vehicle) {
-  if (!vehicle.doc) throw ConfigError(vehicle.file + ": no parsed document");
+  if (!vehicle.doc) throw schema::ConfigError(vehicle.file + ": no parsed document");
   drivers::BusLayout layout =
       parse_vehicle_can(*vehicle.doc, vehicle.file, 1e9 / static_cast<double>(vehicle.rt.period_ns),
                         static_cast<int>(vehicle.n_joints - kBaseJoints));
-  ConfigIssues issues;
+  schema::ConfigIssues issues;
   const schema::Context ctx{vehicle.file, &issues};
   for (const drivers::LayoutIssue& i : drivers::validate_drive_set(layout)) {
     const toml::node* at = vehicle.doc->at_path(i.field).node();
@@ -450,7 +450,7 @@ void require_bus_load_within_limits(const drivers::BusLayout& layout, const std:
   if (drivers::all_within_limits(loads)) return;
   std::string msg = file + ": buses: worst-case bus load above the limit, refusing to start\n";
   msg += drivers::format_load_table(loads);
-  throw ConfigError(msg);
+  throw schema::ConfigError(msg);
 }
 
 namespace vehicle_can_schema {
@@ -480,4 +480,4 @@ void set_instance_name(VehicleConfig& vehicle, drivers::BusLayout& layout, const
   }
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::vehicle

@@ -24,7 +24,7 @@
 #include "drivers/motor/cst_drive.hpp"
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps {
+namespace tandem::vehicle {
 
 /// Parses and checks [buses]/[nodes] of `doc` (the layout is validated with
 /// drivers::validate_layout too). `cycle_hz` is the control rate,
@@ -53,4 +53,4 @@ namespace vehicle_can_schema {
 [[nodiscard]] std::string markdown();
 }  // namespace vehicle_can_schema
 
-}  // namespace tandem::apps
+}  // namespace tandem::vehicle

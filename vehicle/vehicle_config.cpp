@@ -7,7 +7,7 @@
 
 #include "vehicle/robot_type.hpp"
 
-namespace tandem::apps {
+namespace tandem::vehicle {
 namespace {
 
 using schema::Values;
@@ -116,7 +116,7 @@ void check_cross_fields(const Values& v, const schema::Context& ctx, const std::
 }  // namespace
 
 VehicleConfig load_vehicle(const std::string& path) {
-  ConfigIssues issues;
+  schema::ConfigIssues issues;
   const schema::Context ctx{path, &issues};
   std::shared_ptr<const toml::table> doc = load_vehicle_document(ctx);
   if (doc == nullptr) issues.throw_if_any();
@@ -173,8 +173,8 @@ VehicleConfig load_vehicle(const std::string& path) {
                                                                        : SafeState::kZeroTorqueBrakes;
   c.limits.safe_damping_Nms_rad = v.real("limits.safe_damping_Nms_rad");
 
-  for (std::size_t i = 0; i < kNumGains; ++i) {
-    c.gains[i] = v.real("gains." + std::string(kGainFields[i].name));
+  for (std::size_t i = 0; i < gains::kNumGains; ++i) {
+    c.gains[i] = v.real("gains." + std::string(gains::kGainFields[i].name));
   }
 
   c.lcm.url = v.text("lcm.url");
@@ -191,8 +191,9 @@ bool valid_vehicle_name(std::string_view name) noexcept {
 
 void set_instance_name(VehicleConfig& vehicle, const std::string& name) {
   if (!valid_vehicle_name(name))
-    throw ConfigError("--name: invalid vehicle name \"" + name + "\" (allowed: [a-z0-9_]+, not empty)");
+    throw schema::ConfigError("--name: invalid vehicle name \"" + name +
+                              "\" (allowed: [a-z0-9_]+, not empty)");
   vehicle.name = name;
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::vehicle

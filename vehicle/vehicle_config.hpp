@@ -18,7 +18,7 @@
 #include "gains/table.hpp"
 #include "schema/schema.hpp"
 
-namespace tandem::apps {
+namespace tandem::vehicle {
 
 /// Generalized coordinates of a vehicle: x_b, y_b, theta_b, then the arm's
 /// joints (THEORY 1.4). A vehicle file's per-joint arrays say how many it
@@ -84,7 +84,7 @@ struct VehicleConfig {
   RtSettings rt;
   RobotSettings robot;
   Limits limits;
-  GainValues gains{};  ///< initial gains, indexed like kGainFields
+  gains::GainValues gains{};  ///< initial gains, indexed like gains::kGainFields
   LcmSettings lcm;
   /// The merged document (vehicle file on its robot type), each node with its
   /// source file and position, for the [buses]/[nodes] loader.
@@ -119,4 +119,4 @@ namespace vehicle_schema {
 /// @throws ConfigError for an invalid name.
 void set_instance_name(VehicleConfig& vehicle, const std::string& name);
 
-}  // namespace tandem::apps
+}  // namespace tandem::vehicle

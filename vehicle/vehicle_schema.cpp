@@ -6,7 +6,7 @@
 
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps::vehicle_schema {
+namespace tandem::vehicle::vehicle_schema {
 namespace {
 
 using schema::FieldSpec;
@@ -14,7 +14,7 @@ using schema::Type;
 
 constexpr std::array<double, 3> kZero3{0.0, 0.0, 0.0};
 
-const std::vector<FieldSpec> kTop{
+const std::vector<schema::FieldSpec> kTop{
     {.key = "name",
      .type = Type::kString,
      .description = "vehicle name, [a-z0-9_]+; names the shm regions and LCM channels"},
@@ -25,7 +25,7 @@ const std::vector<FieldSpec> kTop{
                     "\"\" = none (see Robot types)"},
 };
 
-const std::vector<FieldSpec> kRt{
+const std::vector<schema::FieldSpec> kRt{
     {.key = "core",
      .type = Type::kInt,
      .def = std::int64_t{1},
@@ -74,7 +74,7 @@ const std::vector<FieldSpec> kRt{
      .description = "value held on /dev/cpu_dma_latency while running; -1 = do not hold"},
 };
 
-const std::vector<FieldSpec> kRobot{
+const std::vector<schema::FieldSpec> kRobot{
     {.key = "urdf",
      .type = Type::kString,
      .description = "robot URDF, relative to the folder of the file that sets it (robot type or vehicle)"},
@@ -135,7 +135,7 @@ const std::vector<FieldSpec> kRobot{
      .length = 3},
 };
 
-const std::vector<FieldSpec> kLimits{
+const std::vector<schema::FieldSpec> kLimits{
     {
         .key = "q_min",
         .type = Type::kFloats,
@@ -196,23 +196,23 @@ const std::vector<FieldSpec> kLimits{
      .description = "joint damping of the joint_damping safe state"},
 };
 
-std::vector<FieldSpec> make_gain_fields() {
-  std::vector<FieldSpec> v;
-  for (const GainField& g : kGainFields) {
-    v.push_back(FieldSpec{.key = g.name,
-                          .type = Type::kFloat,
-                          .unit = g.unit,
-                          .def = g.default_value,
-                          .min = g.min,
-                          .max = g.max,
-                          .description = g.description,
-                          .live = g.may_change_while_moving});
+std::vector<schema::FieldSpec> make_gain_fields() {
+  std::vector<schema::FieldSpec> v;
+  for (const gains::GainField& g : gains::kGainFields) {
+    v.push_back(schema::FieldSpec{.key = g.name,
+                                  .type = Type::kFloat,
+                                  .unit = g.unit,
+                                  .def = g.default_value,
+                                  .min = g.min,
+                                  .max = g.max,
+                                  .description = g.description,
+                                  .live = g.may_change_while_moving});
   }
   return v;
 }
-const std::vector<FieldSpec> kGains = make_gain_fields();
+const std::vector<schema::FieldSpec> kGains = make_gain_fields();
 
-const std::vector<FieldSpec> kLcm{
+const std::vector<schema::FieldSpec> kLcm{
     {.key = "url",
      .type = Type::kString,
      .def = std::string_view("udpm://239.255.76.67:7667?ttl=0"),
@@ -227,22 +227,22 @@ const std::vector<FieldSpec> kLcm{
 
 }  // namespace
 
-std::span<const FieldSpec> top() {
+std::span<const schema::FieldSpec> top() {
   return kTop;
 }
-std::span<const FieldSpec> rt() {
+std::span<const schema::FieldSpec> rt() {
   return kRt;
 }
-std::span<const FieldSpec> robot() {
+std::span<const schema::FieldSpec> robot() {
   return kRobot;
 }
-std::span<const FieldSpec> limits() {
+std::span<const schema::FieldSpec> limits() {
   return kLimits;
 }
-std::span<const FieldSpec> gains() {
+std::span<const schema::FieldSpec> gains() {
   return kGains;
 }
-std::span<const FieldSpec> lcm() {
+std::span<const schema::FieldSpec> lcm() {
   return kLcm;
 }
 
@@ -257,4 +257,4 @@ std::string markdown() {
   return s;
 }
 
-}  // namespace tandem::apps::vehicle_schema
+}  // namespace tandem::vehicle::vehicle_schema

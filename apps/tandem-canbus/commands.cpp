@@ -47,9 +47,9 @@ std::uint32_t parse_id(const std::string& text, const char* option) {
 int cmd_load(const std::string& vehicle_file) {
   drivers::BusLayout layout;
   try {
-    const VehicleConfig v = load_vehicle(vehicle_file);
-    layout = load_vehicle_can(v);
-  } catch (const ConfigError& e) {
+    const vehicle::VehicleConfig v = vehicle::load_vehicle(vehicle_file);
+    layout = vehicle::load_vehicle_can(v);
+  } catch (const schema::ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
   }

@@ -16,7 +16,7 @@
 
 namespace {
 
-using tandem::apps::UsageError;
+using tandem::schema::UsageError;
 namespace dyn = tandem::dynamics;
 
 /// THEORY.md 8.3 reflected rotor inertias J_m G² of PUMA joints 1..6 (kg m²),
@@ -65,10 +65,10 @@ int run(int argc, char** argv) {
     std::cout << app.help();
     return 0;
   } catch (const CLI::ParseError& e) {
-    throw UsageError(e.what());
+    throw tandem::schema::UsageError(e.what());
   }
   if (task_s != "pose" && task_s != "position")
-    throw UsageError("--task: '" + task_s + "' (allowed: pose, position)");
+    throw tandem::schema::UsageError("--task: '" + task_s + "' (allowed: pose, position)");
   const bool pose = task_s == "pose";
 
   const dyn::Model probe = dyn::load_urdf_model(urdf);
@@ -79,42 +79,43 @@ int run(int argc, char** argv) {
   if (armature_s.empty()) {
     opt.armature = default_armature(probe);
   } else {
-    opt.armature = tandem::apps::parse_doubles(armature_s, "--armature");
+    opt.armature = tandem::schema::parse_doubles(armature_s, "--armature");
     if (opt.armature.size() == 1) opt.armature.assign(n, opt.armature[0]);
     if (opt.armature.size() != n) {
-      throw UsageError("--armature: " + std::to_string(opt.armature.size()) + " values (expected 1 or " +
-                       std::to_string(n) + ")");
+      throw tandem::schema::UsageError("--armature: " + std::to_string(opt.armature.size()) +
+                                       " values (expected 1 or " + std::to_string(n) + ")");
     }
   }
   const dyn::Model model = dyn::load_urdf_model(urdf, opt);
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
-  if (!offset_s.empty()) offset = to_vec(tandem::apps::parse_doubles(offset_s, "--offset", 3));
+  if (!offset_s.empty()) offset = to_vec(tandem::schema::parse_doubles(offset_s, "--offset", 3));
   const dyn::OpFrame frame = model.frame(frame_link, offset);
   if (frame.body < 0)
-    throw UsageError("--frame: link '" + frame_link + "' is fixed to the world (no Jacobian)");
-  const Eigen::VectorXd q = to_vec(tandem::apps::parse_doubles(q_s, "--q", n));
-  const Eigen::VectorXd qd = to_vec(tandem::apps::parse_doubles(qd_s, "--qd", n));
-  const Eigen::VectorXd qdd =
-      qdd_s.empty() ? Eigen::VectorXd::Zero(model.n) : to_vec(tandem::apps::parse_doubles(qdd_s, "--qdd", n));
+    throw tandem::schema::UsageError("--frame: link '" + frame_link +
+                                     "' is fixed to the world (no Jacobian)");
+  const Eigen::VectorXd q = to_vec(tandem::schema::parse_doubles(q_s, "--q", n));
+  const Eigen::VectorXd qd = to_vec(tandem::schema::parse_doubles(qd_s, "--qd", n));
+  const Eigen::VectorXd qdd = qdd_s.empty() ? Eigen::VectorXd::Zero(model.n)
+                                            : to_vec(tandem::schema::parse_doubles(qdd_s, "--qdd", n));
   const std::size_t m = pose ? 6 : 3;
   Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m));
   if (w_s.empty()) {
     w[static_cast<Eigen::Index>(m) - 3] = 1.0;
   } else {
-    w = to_vec(tandem::apps::parse_doubles(w_s, "--w", m));
-    if (w.norm() == 0.0) throw UsageError("--w: the direction is zero");
+    w = to_vec(tandem::schema::parse_doubles(w_s, "--w", m));
+    if (w.norm() == 0.0) throw tandem::schema::UsageError("--w: the direction is zero");
   }
   int first_arm = -1;
   if (!arm_from.empty()) {
     first_arm = model.joint_index(arm_from);
-    if (first_arm < 0) throw UsageError("--arm-from: no joint '" + arm_from + "'");
+    if (first_arm < 0) throw tandem::schema::UsageError("--arm-from: no joint '" + arm_from + "'");
   } else {
     first_arm = model.joint_index("joint1");
   }
 
   dyn::Workspace ws(model);
   auto require = [](dyn::Status s, const char* what) {
-    if (s != dyn::Status::kOk) throw UsageError(std::string(what) + ": " + dyn::to_string(s));
+    if (s != dyn::Status::kOk) throw tandem::schema::UsageError(std::string(what) + ": " + dyn::to_string(s));
   };
   require(dyn::rnea(model, ws, q, qd, qdd), "rnea");
   const Eigen::VectorXd tau = ws.tau;

@@ -27,17 +27,18 @@
 
 namespace {
 
-using namespace tandem::apps;
+using namespace tandem;
 
 constexpr int kExitRejected = 2;
 constexpr int kExitTimeout = 3;
 
-void parse_assignment(const std::string& text, GainsRequest& req) {
+void parse_assignment(const std::string& text, gains::GainsRequest& req) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw UsageError("expected name=value, got '" + text + "'");
+    throw schema::UsageError("expected name=value, got '" + text + "'");
   }
-  const std::vector<double> v = parse_doubles(std::string_view(text).substr(eq + 1), text.substr(0, eq), 1);
+  const std::vector<double> v =
+      schema::parse_doubles(std::string_view(text).substr(eq + 1), text.substr(0, eq), 1);
   req.names.push_back(text.substr(0, eq));
   req.values.push_back(v[0]);
 }
@@ -54,14 +55,14 @@ struct AckWaiter {
 
 void print_gains(const tandem::lcmt_gains_ack& a) {
   for (std::size_t i = 0; i < a.name.size() && i < a.value.size(); ++i) {
-    const auto idx = find_gain(a.name[i]);
+    const auto idx = gains::find_gain(a.name[i]);
     std::printf("  %-22s = %-12.6g %s\n", a.name[i].c_str(), a.value[i],
-                idx ? std::string(kGainFields[*idx].unit).c_str() : "");
+                idx ? std::string(gains::kGainFields[*idx].unit).c_str() : "");
   }
 }
 
-int exchange(const std::string& url, const std::string& vehicle, const GainsRequest& req, int timeout_ms,
-             bool is_get) {
+int exchange(const std::string& url, const std::string& vehicle, const gains::GainsRequest& req,
+             int timeout_ms, bool is_get) {
   lcm::LCM lc(url);
   if (!lc.good()) {
     std::fprintf(stderr, "tandem-gains: cannot open LCM at %s (no multicast route? see docs/lcm.md)\n",
@@ -70,9 +71,9 @@ int exchange(const std::string& url, const std::string& vehicle, const GainsRequ
   }
   AckWaiter w;
   w.seq = req.seq;
-  lc.subscribe(channel(vehicle, "GAINS_ACK"), &AckWaiter::on, &w);
-  const tandem::lcmt_gains msg = to_lcm(req);
-  if (lc.publish(channel(vehicle, "GAINS"), &msg) != 0) {
+  lc.subscribe(side::channel(vehicle, "GAINS_ACK"), &AckWaiter::on, &w);
+  const tandem::lcmt_gains msg = gains::to_lcm(req);
+  if (lc.publish(side::channel(vehicle, "GAINS"), &msg) != 0) {
     std::fprintf(stderr, "tandem-gains: publish failed\n");
     return 1;
   }
@@ -132,7 +133,7 @@ int main(int argc, char** argv) {
   }
   for (CLI::App* sub : {get, set}) {
     sub->add_option("--lcm-url", url,
-                    "LCM URL (default: the vehicle file's, else " + std::string(kDefaultLcmUrl) + ")");
+                    "LCM URL (default: the vehicle file's, else " + std::string(side::kDefaultLcmUrl) + ")");
     sub->add_option("--timeout-ms", timeout_ms, "how long to wait for the ack")->capture_default_str();
   }
   set->add_flag("--unsigned", unsigned_req, "send without a MAC (accepted only by a lab-bench vehicle)");
@@ -145,43 +146,43 @@ int main(int argc, char** argv) {
 
   try {
     if (!vehicle_file.empty()) {
-      const VehicleConfig vc = load_vehicle(vehicle_file);
+      const vehicle::VehicleConfig vc = vehicle::load_vehicle(vehicle_file);
       vehicle = vc.name;
       if (url.empty()) {
         url = vc.lcm.url;
       }
     }
     if (url.empty()) {
-      url = std::string(kDefaultLcmUrl);
+      url = std::string(side::kDefaultLcmUrl);
     }
     const std::filesystem::path key_path =
-        std::filesystem::path(key_file.empty() ? default_gains_key_path(vehicle) : key_file);
+        std::filesystem::path(key_file.empty() ? side::default_gains_key_path(vehicle) : key_file);
     if (keygen->parsed()) {
       std::filesystem::create_directories(key_path.parent_path().empty() ? "." : key_path.parent_path());
-      write_gains_key(key_path, generate_gains_key());
+      gains::write_gains_key(key_path, gains::generate_gains_key());
       std::printf("wrote %s (mode 0600); give tandem-side the same file: --gains-key %s\n", key_path.c_str(),
                   key_path.c_str());
       return 0;
     }
-    GainsRequest req;
+    gains::GainsRequest req;
     req.vehicle = vehicle;
-    req.stamp_us = realtime_us();
+    req.stamp_us = side::realtime_us();
     // The wall clock in µs is monotonic enough across invocations and needs no
     // client-side state; tandem-side refuses anything not above the last seq.
     req.seq = req.stamp_us;
     if (get->parsed()) {
-      req.op = static_cast<std::int8_t>(GainsOp::kGet);
+      req.op = static_cast<std::int8_t>(gains::GainsOp::kGet);
       return exchange(url, vehicle, req, timeout_ms, true);
     }
-    req.op = static_cast<std::int8_t>(GainsOp::kSet);
+    req.op = static_cast<std::int8_t>(gains::GainsOp::kSet);
     for (const std::string& a : assignments) {
       parse_assignment(a, req);
     }
     if (!unsigned_req) {
-      sign_request(req, read_gains_key(key_path));
+      gains::sign_request(req, gains::read_gains_key(key_path));
     }
     return exchange(url, vehicle, req, timeout_ms, false);
-  } catch (const UsageError& e) {
+  } catch (const schema::UsageError& e) {
     std::fprintf(stderr, "tandem-gains: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {

@@ -49,18 +49,19 @@ struct Options {
   bool print_schema = false;
 };
 
-rt::RtSetup rt_setup(const RtSettings& s) {
+rt::RtSetup rt_setup(const vehicle::RtSettings& s) {
   rt::RtSetup r;
   r.core = s.core;
   r.priority = s.priority;
-  r.policy = s.rights == RightsPolicy::kEnforce ? rt::RightsPolicy::kEnforce : rt::RightsPolicy::kBestEffort;
+  r.policy = s.rights == vehicle::RightsPolicy::kEnforce ? rt::RightsPolicy::kEnforce
+                                                         : rt::RightsPolicy::kBestEffort;
   r.cpu_dma_latency_us = s.cpu_dma_latency_us;
   return r;
 }
 
 /// Waits for SIGINT/SIGTERM (blocked in every thread), the duration, or the
 /// loop ending on its own; returns the signal number or 0.
-int wait_for_end(const ControlLoop& loop, double seconds, const WbcController* done_when) {
+int wait_for_end(const robot::ControlLoop& loop, double seconds, const robot::WbcController* done_when) {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
@@ -91,17 +92,17 @@ std::string fault_names(std::uint32_t bits) {
 }
 
 int run(const Options& opt) {
-  VehicleConfig vehicle;
+  vehicle::VehicleConfig vehicle;
   drivers::BusLayout layout;
-  std::optional<SceneFile> scene;
+  std::optional<scene::SceneFile> scene;
   try {
-    vehicle = load_vehicle(opt.vehicle);
+    vehicle = vehicle::load_vehicle(opt.vehicle);
     // DESIGN.md "CAN bus budget": a layout whose worst-case load exceeds a
     // bus's limit is refused here, with the per-bus, per-node table.
-    layout = load_vehicle_can(vehicle);
-    if (opt.name) set_instance_name(vehicle, layout, *opt.name);
-    require_bus_load_within_limits(layout, vehicle.file);
-    if (!opt.scene.empty()) scene = load_scene(opt.scene);
+    layout = vehicle::load_vehicle_can(vehicle);
+    if (opt.name) vehicle::set_instance_name(vehicle, layout, *opt.name);
+    vehicle::require_bus_load_within_limits(layout, vehicle.file);
+    if (!opt.scene.empty()) scene = scene::load_scene(opt.scene);
   } catch (const Error& e) {
     std::cerr << e.what() << "\n";
     return rt_exit::exit_code(e);
@@ -111,7 +112,8 @@ int run(const Options& opt) {
     return rt_exit::kUsage;
   }
   if (opt.rights)
-    vehicle.rt.rights = *opt.rights == "enforce" ? RightsPolicy::kEnforce : RightsPolicy::kBestEffort;
+    vehicle.rt.rights =
+        *opt.rights == "enforce" ? vehicle::RightsPolicy::kEnforce : vehicle::RightsPolicy::kBestEffort;
   if (opt.core) vehicle.rt.core = *opt.core;
   if (opt.priority) vehicle.rt.priority = *opt.priority;
   if (opt.overrun_limit) vehicle.rt.overrun_limit = *opt.overrun_limit;
@@ -142,21 +144,21 @@ int run(const Options& opt) {
   // --io null: the executive alone (no drives, zero torque). --io can: the
   // vehicle's buses (SocketCAN or tandem-sim's simulated buses) and the
   // whole-body controller running the scene's task (or holding the pose).
-  std::unique_ptr<Bus> bus;
-  std::unique_ptr<Controller> controller;
-  CanRobotBus* can = nullptr;
-  WbcController* wbc = nullptr;
+  std::unique_ptr<robot::Bus> bus;
+  std::unique_ptr<robot::Controller> controller;
+  robot::CanRobotBus* can = nullptr;
+  robot::WbcController* wbc = nullptr;
   try {
     if (opt.io == "null") {
-      bus = std::make_unique<NullBus>();
-      controller = std::make_unique<ZeroTorqueController>();
+      bus = std::make_unique<robot::NullBus>();
+      controller = std::make_unique<robot::ZeroTorqueController>();
     } else {
       // The controller first: a robot model or task that does not fit the
       // vehicle file is a configuration error, whether the buses are up or not.
-      auto w = std::make_unique<WbcController>(vehicle, scene);
+      auto w = std::make_unique<robot::WbcController>(vehicle, scene);
       wbc = w.get();
       controller = std::move(w);
-      auto c = std::make_unique<CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
+      auto c = std::make_unique<robot::CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
       can = c.get();
       bus = std::move(c);
     }
@@ -164,7 +166,7 @@ int run(const Options& opt) {
     std::cerr << "tandem-rt: " << vehicle.name << ": " << e.what() << "\n";
     return rt_exit::exit_code(e);
   }
-  ControlLoop loop(vehicle, *bus, *controller, *telemetry, *gains, *tele_shm);
+  robot::ControlLoop loop(vehicle, *bus, *controller, *telemetry, *gains, *tele_shm);
 
   // Signals are handled by sigtimedwait in this thread only; the RT thread
   // inherits the blocked mask and is never interrupted.
@@ -196,7 +198,7 @@ int run(const Options& opt) {
   }
   const std::int64_t t0 = rt::monotonic_ns();  // before start: the loop's whole life is inside [t0, t1]
   try {
-    facts.rights = thread.start(rt_setup(vehicle.rt), &ControlLoop::run_thunk, &loop);
+    facts.rights = thread.start(rt_setup(vehicle.rt), &robot::ControlLoop::run_thunk, &loop);
   } catch (const rt::RightsError& e) {
     std::cerr << "tandem-rt: " << e.what() << "\n"
               << "tandem-rt: refusing to run vehicle " << vehicle.name
@@ -214,13 +216,14 @@ int run(const Options& opt) {
   if (!opt.timing_json.empty()) std::ofstream(opt.timing_json) << timing_json(facts, *telemetry, loop);
 
   if (wbc != nullptr) {
-    const nlohmann::json task = task_json(scene ? scene->name : std::string("hold"), *wbc, can->stats());
-    std::cout << task_summary(task) << std::flush;
+    const nlohmann::json task =
+        robot::task_json(scene ? scene->name : std::string("hold"), *wbc, can->stats());
+    std::cout << robot::task_summary(task) << std::flush;
     if (!opt.task_json.empty()) std::ofstream(opt.task_json) << task.dump(2) << "\n";
   }
 
   int code = rt_exit::kOk;
-  if (loop.end() == LoopEnd::kFault) {
+  if (loop.end() == robot::LoopEnd::kFault) {
     const std::uint32_t bits = telemetry->status.fault_bits.load();
     std::cerr << "tandem-rt: stopped on fault bits 0x" << std::hex << bits << std::dec << " ("
               << fault_names(bits) << "; safe state reached)\n";
@@ -288,7 +291,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : tandem::apps::rt_exit::kUsage;
   }
   if (opt.print_schema) {
-    std::cout << tandem::apps::vehicle_schema::markdown();
+    std::cout << tandem::vehicle::vehicle_schema::markdown();
     return 0;
   }
   try {

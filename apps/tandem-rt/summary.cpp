@@ -16,7 +16,8 @@ std::string row(std::string_view name, const rt::Percentiles& p) {
 
 }  // namespace
 
-std::string timing_summary(const RunFacts& run, const shm::TelemetryRegion& t, const ControlLoop& loop) {
+std::string timing_summary(const RunFacts& run, const shm::TelemetryRegion& t,
+                           const robot::ControlLoop& loop) {
   const rt::GuardCounts g = loop.rt_counts();
   std::string s = "tandem-rt " + run.vehicle + ": " + std::to_string(t.status.cycles.load()) + " cycles in ";
   char secs[32];
@@ -42,7 +43,7 @@ std::string timing_summary(const RunFacts& run, const shm::TelemetryRegion& t, c
   return s;
 }
 
-std::string timing_json(const RunFacts& run, const shm::TelemetryRegion& t, const ControlLoop& loop) {
+std::string timing_json(const RunFacts& run, const shm::TelemetryRegion& t, const robot::ControlLoop& loop) {
   nlohmann::json j;
   j["vehicle"] = run.vehicle;
   j["seconds"] = run.seconds;

@@ -18,9 +18,9 @@ struct RunFacts {
 
 /// Human-readable table (stdout at exit).
 [[nodiscard]] std::string timing_summary(const RunFacts& run, const shm::TelemetryRegion& t,
-                                         const ControlLoop& loop);
+                                         const robot::ControlLoop& loop);
 /// The same facts as a JSON document.
 [[nodiscard]] std::string timing_json(const RunFacts& run, const shm::TelemetryRegion& t,
-                                      const ControlLoop& loop);
+                                      const robot::ControlLoop& loop);
 
 }  // namespace tandem::apps

@@ -32,7 +32,7 @@
 
 namespace {
 
-using namespace tandem::apps;
+using namespace tandem;
 
 std::atomic<bool> g_stop{false};
 
@@ -47,9 +47,9 @@ std::int64_t cpu_us() {
 }
 
 struct GainsHandler {
-  SideCore* core = nullptr;
+  side::SideCore* core = nullptr;
   void on(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    core->on_gains(rbuf->data, rbuf->data_size, realtime_us(), monotonic_us());
+    core->on_gains(rbuf->data, rbuf->data_size, side::realtime_us(), side::monotonic_us());
   }
 };
 
@@ -87,52 +87,54 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    VehicleConfig vehicle = load_vehicle(vehicle_file);
-    if (!name.empty()) set_instance_name(vehicle, name);
-    SideConfig cfg;
+    vehicle::VehicleConfig vehicle = vehicle::load_vehicle(vehicle_file);
+    if (!name.empty()) vehicle::set_instance_name(vehicle, name);
+    side::SideConfig cfg;
     cfg.vehicle = vehicle.name;
     cfg.decimation = decimation > 0 ? decimation : vehicle.lcm.telemetry_decimation;
     if (url.empty()) {
       url = vehicle.lcm.url;
     }
-    GainsGateConfig gc;
+    gains::GainsGateConfig gc;
     gc.vehicle = vehicle.name;
     gc.allow_unsigned = allow_unsigned;
     if (key_file.empty() && !allow_unsigned) {
-      key_file = default_gains_key_path(vehicle.name);  // read_gains_key names it if missing
+      key_file = side::default_gains_key_path(vehicle.name);  // gains::read_gains_key names it if missing
     }
     if (!key_file.empty()) {
-      gc.key = read_gains_key(key_file);
+      gc.key = gains::read_gains_key(key_file);
     }
     if (seq_file.empty()) {
       seq_file = !key_file.empty() ? key_file + ".seq" : "/tmp/tandem-" + vehicle.name + "-gains.seq";
     }
     if (allow_unsigned) {
-      std::fprintf(stderr, "tandem-side: %s\n", GainsGate(gc, SequenceStore(seq_file)).warning().c_str());
+      std::fprintf(stderr, "tandem-side: %s\n",
+                   gains::GainsGate(gc, gains::SequenceStore(seq_file)).warning().c_str());
     }
 
     lcm::LCM lcm(url);
     if (!lcm.good()) {
-      throw ConfigError("LCM: cannot open " + url + " (no multicast route? run scripts/lcm-route)");
+      throw schema::ConfigError("LCM: cannot open " + url + " (no multicast route? run scripts/lcm-route)");
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    const std::int64_t start = monotonic_us();
+    const std::int64_t start = side::monotonic_us();
     const auto out_of_time = [&](std::int64_t now) {
       return duration_s > 0.0 && static_cast<double>(now - start) > duration_s * 1e6;
     };
 
     // One pass per tandem-rt lifetime: when it goes away, wait for the next.
-    while (!g_stop.load() && !out_of_time(monotonic_us())) {
-      std::unique_ptr<RtLink> rt = attach_rt(vehicle.name, vehicle.gains, attach_wait_s);
-      SideCore core(cfg, *rt, lcm, GainsGate(gc, SequenceStore(seq_file)));
+    while (!g_stop.load() && !out_of_time(side::monotonic_us())) {
+      std::unique_ptr<side::RtLink> rt = side::attach_rt(vehicle.name, vehicle.gains, attach_wait_s);
+      side::SideCore core(cfg, *rt, lcm, gains::GainsGate(gc, gains::SequenceStore(seq_file)));
       GainsHandler handler{&core};
-      lcm::Subscription* sub = lcm.subscribe(channel(vehicle.name, "GAINS"), &GainsHandler::on, &handler);
+      lcm::Subscription* sub =
+          lcm.subscribe(side::channel(vehicle.name, "GAINS"), &GainsHandler::on, &handler);
       std::fprintf(stderr, "tandem-side: %s attached, publishing on %s (decimation %d)\n",
                    vehicle.name.c_str(), url.c_str(), cfg.decimation);
 
       std::int64_t cpu_mark = cpu_us();
-      std::int64_t wall_mark = monotonic_us();
+      std::int64_t wall_mark = side::monotonic_us();
       pollfd pfd{lcm.getFileno(), POLLIN, 0};
       bool rt_gone = false;
       while (!g_stop.load() && !rt_gone) {
@@ -141,8 +143,8 @@ int main(int argc, char** argv) {
         if (::poll(&pfd, 1, 1) > 0 && (pfd.revents & POLLIN) != 0) {
           lcm.handle();
         }
-        const std::int64_t now_mono = monotonic_us();
-        core.step(realtime_us(), now_mono);
+        const std::int64_t now_mono = side::monotonic_us();
+        core.step(side::realtime_us(), now_mono);
         if (now_mono - wall_mark >= 1'000'000) {
           const std::int64_t cpu = cpu_us();
           core.set_cpu_percent(static_cast<float>(100.0 * static_cast<double>(cpu - cpu_mark) /
@@ -155,9 +157,9 @@ int main(int argc, char** argv) {
           break;
         }
       }
-      core.step(realtime_us(), monotonic_us());  // what is left in the ring
+      core.step(side::realtime_us(), side::monotonic_us());  // what is left in the ring
       lcm.unsubscribe(sub);
-      const SideCounters& c = core.counters();
+      const side::SideCounters& c = core.counters();
       std::fprintf(stderr,
                    "tandem-side: published %lld states, %lld lcm errors, gains %lld accepted / %lld rejected "
                    "(%lld auth)\n",

@@ -31,7 +31,7 @@ void on_signal(int) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace tandem::apps;
+  using namespace tandem;
   std::string vehicle_path = "config/vehicles/romeo.toml";
   std::string name;
   std::string scene_path = "config/scenes/whiteboard.toml";
@@ -69,11 +69,11 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (print_schema) {
-    std::cout << scene_schema::markdown();
+    std::cout << scene::scene_schema::markdown();
     return 0;
   }
-  SimOptions opt;
-  opt.clock = clock == "realtime" ? SimClock::kRealTime : SimClock::kLockStep;
+  sim::SimOptions opt;
+  opt.clock = clock == "realtime" ? sim::SimClock::kRealTime : sim::SimClock::kLockStep;
   if (!silence.empty()) {
     const auto at = silence.find('@');
     try {
@@ -86,16 +86,16 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    VehicleConfig vehicle = load_vehicle(vehicle_path);
-    tandem::drivers::BusLayout layout = load_vehicle_can(vehicle);
-    if (!name.empty()) set_instance_name(vehicle, layout, name);
-    const SceneFile scene = load_scene(scene_path);
+    vehicle::VehicleConfig vehicle = vehicle::load_vehicle(vehicle_path);
+    tandem::drivers::BusLayout layout = vehicle::load_vehicle_can(vehicle);
+    if (!name.empty()) vehicle::set_instance_name(vehicle, layout, name);
+    const scene::SceneFile scene = scene::load_scene(scene_path);
     if (!opt.silence_node.empty() && layout.node(opt.silence_node) == nullptr) {
       std::cerr << "tandem-sim: --silence: " << vehicle.file << " has no node \"" << opt.silence_node
                 << "\"\n";
       return 2;
     }
-    SimVehicle sim(vehicle, layout, scene, opt);
+    sim::SimVehicle sim(vehicle, layout, scene, opt);
     // The plant loop is this (main) thread: the same process and thread setup
     // as tandem-rt's control thread, best effort (a simulator without the
     // rights still runs, and says what it lacks).
@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
                 scene.name.c_str(), clock.c_str(), layout.buses.size());
     std::fflush(stdout);
     if (!ready_file.empty()) std::ofstream(ready_file) << "ready\n";
-    const SimReport r = sim.run(g_stop, idle_s);
+    const sim::SimReport r = sim.run(g_stop, idle_s);
     std::printf(
         "tandem-sim %s: %llu steps (%.3f s simulated), %llu SYNC rounds; drives enabled at %.3f s; "
         "base travel %.3f m; contact %llu samples, mean %.2f N, max %.2f N; longest pause of the plant loop "
@@ -162,11 +162,11 @@ int main(int argc, char** argv) {
                        {"max_loop_gap_end_s", r.max_loop_gap_end_s},
                        {"loop_gaps_over_10ms", r.loop_gaps_over_10ms}};
       j["truth"] = {{"samples", t.samples}};
-      tandem::apps::put_task_errors(t, j["truth"]);
+      tandem::scene::put_task_errors(t, j["truth"]);
       std::ofstream(report_json) << j.dump(2) << "\n";
     }
     return 0;
-  } catch (const ConfigError& e) {
+  } catch (const schema::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return 3;
   } catch (const tandem::sim::SceneError& e) {

@@ -55,7 +55,6 @@
 namespace {
 
 using namespace tandem;
-using namespace tandem::apps;
 
 std::int64_t cpu_ns() noexcept {
   timespec t{};
@@ -106,7 +105,7 @@ BenchStates bench_states(int n, int count) {
 
 /// Runs the simulated drives until the cycle's SYNC is answered and the
 /// answers have had `wire_us` to cross the buses. False if no answer came.
-bool serve_cycle(SimVehicle& sim, long wire_us) {
+bool serve_cycle(sim::SimVehicle& sim, long wire_us) {
   const std::int64_t give_up = rt::monotonic_ns() + 50'000'000;
   std::int64_t answered_at = 0;
   for (;;) {
@@ -183,11 +182,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    VehicleConfig vehicle = load_vehicle(vehicle_path);
-    drivers::BusLayout layout = load_vehicle_can(vehicle);
-    set_instance_name(vehicle, layout, "bench" + std::to_string(::getpid()));
-    const SceneFile scene = load_scene(scene_path);
-    SimVehicle sim(vehicle, layout, scene, SimOptions{});
+    vehicle::VehicleConfig vehicle = vehicle::load_vehicle(vehicle_path);
+    drivers::BusLayout layout = vehicle::load_vehicle_can(vehicle);
+    vehicle::set_instance_name(vehicle, layout, "bench" + std::to_string(::getpid()));
+    const scene::SceneFile scene = scene::load_scene(scene_path);
+    sim::SimVehicle sim(vehicle, layout, scene, sim::SimOptions{});
 
     rt::ShmRegion tele_shm =
         rt::ShmRegion::create(shm::telemetry_shm_name(vehicle.name), shm::kTelemetryLayout);
@@ -200,17 +199,17 @@ int main(int argc, char** argv) {
     gains_shm.publish();
 
     std::vector<ReplayPort*> ports;  // owned by the bus
-    CanRobotBus bus(layout, vehicle.rt.feedback_timeout_cycles(),
-                    [&](const drivers::BusLayout& l, const drivers::BusConfig& b) {
-                      auto port = std::make_unique<ReplayPort>(drivers::open_controller_bus(l, b));
-                      ports.push_back(port.get());
-                      return drivers::OpenedBus{nullptr, std::move(port)};
-                    });
+    robot::CanRobotBus bus(layout, vehicle.rt.feedback_timeout_cycles(),
+                           [&](const drivers::BusLayout& l, const drivers::BusConfig& b) {
+                             auto port = std::make_unique<ReplayPort>(drivers::open_controller_bus(l, b));
+                             ports.push_back(port.get());
+                             return drivers::OpenedBus{nullptr, std::move(port)};
+                           });
     const auto set_replay = [&](bool on) {
       for (ReplayPort* p : ports) p->set_replay(on);
     };
-    WbcController wbc(vehicle, scene);
-    ControlLoop loop(vehicle, bus, wbc, *telemetry, *gains, tele_shm);
+    robot::WbcController wbc(vehicle, scene);
+    robot::ControlLoop loop(vehicle, bus, wbc, *telemetry, *gains, tele_shm);
     const dynamics::Model& model = wbc.model();
     const int n = model.n;
     BenchStates states = bench_states(n, 64);
@@ -345,7 +344,7 @@ int main(int argc, char** argv) {
       if (++warm > 5000) throw std::runtime_error("the drives did not come up in 5000 cycles");
     }
 
-    const CanIoStats io0 = bus.stats();
+    const robot::CanIoStats io0 = bus.stats();
     const std::uint64_t alloc0 = loop.rt_counts().allocations;
     // Cycle i reads the answer to cycle i-1's SYNC: the plant set to bench
     // state i mod 64, stepped one period with the command of cycle i-1.
@@ -378,10 +377,10 @@ int main(int argc, char** argv) {
         clock_us.push_back(static_cast<double>(k1 - k0) * 1e-3);
       }
     }
-    const CanIoStats io1 = bus.stats();
+    const robot::CanIoStats io1 = bus.stats();
     const std::uint64_t allocations = loop.rt_counts().allocations - alloc0;
     loop.request_stop();
-    for (int i = 0; i < ControlLoop::kSafeCycles + 1; ++i) {
+    for (int i = 0; i < robot::ControlLoop::kSafeCycles + 1; ++i) {
       rt::Tick tick;
       tick.cycle = cycle++;
       tick.deadline_ns = tick.wake_ns = rt::monotonic_ns();
@@ -456,7 +455,7 @@ int main(int argc, char** argv) {
       std::ofstream(json_path) << j.dump(2) << "\n";
     }
     return static_cast<double>(incomplete) * 100 > measured ? 3 : 0;
-  } catch (const ConfigError& e) {
+  } catch (const schema::ConfigError& e) {
     std::cerr << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

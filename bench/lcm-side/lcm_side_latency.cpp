@@ -25,7 +25,7 @@
 
 namespace {
 
-using tandem::apps::realtime_us;
+using tandem::side::realtime_us;
 
 struct Latencies {
   std::vector<double> us;
@@ -61,8 +61,8 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds);
   CLI11_PARSE(app, argc, argv);
 
-  const std::string ch = mode == "side" ? tandem::apps::channel(vehicle, "STATE") : "TANDEM_BENCH_LOOPBACK";
-  lcm::LCM rx{std::string(tandem::apps::kDefaultLcmUrl)};
+  const std::string ch = mode == "side" ? tandem::side::channel(vehicle, "STATE") : "TANDEM_BENCH_LOOPBACK";
+  lcm::LCM rx{std::string(tandem::side::kDefaultLcmUrl)};
   if (!rx.good()) {
     std::fprintf(stderr, "lcm_side_latency: LCM init failed\n");
     return 1;
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   std::thread pub;
   if (mode == "loopback") {
     pub = std::thread([&] {
-      lcm::LCM tx{std::string(tandem::apps::kDefaultLcmUrl)};
+      lcm::LCM tx{std::string(tandem::side::kDefaultLcmUrl)};
       tandem::lcmt_state s{};
       s.vehicle = vehicle;
       s.num_joints = 9;  // the size tandem-side publishes for a 9-joint vehicle

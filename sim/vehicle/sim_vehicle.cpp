@@ -15,7 +15,7 @@
 #include "rt/periodic_clock.hpp"
 #include "schema/config_error.hpp"
 
-namespace tandem::apps {
+namespace tandem::sim {
 namespace {
 
 using drivers::CanFrame;
@@ -60,8 +60,8 @@ struct SimVehicle::Drive {
   drivers::PdoValues targets_late;  ///< targets of the previous SYNC (drive_delay_cycles = 1)
 };
 
-SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& layout, const SceneFile& scene,
-                       const SimOptions& options)
+SimVehicle::SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::BusLayout& layout,
+                       const scene::SceneFile& scene, const SimOptions& options)
     : vehicle_(vehicle), scene_(scene), options_(options) {
   period_s_ = static_cast<double>(vehicle.rt.period_ns) * 1e-9;
   sim::SceneSpec spec = scene.plant;
@@ -70,14 +70,14 @@ SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& l
   plant_ = std::make_unique<sim::Plant>(spec);
   const std::size_t n_joints = vehicle.n_joints;
   if (plant_->dof() != static_cast<int>(n_joints)) {
-    throw ConfigError(vehicle.robot.urdf_path + ": MuJoCo sees " + std::to_string(plant_->dof()) +
-                      " joints, " + vehicle.file + " describes " + std::to_string(n_joints) +
-                      " (its per-joint arrays)");
+    throw schema::ConfigError(vehicle.robot.urdf_path + ": MuJoCo sees " + std::to_string(plant_->dof()) +
+                              " joints, " + vehicle.file + " describes " + std::to_string(n_joints) +
+                              " (its per-joint arrays)");
   }
   if (scene.q_start && scene.q_start->size() != n_joints) {
-    throw ConfigError(scene.file + ": plant.q_start: has " + std::to_string(scene.q_start->size()) +
-                      " values (allowed: one per joint of " + vehicle.file + ": " + std::to_string(n_joints) +
-                      ")");
+    throw schema::ConfigError(scene.file + ": plant.q_start: has " + std::to_string(scene.q_start->size()) +
+                              " values (allowed: one per joint of " + vehicle.file + ": " +
+                              std::to_string(n_joints) + ")");
   }
   Eigen::VectorXd q0(static_cast<Eigen::Index>(n_joints));
   for (std::size_t i = 0; i < n_joints; ++i)
@@ -90,8 +90,8 @@ SimVehicle::SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& l
 
   for (const drivers::BusConfig& b : layout.buses) {
     if (b.interface.rfind("sim:", 0) != 0) {
-      throw ConfigError("bus " + b.name + ": interface \"" + b.interface +
-                        "\" is not simulated; tandem-sim serves \"sim:<name>\" interfaces only");
+      throw schema::ConfigError("bus " + b.name + ": interface \"" + b.interface +
+                                "\" is not simulated; tandem-sim serves \"sim:<name>\" interfaces only");
     }
     auto bus = std::make_unique<Bus>();
     bus->name = b.name;
@@ -434,4 +434,4 @@ SimReport SimVehicle::report() const {
   return r;
 }
 
-}  // namespace tandem::apps
+}  // namespace tandem::sim

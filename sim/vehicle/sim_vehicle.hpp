@@ -30,7 +30,7 @@
 #include "sim/plant.hpp"
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps {
+namespace tandem::sim {
 
 enum class SimClock { kLockStep, kRealTime };
 
@@ -74,8 +74,8 @@ class SimVehicle {
  public:
   /// Creates the simulated buses of the vehicle file (interfaces "sim:<name>")
   /// and the plant. @throws ConfigError / std::runtime_error naming what is wrong.
-  SimVehicle(const VehicleConfig& vehicle, const drivers::BusLayout& layout, const SceneFile& scene,
-             const SimOptions& options);
+  SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::BusLayout& layout,
+             const scene::SceneFile& scene, const SimOptions& options);
   ~SimVehicle();
   SimVehicle(const SimVehicle&) = delete;
   SimVehicle& operator=(const SimVehicle&) = delete;
@@ -105,8 +105,8 @@ class SimVehicle {
   void track_enable_state();
   [[nodiscard]] bool silenced(const std::string& node) const noexcept;
 
-  const VehicleConfig& vehicle_;
-  SceneFile scene_;
+  const vehicle::VehicleConfig& vehicle_;
+  scene::SceneFile scene_;
   SimOptions options_;
   double period_s_ = 1e-3;
   std::unique_ptr<sim::Plant> plant_;
@@ -126,4 +126,4 @@ class SimVehicle {
   std::optional<control::TaskErrorAccumulator> truth_;
 };
 
-}  // namespace tandem::apps
+}  // namespace tandem::sim

@@ -2,18 +2,18 @@
 
 #include <gtest/gtest.h>
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 TEST(ConfigIssues, ReportsEveryIssueWithFileLineFieldReasonAllowed) {
-  ConfigIssues issues;
+  schema::ConfigIssues issues;
   EXPECT_NO_THROW(issues.throw_if_any());
   issues.add("romeo.toml", 12, "rt.priority", "out of range: 120", "1..99");
   issues.add("romeo.toml", 0, "", "syntax error");
   try {
     issues.throw_if_any();
     FAIL();
-  } catch (const ConfigError& e) {
+  } catch (const schema::ConfigError& e) {
     EXPECT_STREQ(e.what(),
                  "romeo.toml:12: rt.priority: out of range: 120 (allowed: 1..99)\n"
                  "romeo.toml: syntax error");
@@ -21,4 +21,4 @@ TEST(ConfigIssues, ReportsEveryIssueWithFileLineFieldReasonAllowed) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

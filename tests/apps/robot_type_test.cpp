@@ -10,7 +10,7 @@
 #include "vehicle/vehicle_can.hpp"
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 using testing::VehicleDir;
@@ -58,8 +58,8 @@ Files write(const VehicleDir& dir, const std::string& vehicle_text, const std::s
 /// what() of the ConfigError from loading the vehicle and then its buses, or "".
 std::string load_error(const std::string& vehicle_path) {
   try {
-    (void)load_vehicle_can(load_vehicle(vehicle_path));
-  } catch (const ConfigError& e) {
+    (void)vehicle::load_vehicle_can(vehicle::load_vehicle(vehicle_path));
+  } catch (const schema::ConfigError& e) {
     return e.what();
   }
   return "";
@@ -71,12 +71,12 @@ TEST(RobotType, VehicleOverridesTheTypeKeyByKey) {
   const std::string type = replace(kType, "telemetry_decimation = 1", "telemetry_decimation = 7");
   const std::string vehicle = replace(kRomeo, "priority = 80", "priority = 70") +
                               "nodes = [\"wrist_ft\", \"j4\"]\n\n[limits]\nsafe_state = \"joint_damping\"\n";
-  const VehicleConfig c = load_vehicle(write(dir, vehicle, type).vehicle);
+  const vehicle::VehicleConfig c = vehicle::load_vehicle(write(dir, vehicle, type).vehicle);
   EXPECT_EQ(c.rt.priority, 70) << "the vehicle's key wins";
   EXPECT_EQ(c.rt.core, 1);
   EXPECT_EQ(c.rt.feedback_timeout_ms, 50) << "the type's other keys of the same table stay";
   EXPECT_EQ(c.rt.period_ns, 1'000'000);
-  EXPECT_EQ(c.limits.safe_state, SafeState::kJointDamping);
+  EXPECT_EQ(c.limits.safe_state, vehicle::SafeState::kJointDamping);
   EXPECT_EQ(c.limits.q_min.size(), 9u);
   EXPECT_EQ(c.lcm.telemetry_decimation, 7) << "a table only in the type file is kept";
   EXPECT_EQ(c.lcm.url, "udpm://239.255.76.67:7667?ttl=0");
@@ -97,10 +97,10 @@ TEST(RobotType, TheUrdfIsResolvedFromTheFileThatSetsIt) {
                                       "robot_type = \"../robot_types/puma/xr4000_puma560.toml\"");
   dir.write_robot_type(std::string("puma/") + kTypeFile, type);
   const std::string urdf = (dir.root() / "robots" / "xr4000_puma560.urdf").string();
-  EXPECT_EQ(load_vehicle(dir.write("v.toml", vehicle)).robot.urdf_path, urdf);
+  EXPECT_EQ(vehicle::load_vehicle(dir.write("v.toml", vehicle)).robot.urdf_path, urdf);
   // A URDF the vehicle file sets is relative to the vehicle file.
   const std::string own = vehicle + "\n[robot]\nurdf = \"../robots/xr4000_puma560.urdf\"\n";
-  EXPECT_EQ(load_vehicle(dir.write("v.toml", own)).robot.urdf_path, urdf);
+  EXPECT_EQ(vehicle::load_vehicle(dir.write("v.toml", own)).robot.urdf_path, urdf);
 }
 
 TEST(RobotType, AnErrorInTheTypeFileNamesTheTypeFileAndItsLine) {
@@ -202,4 +202,4 @@ TEST(RobotType, RobotTypeMustBeAString) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

@@ -10,7 +10,7 @@
 
 #include "tests/apps/vehicle_test_util.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 using testing::VehicleDir;
@@ -19,8 +19,8 @@ std::string error_of(const std::string& text) {
   VehicleDir dir;
   const std::string path = dir.write("scene.toml", text);
   try {
-    (void)load_scene(path);
-  } catch (const ConfigError& e) {
+    (void)scene::load_scene(path);
+  } catch (const schema::ConfigError& e) {
     return e.what();
   }
   return "";
@@ -32,10 +32,10 @@ bool has(const std::string& s, const std::string& part) {
 
 TEST(SceneFile, ShippedScenesLoad) {
   for (const char* name : {"whiteboard", "desk", "reach", "reach_payload"}) {
-    const SceneFile s = load_scene(std::string("config/scenes/") + name + ".toml");
+    const scene::SceneFile s = scene::load_scene(std::string("config/scenes/") + name + ".toml");
     EXPECT_EQ(s.name, name);
   }
-  const SceneFile wb = load_scene("config/scenes/whiteboard.toml");
+  const scene::SceneFile wb = scene::load_scene("config/scenes/whiteboard.toml");
   EXPECT_EQ(wb.task.kind, control::TaskSpec::Kind::kWipe);
   EXPECT_DOUBLE_EQ(wb.task.wipe.width_m, 1.5);
   EXPECT_DOUBLE_EQ(wb.task.wipe.force_N, 10.0);
@@ -43,10 +43,10 @@ TEST(SceneFile, ShippedScenesLoad) {
   EXPECT_EQ(wb.plant.surfaces[0].name, "board");
   // Tool z = world x: 90 deg about y.
   EXPECT_LT((wb.task.wipe.R_world_tool.col(2) - Eigen::Vector3d::UnitX()).norm(), 1e-12);
-  const SceneFile reach = load_scene("config/scenes/reach.toml");
+  const scene::SceneFile reach = scene::load_scene("config/scenes/reach.toml");
   EXPECT_TRUE(reach.task.waypoints_relative);
   EXPECT_EQ(reach.task.waypoint_count, 2U);
-  const SceneFile pay = load_scene("config/scenes/reach_payload.toml");
+  const scene::SceneFile pay = scene::load_scene("config/scenes/reach_payload.toml");
   EXPECT_DOUBLE_EQ(pay.plant.mismatch.payload_kg, 0.5);
   EXPECT_DOUBLE_EQ(pay.plant.mismatch.link_mass_scale, 1.2);
 }
@@ -93,9 +93,10 @@ TEST(SceneFile, SyntaxErrorHasItsLine) {
 
 TEST(SceneFile, DocsListEveryField) {
   const std::string doc = testing::read_text("docs/scenes.md");
-  EXPECT_TRUE(has(doc, scene_schema::markdown())) << "docs/scenes.md is stale: regenerate its field tables "
-                                                     "with tandem-sim --print-schema";
+  EXPECT_TRUE(has(doc, scene::scene_schema::markdown()))
+      << "docs/scenes.md is stale: regenerate its field tables "
+         "with tandem-sim --print-schema";
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

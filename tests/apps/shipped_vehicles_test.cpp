@@ -11,10 +11,10 @@
 #include "vehicle/vehicle_can.hpp"
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
-void expect_same(const VehicleConfig& a, const VehicleConfig& b) {
+void expect_same(const vehicle::VehicleConfig& a, const vehicle::VehicleConfig& b) {
   EXPECT_EQ(a.name, b.name);
   EXPECT_EQ(a.n_joints, b.n_joints);
   EXPECT_EQ(a.rt.core, b.rt.core);
@@ -107,13 +107,13 @@ class ShippedVehicle : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ShippedVehicle, LoadsLikeItsFlatCopy) {
   const std::string name = GetParam();
-  const VehicleConfig split = load_vehicle("config/vehicles/" + name + ".toml");
-  const VehicleConfig flat = load_vehicle("tests/apps/data/" + name + "_flat.toml");
+  const vehicle::VehicleConfig split = vehicle::load_vehicle("config/vehicles/" + name + ".toml");
+  const vehicle::VehicleConfig flat = vehicle::load_vehicle("tests/apps/data/" + name + "_flat.toml");
   ASSERT_NE(split.doc->get("robot_type"), nullptr) << "the shipped file should name its robot type";
   EXPECT_EQ(flat.doc->get("robot_type"), nullptr);
   expect_same(split, flat);
-  const drivers::BusLayout split_can = load_vehicle_can(split);
-  const drivers::BusLayout flat_can = load_vehicle_can(flat);
+  const drivers::BusLayout split_can = vehicle::load_vehicle_can(split);
+  const drivers::BusLayout flat_can = vehicle::load_vehicle_can(flat);
   expect_same(split_can, flat_can);
   EXPECT_EQ(drivers::format_load_table(drivers::compute_bus_load(split_can)),
             drivers::format_load_table(drivers::compute_bus_load(flat_can)));
@@ -122,4 +122,4 @@ TEST_P(ShippedVehicle, LoadsLikeItsFlatCopy) {
 INSTANTIATE_TEST_SUITE_P(RobotTypes, ShippedVehicle, ::testing::Values("romeo", "juliet", "mercutio"));
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

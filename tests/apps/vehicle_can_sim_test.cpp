@@ -15,7 +15,7 @@
 #include "drivers/motor/sim_drive.hpp"
 #include "vehicle/vehicle_can.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 using namespace drivers;
@@ -41,8 +41,8 @@ Cia402Node& node_of(SimNode& n) {
 }
 
 TEST(VehicleCanSim, RomeoLayoutRunsOnSimulatedBusesWithinTheProof) {
-  const VehicleConfig v = load_vehicle("config/vehicles/romeo.toml");
-  BusLayout layout = load_vehicle_can(v);
+  const vehicle::VehicleConfig v = vehicle::load_vehicle("config/vehicles/romeo.toml");
+  BusLayout layout = vehicle::load_vehicle_can(v);
   const std::vector<BusLoad> proof = compute_bus_load(layout);
   std::vector<SimBusRig> rigs(layout.buses.size());
   for (std::size_t b = 0; b < layout.buses.size(); ++b) {
@@ -186,4 +186,4 @@ TEST(VehicleCanSim, RomeoLayoutRunsOnSimulatedBusesWithinTheProof) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

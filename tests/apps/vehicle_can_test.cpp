@@ -14,7 +14,7 @@
 
 #include "tests/apps/vehicle_test_util.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 // Line numbers below refer to this text (line 1 = "[buses.arm]").
@@ -47,16 +47,16 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 
 drivers::BusLayout parse(const std::string& text) {
   const toml::table doc = toml::parse(std::string_view(text), std::string_view("t.toml"));
-  return parse_vehicle_can(doc, "t.toml", 1000.0, 6);
+  return vehicle::parse_vehicle_can(doc, "t.toml", 1000.0, 6);
 }
 
 std::string error_of(const std::string& text) {
   try {
     (void)parse(text);
-  } catch (const ConfigError& e) {
+  } catch (const schema::ConfigError& e) {
     return e.what();
   }
-  ADD_FAILURE() << "no ConfigError for:\n" << text;
+  ADD_FAILURE() << "no schema::ConfigError for:\n" << text;
   return {};
 }
 
@@ -133,11 +133,11 @@ TEST(VehicleCan, FdPdoOnClassicalBus) {
 
 TEST(VehicleCan, ShippedVehiclesPassTheLoadCheck) {
   for (const char* f : {"config/vehicles/romeo.toml", "config/vehicles/juliet.toml"}) {
-    const VehicleConfig v = load_vehicle(f);
-    const drivers::BusLayout l = load_vehicle_can(v);
+    const vehicle::VehicleConfig v = vehicle::load_vehicle(f);
+    const drivers::BusLayout l = vehicle::load_vehicle_can(v);
     EXPECT_EQ(l.buses.size(), 3U) << f;
     EXPECT_EQ(l.nodes.size(), 8U) << f;
-    EXPECT_NO_THROW(require_bus_load_within_limits(l, f)) << f;
+    EXPECT_NO_THROW(vehicle::require_bus_load_within_limits(l, f)) << f;
   }
 }
 
@@ -160,9 +160,9 @@ TEST(VehicleCan, VehicleWithoutAllDrivesIsRefusedAtLoad) {
   const std::string path = ::testing::TempDir() + "drive_set_" + std::to_string(::getpid()) + ".toml";
   std::ofstream(path) << t;
   try {
-    (void)load_vehicle_can(load_vehicle(path));
+    (void)vehicle::load_vehicle_can(vehicle::load_vehicle(path));
     ADD_FAILURE() << "a vehicle without a drive for joint 4 was accepted";
-  } catch (const ConfigError& e) {
+  } catch (const schema::ConfigError& e) {
     EXPECT_NE(
         std::string(e.what()).find(
             path + ":110: nodes: no drive for arm joint 4 (allowed: one cia402_cst node with joint = 4)"),
@@ -173,19 +173,19 @@ TEST(VehicleCan, VehicleWithoutAllDrivesIsRefusedAtLoad) {
 }
 
 TEST(VehicleCan, InstanceNameRenamesTheVehiclesSimulatedBusesOnly) {
-  VehicleConfig v = load_vehicle("config/vehicles/romeo.toml");
-  drivers::BusLayout l = load_vehicle_can(v);
+  vehicle::VehicleConfig v = vehicle::load_vehicle("config/vehicles/romeo.toml");
+  drivers::BusLayout l = vehicle::load_vehicle_can(v);
   ASSERT_EQ(l.buses.size(), 3U);
   l.buses[2].interface = "can2";  // a real interface is left alone
-  set_instance_name(v, l, "romeo_run7");
+  vehicle::set_instance_name(v, l, "romeo_run7");
   EXPECT_EQ(v.name, "romeo_run7");
   EXPECT_EQ(l.buses[0].interface, "sim:romeo_run7_arm_a");
   EXPECT_EQ(l.buses[1].interface, "sim:romeo_run7_arm_b");
   EXPECT_EQ(l.buses[2].interface, "can2");
   try {
-    set_instance_name(v, l, "Romeo-2");
+    vehicle::set_instance_name(v, l, "Romeo-2");
     ADD_FAILURE() << "an invalid name was accepted";
-  } catch (const ConfigError& e) {
+  } catch (const schema::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("--name: invalid vehicle name \"Romeo-2\" (allowed: [a-z0-9_]+"),
               std::string::npos)
         << e.what();
@@ -195,12 +195,12 @@ TEST(VehicleCan, InstanceNameRenamesTheVehiclesSimulatedBusesOnly) {
 }
 
 TEST(VehicleCan, OverloadedVehicleIsRefusedWithTable) {
-  const VehicleConfig v = load_vehicle("tests/apps/vehicle_can_overloaded.toml");
-  const drivers::BusLayout l = load_vehicle_can(v);
+  const vehicle::VehicleConfig v = vehicle::load_vehicle("tests/apps/vehicle_can_overloaded.toml");
+  const drivers::BusLayout l = vehicle::load_vehicle_can(v);
   try {
-    require_bus_load_within_limits(l, v.file);
+    vehicle::require_bus_load_within_limits(l, v.file);
     FAIL() << "overloaded layout accepted";
-  } catch (const ConfigError& e) {
+  } catch (const schema::ConfigError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("worst-case bus load above the limit, refusing to start"), std::string::npos) << m;
     EXPECT_NE(m.find("bus all:"), std::string::npos) << m;
@@ -214,11 +214,11 @@ TEST(VehicleCan, DocsListEveryField) {
   ASSERT_TRUE(in.good());
   std::stringstream doc;
   doc << in.rdbuf();
-  EXPECT_NE(doc.str().find(vehicle_can_schema::markdown()), std::string::npos)
+  EXPECT_NE(doc.str().find(vehicle::vehicle_can_schema::markdown()), std::string::npos)
       << "docs/can.md \"Field reference\" is out of date; regenerate it from "
          "vehicle_can_schema::markdown():\n"
-      << vehicle_can_schema::markdown();
+      << vehicle::vehicle_can_schema::markdown();
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

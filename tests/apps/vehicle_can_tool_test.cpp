@@ -14,7 +14,7 @@
 #include "drivers/can/sim_bus.hpp"
 #include "rt/periodic_clock.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 struct ToolRun {
@@ -187,4 +187,4 @@ TEST(TandemCanbus, InjectUsageErrors) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

@@ -7,7 +7,7 @@
 
 #include "tests/apps/vehicle_test_util.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 using testing::VehicleDir;
@@ -58,8 +58,8 @@ std::string load_error(const VehicleDir& dir, const std::string& text, std::stri
   const std::string path = dir.write("v.toml", text);
   if (path_out != nullptr) *path_out = path;
   try {
-    (void)load_vehicle(path);
-  } catch (const ConfigError& e) {
+    (void)vehicle::load_vehicle(path);
+  } catch (const schema::ConfigError& e) {
     return e.what();
   }
   return "";
@@ -67,13 +67,13 @@ std::string load_error(const VehicleDir& dir, const std::string& text, std::stri
 
 TEST(VehicleConfig, ShippedFilesLoad) {
   for (const char* name : {"romeo", "juliet"}) {
-    const VehicleConfig c = load_vehicle(std::string("config/vehicles/") + name + ".toml");
+    const vehicle::VehicleConfig c = vehicle::load_vehicle(std::string("config/vehicles/") + name + ".toml");
     EXPECT_EQ(c.name, name);
     EXPECT_EQ(c.rt.period_ns, 1'000'000);
-    EXPECT_EQ(c.rt.rights, RightsPolicy::kEnforce);
+    EXPECT_EQ(c.rt.rights, vehicle::RightsPolicy::kEnforce);
     EXPECT_EQ(c.robot.operational_frame, "tool");
     EXPECT_DOUBLE_EQ(c.robot.armature_kg_m2[4], 2.3248);
-    EXPECT_EQ(c.gains, default_gains()) << "shipped gains are the THEORY defaults";
+    EXPECT_EQ(c.gains, gains::default_gains()) << "shipped gains are the THEORY defaults";
     EXPECT_LT(c.limits.q_min[4], c.limits.q_max[4]);
     EXPECT_NE(c.doc, nullptr);
     EXPECT_NE(c.robot.urdf_path.find("robots/xr4000_puma560.urdf"), std::string::npos);
@@ -82,12 +82,12 @@ TEST(VehicleConfig, ShippedFilesLoad) {
 
 TEST(VehicleConfig, DefaultsFillOmittedFields) {
   const VehicleDir dir;
-  const VehicleConfig c = load_vehicle(dir.write("mini.toml", kMinimal));
+  const vehicle::VehicleConfig c = vehicle::load_vehicle(dir.write("mini.toml", kMinimal));
   EXPECT_EQ(c.rt.priority, 80);
   EXPECT_EQ(c.rt.overrun_limit, 5);
-  EXPECT_EQ(c.rt.rights, RightsPolicy::kEnforce);
+  EXPECT_EQ(c.rt.rights, vehicle::RightsPolicy::kEnforce);
   EXPECT_EQ(c.lcm.url, "udpm://239.255.76.67:7667?ttl=0");
-  EXPECT_EQ(c.gains, default_gains());
+  EXPECT_EQ(c.gains, gains::default_gains());
   EXPECT_DOUBLE_EQ(c.limits.q_min[0], -1.0) << "integers are accepted for float fields";
 }
 
@@ -185,13 +185,13 @@ std::string minimal_with_joints(std::size_t n) {
 
 TEST(VehicleConfig, JointCountIsTheLengthOfThePerJointArrays) {
   const VehicleDir dir;
-  for (const std::size_t n : {kMinJoints, std::size_t{9}, std::size_t{10}, kMaxJoints}) {
-    const VehicleConfig c = load_vehicle(dir.write("n.toml", minimal_with_joints(n)));
+  for (const std::size_t n : {vehicle::kMinJoints, std::size_t{9}, std::size_t{10}, vehicle::kMaxJoints}) {
+    const vehicle::VehicleConfig c = vehicle::load_vehicle(dir.write("n.toml", minimal_with_joints(n)));
     EXPECT_EQ(c.n_joints, n);
     EXPECT_EQ(c.limits.tau_max.size(), n);
     EXPECT_EQ(c.robot.q_nominal.size(), n);
   }
-  for (const std::size_t n : {kMinJoints - 1, kMaxJoints + 1}) {
+  for (const std::size_t n : {vehicle::kMinJoints - 1, vehicle::kMaxJoints + 1}) {
     const std::string err = load_error(dir, minimal_with_joints(n));
     EXPECT_NE(err.find("robot.armature_kg_m2: " + std::to_string(n) + " entries: the vehicle would have " +
                        std::to_string(n) + " joints"),
@@ -280,7 +280,7 @@ TEST(VehicleConfig, BusesAndNodesAreKeptWithSourceLines) {
   const VehicleDir dir;
   // kMinimal, not romeo.toml: the shipped files have [buses]/[nodes] of their own.
   const std::string text = kMinimal + "\n[buses.can0]\nbitrate = 1000000\n\n[nodes.j1]\nbus = \"can0\"\n";
-  const VehicleConfig c = load_vehicle(dir.write("can.toml", text));
+  const vehicle::VehicleConfig c = vehicle::load_vehicle(dir.write("can.toml", text));
   ASSERT_NE(c.doc, nullptr);
   const toml::node* bus = c.doc->at_path("nodes.j1.bus").node();
   ASSERT_NE(bus, nullptr);
@@ -292,4 +292,4 @@ TEST(VehicleConfig, BusesAndNodesAreKeptWithSourceLines) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

@@ -6,10 +6,10 @@
 #include "tests/apps/vehicle_test_util.hpp"
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps::schema {
+namespace tandem::schema {
 namespace {
 
-const std::vector<FieldSpec> kNode{
+const std::vector<schema::FieldSpec> kNode{
     {.key = "bus", .type = Type::kString, .description = "bus name"},
     {.key = "node_id", .type = Type::kInt, .min = 1, .max = 127, .description = "CANopen node id"},
     {.key = "mode", .type = Type::kEnum, .def = std::string_view("cst"), .choices = {"cst", "csp"}},
@@ -19,13 +19,13 @@ const std::vector<FieldSpec> kNode{
 TEST(Schema, ChecksASubTableWithItsOwnFields) {
   const toml::table doc =
       toml::parse("[nodes.j1]\nbus = \"can0\"\nnode_id = 200\nextra = 1\n\n[nodes.j2]\nbus = 4\n");
-  ConfigIssues issues;
+  schema::ConfigIssues issues;
   const Context ctx{"veh.toml", &issues};
   Values v;
   for (const char* node : {"j1", "j2"}) {
     const std::string prefix = std::string("nodes.") + node;
-    check_table(doc.at_path(prefix).as_table(), prefix, kNode, ctx, v,
-                std::vector<std::string_view>{"extra"});
+    schema::check_table(doc.at_path(prefix).as_table(), prefix, kNode, ctx, v,
+                        std::vector<std::string_view>{"extra"});
   }
   ASSERT_EQ(issues.size(), 3u) << issues.report();
   EXPECT_EQ(issues.items()[0].format(), "veh.toml:3: nodes.j1.node_id: out of range: 200 (allowed: 1..127)");
@@ -40,19 +40,20 @@ TEST(Schema, ChecksASubTableWithItsOwnFields) {
 }
 
 TEST(Schema, AbsentSectionReportsOnlyRequiredFields) {
-  ConfigIssues issues;
+  schema::ConfigIssues issues;
   Values v;
-  check_table(nullptr, "nodes.j3", kNode, Context{"veh.toml", &issues}, v);
+  schema::check_table(nullptr, "nodes.j3", kNode, Context{"veh.toml", &issues}, v);
   ASSERT_EQ(issues.size(), 2u) << issues.report();
   EXPECT_EQ(issues.items()[0].format(), "veh.toml: nodes.j3.bus: missing required field (string)");
   EXPECT_DOUBLE_EQ(v.real("nodes.j3.gear"), 1.0);
 }
 
 TEST(Schema, MarkdownListsEveryVehicleField) {
-  const std::string md = vehicle_schema::markdown();
-  for (const auto& table : {vehicle_schema::top(), vehicle_schema::rt(), vehicle_schema::robot(),
-                            vehicle_schema::limits(), vehicle_schema::gains(), vehicle_schema::lcm()}) {
-    for (const FieldSpec& f : table) {
+  const std::string md = vehicle::vehicle_schema::markdown();
+  for (const auto& table : {vehicle::vehicle_schema::top(), vehicle::vehicle_schema::rt(),
+                            vehicle::vehicle_schema::robot(), vehicle::vehicle_schema::limits(),
+                            vehicle::vehicle_schema::gains(), vehicle::vehicle_schema::lcm()}) {
+    for (const schema::FieldSpec& f : table) {
       EXPECT_NE(md.find(std::string(f.key) + "` |"), std::string::npos) << f.key;
     }
   }
@@ -62,9 +63,10 @@ TEST(Schema, MarkdownListsEveryVehicleField) {
 }
 
 TEST(Schema, EveryDefaultIsInsideItsRange) {
-  for (const auto& table : {vehicle_schema::rt(), vehicle_schema::robot(), vehicle_schema::limits(),
-                            vehicle_schema::gains(), vehicle_schema::lcm()}) {
-    for (const FieldSpec& f : table) {
+  for (const auto& table :
+       {vehicle::vehicle_schema::rt(), vehicle::vehicle_schema::robot(), vehicle::vehicle_schema::limits(),
+        vehicle::vehicle_schema::gains(), vehicle::vehicle_schema::lcm()}) {
+    for (const schema::FieldSpec& f : table) {
       if (const auto* i = std::get_if<std::int64_t>(&f.def)) {
         EXPECT_TRUE(static_cast<double>(*i) >= f.min && static_cast<double>(*i) <= f.max) << f.key;
       } else if (const auto* d = std::get_if<double>(&f.def)) {
@@ -83,9 +85,9 @@ TEST(Schema, EveryDefaultIsInsideItsRange) {
 TEST(Schema, DocumentationIsGeneratedFromTheSchema) {
   const std::string doc = testing::read_text("docs/vehicle-file.md");
   ASSERT_FALSE(doc.empty());
-  EXPECT_NE(doc.find(vehicle_schema::markdown()), std::string::npos)
+  EXPECT_NE(doc.find(vehicle::vehicle_schema::markdown()), std::string::npos)
       << "docs/vehicle-file.md is stale: regenerate its Fields section with tandem-rt --print-schema";
 }
 
 }  // namespace
-}  // namespace tandem::apps::schema
+}  // namespace tandem::schema

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-namespace tandem::apps::testing {
+namespace tandem::testing {
 
 class VehicleDir {
  public:
@@ -62,4 +62,4 @@ inline std::string flat_vehicle_text(const std::string& name) {
   return text;
 }
 
-}  // namespace tandem::apps::testing
+}  // namespace tandem::testing

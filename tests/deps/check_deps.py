@@ -9,7 +9,9 @@ a file in folder F may include only headers of F and of the folders F may
 depend on. Third-party headers are restricted the same way (dynamics: Eigen
 and the standard library only; rt: libc/POSIX only; ...). The folder
 CMakeLists.txt files are checked too: a library may link only tandem:: targets
-it may depend on.
+it may depend on. A library's code lives in the namespace of its folder
+(NAMESPACE_OF: tandem::<folder>, with the exceptions listed), so a qualified
+name says which folder, and which row here, it comes from.
 """
 import pathlib
 import re
@@ -71,6 +73,13 @@ FORBIDDEN_EXTERNAL = {
 }
 EXTERNAL_EXCEPTIONS = {("dynamics/urdf", "urdf")}
 
+# The namespace a library folder's code is in: tandem::<folder> unless listed.
+# error/ is the one hierarchy every library throws, so it sits in tandem
+# itself; ipc/ holds the shared-memory layout (tandem::shm); the simulated
+# vehicle is part of the simulator's namespace.
+NAMESPACE_OF = {"error": "tandem", "ipc": "tandem::shm", "sim/vehicle": "tandem::sim"}
+NAMESPACE_RE = re.compile(r"^\s*namespace\s+(tandem(?:::\w+)*)\s*\{", re.M)
+
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
 LINK_RE = re.compile(r"tandem::(\w+)")
 SOURCE_SUFFIXES = {".hpp", ".cpp", ".h", ".c", ".hxx", ".inl"}
@@ -97,6 +106,13 @@ def check_tree(root: pathlib.Path) -> list[str]:
             continue
         if path.suffix in SOURCE_SUFFIXES:
             text = path.read_text(errors="replace")
+            if ALLOWED[src] is not None:
+                want = NAMESPACE_OF.get(src, "tandem::" + src)
+                for m in NAMESPACE_RE.finditer(text):
+                    ns = m.group(1)
+                    if ns != want and not ns.startswith(want + "::"):
+                        line = text.count("\n", 0, m.start(1)) + 1
+                        problems.append(f"{rel}:{line}: namespace {ns} in {src}/ (its code lives in {want})")
             for m in INCLUDE_RE.finditer(text):
                 line = text.count("\n", 0, m.start()) + 1
                 target = m.group(2)
@@ -143,15 +159,17 @@ def self_test() -> int:
         (root / "dynamics" / "rnea.cpp").write_text('#include "dynamics/model.hpp"\n#include "drivers/can/bus.hpp"\n')
         (root / "rt" / "clock.cpp").write_text("#include <Eigen/Core>\n")
         (root / "dynamics" / "CMakeLists.txt").write_text("tandem_library(dynamics DEPS tandem::rt)\n")
+        (root / "drivers" / "can" / "bus.cpp").write_text('#include "rt/clock.hpp"\nnamespace tandem::apps {\n}\n')
         found = check_tree(root)
         expected = ["dynamics/rnea.cpp:2: dynamics/ may not include drivers/can/bus.hpp",
+                    "drivers/can/bus.cpp:2: namespace tandem::apps in drivers/",
                     "rt/clock.cpp:1: rt/ may not use the third-party header <Eigen/Core>",
                     "dynamics/CMakeLists.txt:1: dynamics/ links tandem::rt"]
         for e in expected:
             if not any(p.startswith(e) for p in found):
                 print(f"self-test FAILED: violation not reported: {e}\n  got: {found}")
                 return 1
-    print("self-test passed: clean tree accepted, 3 planted violations reported")
+    print("self-test passed: clean tree accepted, 4 planted violations reported")
     return 0
 
 

@@ -13,7 +13,7 @@
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 10.0;
-  lcm::LCM lc{std::string(tandem::apps::kDefaultLcmUrl)};
+  lcm::LCM lc{std::string(tandem::side::kDefaultLcmUrl)};
   if (!lc.good()) {
     std::fprintf(stderr, "lcm_spy_pub: LCM init failed\n");
     return 1;
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   s.vehicle = "romeo";
   s.num_joints = 9;
   for (auto* v : {&s.q_rad, &s.dq_rad_s, &s.tau_cmd_Nm, &s.tau_meas_Nm}) v->assign(9, 0.0);
-  const std::string ch = tandem::apps::channel("romeo", "STATE");
+  const std::string ch = tandem::side::channel("romeo", "STATE");
   auto next = std::chrono::steady_clock::now();
   const auto end = next + std::chrono::duration<double>(seconds);
   while (next < end) {

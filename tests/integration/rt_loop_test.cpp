@@ -15,22 +15,22 @@
 #include "rt/rt_thread.hpp"
 #include "tests/rt/host_noise.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
-VehicleConfig test_vehicle(int overrun_limit) {
-  VehicleConfig v;
+vehicle::VehicleConfig test_vehicle(int overrun_limit) {
+  vehicle::VehicleConfig v;
   v.name = "loop_test_" + std::to_string(::getpid());
   v.rt.period_ns = 1'000'000;
   v.rt.overrun_limit = overrun_limit;
   v.n_joints = 9;
   v.limits.tau_max.assign(9, 50.0);
-  v.gains = default_gains();
+  v.gains = gains::default_gains();
   return v;
 }
 
 struct Harness {
-  explicit Harness(const VehicleConfig& v, Controller& controller)
+  explicit Harness(const vehicle::VehicleConfig& v, robot::Controller& controller)
       : tele_shm(rt::ShmRegion::create(shm::telemetry_shm_name(v.name), shm::kTelemetryLayout)),
         gains_shm(rt::ShmRegion::create(shm::gains_shm_name(v.name), shm::kGainsLayout)),
         telemetry(tele_shm.construct<shm::TelemetryRegion>()),
@@ -45,7 +45,7 @@ struct Harness {
     s.policy = rt::RightsPolicy::kBestEffort;
     s.lock_memory = false;
     s.heap_prefault_bytes = 0;
-    (void)thread.start(s, &ControlLoop::run_thunk, &loop);
+    (void)thread.start(s, &robot::ControlLoop::run_thunk, &loop);
   }
   /// Pops everything available into `out`.
   void drain(std::vector<shm::TelemetrySample>& out) {
@@ -61,14 +61,14 @@ struct Harness {
   rt::ShmRegion gains_shm;
   shm::TelemetryRegion* telemetry;
   shm::GainsRegion* gains;
-  NullBus bus;
-  ControlLoop loop;
+  robot::NullBus bus;
+  robot::ControlLoop loop;
   rt::RtThread thread;
 };
 
 void expect_safe_tail(const std::vector<shm::TelemetrySample>& s) {
-  ASSERT_GE(s.size(), static_cast<std::size_t>(ControlLoop::kSafeCycles));
-  for (std::size_t i = s.size() - ControlLoop::kSafeCycles; i < s.size(); ++i) {
+  ASSERT_GE(s.size(), static_cast<std::size_t>(robot::ControlLoop::kSafeCycles));
+  for (std::size_t i = s.size() - robot::ControlLoop::kSafeCycles; i < s.size(); ++i) {
     EXPECT_NE(s[i].fault_bits & shm::kFaultSafeStop, 0u) << "cycle " << s[i].cycle;
     for (double tau : s[i].tau_cmd_Nm) EXPECT_EQ(tau, 0.0) << "zero torque + brakes";
   }
@@ -76,8 +76,8 @@ void expect_safe_tail(const std::vector<shm::TelemetrySample>& s) {
 
 TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
   // The host's overrun policy (docs/rt.md): machine noise must not stop this test.
-  const VehicleConfig v = test_vehicle(rt::testing::host_overrun_limit().value_or(5));
-  ZeroTorqueController controller;
+  const vehicle::VehicleConfig v = test_vehicle(rt::testing::host_overrun_limit().value_or(5));
+  robot::ZeroTorqueController controller;
   Harness h(v, controller);
   h.start();
   std::vector<shm::TelemetrySample> samples;
@@ -91,7 +91,7 @@ TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
     return done();
   };
   ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= 100; })) << "the loop did not run";
-  GainValues g = default_gains();
+  gains::GainValues g = gains::default_gains();
   g[0] = 123.0;
   h.gains->mailbox.write(shm::GainsMessage{7, g});  // version 2
   ASSERT_TRUE(wait_until([&] { return h.telemetry->status.gains_version.load() == 2u; }))
@@ -103,14 +103,14 @@ TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
   h.wait_finished();
   h.drain(samples);
 
-  EXPECT_EQ(h.loop.end(), LoopEnd::kStopped);
+  EXPECT_EQ(h.loop.end(), robot::LoopEnd::kStopped);
   EXPECT_EQ(h.loop.rt_counts().allocations, 0u);
   EXPECT_EQ(h.loop.rt_counts().frees, 0u);
   EXPECT_EQ(h.loop.rt_counts().locks, 0u);
   // Every cycle the loop ran is in the ring, in order (the count is what the
   // host delivered: at least the 200 waited for, plus the safe stop).
   EXPECT_EQ(samples.size(), h.telemetry->status.cycles.load());
-  ASSERT_GE(samples.size(), 200u + ControlLoop::kSafeCycles);
+  ASSERT_GE(samples.size(), 200u + robot::ControlLoop::kSafeCycles);
   for (std::size_t i = 1; i < samples.size(); ++i) {
     ASSERT_EQ(samples[i].cycle, samples[i - 1].cycle + 1) << "no sample lost (nothing dropped)";
   }
@@ -124,9 +124,9 @@ TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
   EXPECT_EQ(h.tele_shm.header().heartbeat.load(), samples.size());
 }
 
-class AllocatingController final : public Controller {
+class AllocatingController final : public robot::Controller {
  public:
-  Command update(const RobotState&, double) noexcept override {
+  robot::Command update(const robot::RobotState&, double) noexcept override {
     sink_ = new int(1);  // the bug the guard must catch
     delete sink_;
     return {};
@@ -137,14 +137,14 @@ class AllocatingController final : public Controller {
 };
 
 TEST(ControlLoop, AllocatingControllerIsCaughtAndStopsSafely) {
-  const VehicleConfig v = test_vehicle(1000);
+  const vehicle::VehicleConfig v = test_vehicle(1000);
   AllocatingController controller;
   Harness h(v, controller);
   h.start();
   h.wait_finished();  // stops on its own: the first allocation is a fault
   std::vector<shm::TelemetrySample> samples;
   h.drain(samples);
-  EXPECT_EQ(h.loop.end(), LoopEnd::kFault);
+  EXPECT_EQ(h.loop.end(), robot::LoopEnd::kFault);
   EXPECT_GE(h.loop.rt_counts().allocations, 1u);
   EXPECT_GE(h.loop.rt_counts().frees, 1u);
   EXPECT_NE(h.telemetry->status.fault_bits.load() & shm::kFaultRtAllocation, 0u);
@@ -153,9 +153,9 @@ TEST(ControlLoop, AllocatingControllerIsCaughtAndStopsSafely) {
   expect_safe_tail(samples);
 }
 
-class SlowController final : public Controller {
+class SlowController final : public robot::Controller {
  public:
-  Command update(const RobotState&, double) noexcept override {
+  robot::Command update(const robot::RobotState&, double) noexcept override {
     const auto end = std::chrono::steady_clock::now() + std::chrono::microseconds(2500);
     while (std::chrono::steady_clock::now() < end) {
     }
@@ -164,14 +164,14 @@ class SlowController final : public Controller {
 };
 
 TEST(ControlLoop, ConsecutiveOverrunsRaiseTheFault) {
-  const VehicleConfig v = test_vehicle(3);
+  const vehicle::VehicleConfig v = test_vehicle(3);
   SlowController controller;  // 2.5 periods of work: every cycle overruns
   Harness h(v, controller);
   h.start();
   h.wait_finished();
   std::vector<shm::TelemetrySample> samples;
   h.drain(samples);
-  EXPECT_EQ(h.loop.end(), LoopEnd::kFault);
+  EXPECT_EQ(h.loop.end(), robot::LoopEnd::kFault);
   EXPECT_NE(h.telemetry->status.fault_bits.load() & shm::kFaultOverrun, 0u);
   EXPECT_GE(h.loop.clock().overruns(), 3u);
   EXPECT_GE(h.loop.clock().skipped_periods(), 2 * h.loop.clock().overruns())
@@ -180,23 +180,23 @@ TEST(ControlLoop, ConsecutiveOverrunsRaiseTheFault) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 // --check-rt's system-call count: the real loop makes none besides its
 // allowlist; a controller that calls getpid() every cycle is counted.
-class SyscallingController final : public Controller {
+class SyscallingController final : public robot::Controller {
  public:
-  Command update(const RobotState&, double) noexcept override {
+  robot::Command update(const robot::RobotState&, double) noexcept override {
     (void)::getppid();  // a system call the cycle must not make
     return {};
   }
 };
 
-std::int64_t run_with_monitor(Controller& controller) {
-  const VehicleConfig v = test_vehicle(1000);
+std::int64_t run_with_monitor(robot::Controller& controller) {
+  const vehicle::VehicleConfig v = test_vehicle(1000);
   Harness h(v, controller);
   rt::SyscallMonitor monitor;
   monitor.start_supervisor();
@@ -210,11 +210,11 @@ std::int64_t run_with_monitor(Controller& controller) {
 }
 
 TEST(ControlLoop, SystemCallsInTheRtSectionAreCounted) {
-  ZeroTorqueController quiet;
+  robot::ZeroTorqueController quiet;
   EXPECT_EQ(run_with_monitor(quiet), 0);
   SyscallingController noisy;
   EXPECT_GE(run_with_monitor(noisy), 50) << "one getppid per cycle, ~200 cycles + safe cycles";
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

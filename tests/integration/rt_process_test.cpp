@@ -25,10 +25,10 @@
 #include "tests/rt/drop_rights.hpp"
 #include "tests/rt/host_noise.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
-namespace ex = rt_exit;
+namespace ex = apps::rt_exit;
 
 /// A vehicle file with a name of its own (shm names are per vehicle).
 struct TestVehicle {
@@ -215,8 +215,8 @@ TEST(TandemRt, SigtermDrivesToTheSafeStateThenExits) {
   EXPECT_EQ(r.code, ex::kOk) << r.err;
   EXPECT_TRUE(contains(r.out, "Terminated: driving to the safe state")) << r.out;
   EXPECT_TRUE(contains(r.out, "phase        p50 us")) << r.out;
-  ASSERT_GE(s.size(), static_cast<std::size_t>(ControlLoop::kSafeCycles));
-  for (std::size_t i = s.size() - ControlLoop::kSafeCycles; i < s.size(); ++i) {
+  ASSERT_GE(s.size(), static_cast<std::size_t>(robot::ControlLoop::kSafeCycles));
+  for (std::size_t i = s.size() - robot::ControlLoop::kSafeCycles; i < s.size(); ++i) {
     EXPECT_NE(s[i].fault_bits & shm::kFaultSafeStop, 0u);
   }
   EXPECT_EQ(t->status.running.load(), 0u);
@@ -282,4 +282,4 @@ TEST(TandemRt, OverloadedBusLayoutIsRefusedWithTheTable) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

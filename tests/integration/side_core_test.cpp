@@ -20,7 +20,7 @@
 #include "tests/integration/side_fake_rt.hpp"
 #include "tests/integration/side_test_util.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 using testing::bytes_of;
@@ -34,27 +34,28 @@ class SideCoreTest : public ::testing::Test {
     seq_file_ =
         std::filesystem::temp_directory_path() / ("tandem_side_core_" + std::to_string(::getpid()) + ".seq");
     std::filesystem::remove(seq_file_);
-    client_.subscribe(channel("romeo", "GAINS_ACK"), &Inbox::ack, &in_);
-    client_.subscribe(channel("romeo", "STATE"), &Inbox::state, &in_);
-    client_.subscribe(channel("romeo", "FAULT"), &Inbox::fault, &in_);
-    client_.subscribe(channel("romeo", "TIMING"), &Inbox::timing, &in_);
+    client_.subscribe(side::channel("romeo", "GAINS_ACK"), &Inbox::ack, &in_);
+    client_.subscribe(side::channel("romeo", "STATE"), &Inbox::state, &in_);
+    client_.subscribe(side::channel("romeo", "FAULT"), &Inbox::fault, &in_);
+    client_.subscribe(side::channel("romeo", "TIMING"), &Inbox::timing, &in_);
   }
   void TearDown() override { std::filesystem::remove(seq_file_); }
 
   void start(int decimation = 1, bool allow_unsigned = false) {
-    GainsGateConfig gc;
+    gains::GainsGateConfig gc;
     gc.vehicle = "romeo";
     gc.key = key_;
     gc.allow_unsigned = allow_unsigned;
-    SideConfig sc;
+    side::SideConfig sc;
     sc.vehicle = "romeo";
     sc.decimation = decimation;
-    core_ = std::make_unique<SideCore>(sc, rt_, side_lcm_, GainsGate(gc, SequenceStore(seq_file_)));
-    side_lcm_.subscribe(channel("romeo", "GAINS"), &SideCoreTest::on_gains, this);
+    core_ = std::make_unique<side::SideCore>(sc, rt_, side_lcm_,
+                                             gains::GainsGate(gc, gains::SequenceStore(seq_file_)));
+    side_lcm_.subscribe(side::channel("romeo", "GAINS"), &SideCoreTest::on_gains, this);
   }
 
   void on_gains(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    core_->on_gains(rbuf->data, rbuf->data_size, realtime_us(), mono_us_);
+    core_->on_gains(rbuf->data, rbuf->data_size, side::realtime_us(), mono_us_);
   }
 
   // One control cycle of the double, then one side step, then deliver.
@@ -64,7 +65,7 @@ class SideCoreTest : public ::testing::Test {
       }
       rt_.run_cycles(1);
       mono_us_ += 1000;
-      core_->step(realtime_us(), mono_us_);
+      core_->step(side::realtime_us(), mono_us_);
       while (client_.handleTimeout(0) > 0) {
       }
     }
@@ -79,7 +80,7 @@ class SideCoreTest : public ::testing::Test {
   // Sends raw bytes and runs cycles until an ack arrives (at most 2 s).
   std::optional<tandem::lcmt_gains_ack> exchange(const std::vector<std::uint8_t>& bytes) {
     const std::size_t before = in_.acks.size();
-    client_.publish(channel("romeo", "GAINS"), bytes.data(), static_cast<unsigned>(bytes.size()));
+    client_.publish(side::channel("romeo", "GAINS"), bytes.data(), static_cast<unsigned>(bytes.size()));
     for (int i = 0; i < 2000 && in_.acks.size() == before; ++i) {
       side_lcm_.handleTimeout(1);
       cycle();
@@ -90,16 +91,16 @@ class SideCoreTest : public ::testing::Test {
     return in_.acks.back();
   }
 
-  GainsRequest request(std::vector<std::string> names, std::vector<double> values, bool sign = true) {
+  gains::GainsRequest request(std::vector<std::string> names, std::vector<double> values, bool sign = true) {
     return testing::set_request(std::move(names), std::move(values), ++seq_, sign ? &key_ : nullptr);
   }
 
-  lcm::LCM side_lcm_{std::string(kDefaultLcmUrl)};
-  lcm::LCM client_{std::string(kDefaultLcmUrl)};
+  lcm::LCM side_lcm_{std::string(side::kDefaultLcmUrl)};
+  lcm::LCM client_{std::string(side::kDefaultLcmUrl)};
   testing::FakeRt rt_;
-  GainsKey key_ = generate_gains_key();
+  gains::GainsKey key_ = gains::generate_gains_key();
   std::filesystem::path seq_file_;
-  std::unique_ptr<SideCore> core_;
+  std::unique_ptr<side::SideCore> core_;
   Inbox in_;
   std::int64_t mono_us_ = 0;
   std::int64_t seq_ = 1000;
@@ -108,7 +109,7 @@ class SideCoreTest : public ::testing::Test {
 TEST_F(SideCoreTest, AcceptedGainsAreAckedWithTheCycleTheyTookEffectAndShowInTelemetry) {
   start();
   cycle(5);
-  const GainsRequest req = request({"task_kp_ang_1_s2"}, {450.0});
+  const gains::GainsRequest req = request({"task_kp_ang_1_s2"}, {450.0});
   const auto ack = exchange(bytes_of(req));
   ASSERT_TRUE(ack);
   ASSERT_TRUE(ack->accepted) << ack->reason << " " << ack->field << ": " << ack->detail;
@@ -159,9 +160,9 @@ TEST_F(SideCoreTest, GainsMatrixThroughLcm) {
   cases.push_back({"out of range", bytes_of(request({"force_kf"}, {3.0})), "out_of_range", "force_kf"});
   cases.push_back({"unknown", bytes_of(request({"kp"}, {1.0})), "unknown_field", "kp"});
   {
-    GainsRequest r = request({"force_kf"}, {0.25}, false);
+    gains::GainsRequest r = request({"force_kf"}, {0.25}, false);
     r.vehicle = "juliet";
-    sign_request(r, key_);
+    gains::sign_request(r, key_);
     cases.push_back({"wrong vehicle", bytes_of(r), "wrong_vehicle", ""});
   }
   cases.push_back({"oversize",
@@ -174,20 +175,20 @@ TEST_F(SideCoreTest, GainsMatrixThroughLcm) {
   }
   cases.push_back({"garbage", {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}, "garbage", ""});
   {
-    GainsRequest r = request({"force_kf"}, {0.25}, false);
-    sign_request(r, generate_gains_key());
+    gains::GainsRequest r = request({"force_kf"}, {0.25}, false);
+    gains::sign_request(r, gains::generate_gains_key());
     cases.push_back({"wrong MAC", bytes_of(r), "bad_mac", ""});
   }
   cases.push_back({"unsigned", bytes_of(request({"force_kf"}, {0.25}, false)), "unsigned", ""});
   {
-    GainsRequest r = request({"force_kf"}, {0.25}, false);
+    gains::GainsRequest r = request({"force_kf"}, {0.25}, false);
     r.stamp_us -= 60'000'000;
-    sign_request(r, key_);
+    gains::sign_request(r, key_);
     cases.push_back({"old", bytes_of(r), "stale", ""});
   }
   cases.push_back({"replayed", good, "replayed", ""});
 
-  const GainValues before = rt_.gains();
+  const gains::GainValues before = rt_.gains();
   const std::int64_t version_before = rt_.version();
   for (const Case& c : cases) {
     const auto ack = exchange(c.bytes);
@@ -281,11 +282,11 @@ TEST_F(SideCoreTest, AtRestOnlyGainRefusedWhileMoving) {
 TEST_F(SideCoreTest, BacklogIsPacedNotBurst) {
   start();
   rt_.run_cycles(30);  // a backlog, as after a restart of tandem-side
-  core_->step(realtime_us(), 1000);
+  core_->step(side::realtime_us(), 1000);
   settle();
   EXPECT_EQ(in_.states.size(), 3u);
   for (int i = 0; i < 20; ++i) {
-    core_->step(realtime_us(), 2000 + i * 1000);
+    core_->step(side::realtime_us(), 2000 + i * 1000);
   }
   settle();
   ASSERT_EQ(in_.states.size(), 30u);  // all of it, in order, over 10 steps
@@ -295,4 +296,4 @@ TEST_F(SideCoreTest, BacklogIsPacedNotBurst) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

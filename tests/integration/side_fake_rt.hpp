@@ -7,9 +7,9 @@
 
 #include "side/rt_link.hpp"
 
-namespace tandem::apps::testing {
+namespace tandem::testing {
 
-class FakeRt final : public RtLink {
+class FakeRt final : public side::RtLink {
  public:
   /// Runs `n` control cycles: each adopts pending gains first, then pushes
   /// one sample (or drops it when `drop` is set, counting the drop).
@@ -58,18 +58,18 @@ class FakeRt final : public RtLink {
     out.max_us = {40.0F};
     out.ring_dropped = dropped_;
   }
-  GainValues running_gains(std::int64_t& version) override {
+  gains::GainValues running_gains(std::int64_t& version) override {
     version = version_;
     return gains_;
   }
-  std::int64_t write_gains(const GainValues& g) override {
+  std::int64_t write_gains(const gains::GainValues& g) override {
     mailbox_ = g;
     return ++mailbox_version_;
   }
   std::int64_t current_cycle() override { return cycle_; }
   bool rt_alive() override { return alive; }
 
-  [[nodiscard]] const GainValues& gains() const { return gains_; }
+  [[nodiscard]] const gains::GainValues& gains() const { return gains_; }
   [[nodiscard]] std::int64_t version() const { return version_; }
   [[nodiscard]] std::int64_t cycle() const { return cycle_; }
 
@@ -83,10 +83,10 @@ class FakeRt final : public RtLink {
   std::deque<tandem::lcmt_state> ring_;
   std::int64_t cycle_ = 0;
   std::int64_t dropped_ = 0;
-  GainValues gains_ = default_gains();
+  gains::GainValues gains_ = gains::default_gains();
   std::int64_t version_ = 1;
-  GainValues mailbox_ = default_gains();
+  gains::GainValues mailbox_ = gains::default_gains();
   std::int64_t mailbox_version_ = 1;
 };
 
-}  // namespace tandem::apps::testing
+}  // namespace tandem::testing

@@ -36,7 +36,7 @@
 
 extern char** environ;
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
 namespace fs = std::filesystem;
@@ -85,8 +85,8 @@ class SideGainsE2E : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     key_path_ = dir_ / "romeo.key";
-    key_ = generate_gains_key();
-    write_gains_key(key_path_, key_);
+    key_ = gains::generate_gains_key();
+    gains::write_gains_key(key_path_, key_);
   }
   static void SetUpTestSuite() {
     make_dir_and_key("tandem_side_e2e_");
@@ -116,9 +116,9 @@ class SideGainsE2E : public ::testing::Test {
     ASSERT_GT(rt_pid_, 0);
     ASSERT_GT(side_pid_, 0);
     ASSERT_TRUE(lcm_.good()) << "no multicast route (run under side_netns_run.sh)";
-    lcm_.subscribe(channel("romeo", "GAINS_ACK"), &Inbox::ack, &in_);
-    lcm_.subscribe(channel("romeo", "TIMING"), &Inbox::timing, &in_);
-    lcm::Subscription* s = lcm_.subscribe(channel("romeo", "STATE"), &Inbox::state, &in_);
+    lcm_.subscribe(side::channel("romeo", "GAINS_ACK"), &Inbox::ack, &in_);
+    lcm_.subscribe(side::channel("romeo", "TIMING"), &Inbox::timing, &in_);
+    lcm::Subscription* s = lcm_.subscribe(side::channel("romeo", "STATE"), &Inbox::state, &in_);
     s->setQueueCapacity(100000);
     // Telemetry flowing = both processes are up.
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -139,7 +139,7 @@ class SideGainsE2E : public ::testing::Test {
 
   std::optional<tandem::lcmt_gains_ack> exchange(const std::vector<std::uint8_t>& bytes, std::int64_t seq) {
     const std::size_t before = in_.acks.size();
-    lcm_.publish(channel("romeo", "GAINS"), bytes.data(), static_cast<unsigned>(bytes.size()));
+    lcm_.publish(side::channel("romeo", "GAINS"), bytes.data(), static_cast<unsigned>(bytes.size()));
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(2);
     while (std::chrono::steady_clock::now() < end) {
       lcm_.handleTimeout(5);
@@ -152,33 +152,33 @@ class SideGainsE2E : public ::testing::Test {
     return std::nullopt;
   }
 
-  GainsRequest request(std::vector<std::string> names, std::vector<double> values, bool sign = true) {
-    const std::int64_t now = realtime_us();
+  gains::GainsRequest request(std::vector<std::string> names, std::vector<double> values, bool sign = true) {
+    const std::int64_t now = side::realtime_us();
     return testing::set_request(std::move(names), std::move(values), now, sign ? &key_ : nullptr);
   }
 
   static inline fs::path dir_;
   static inline fs::path key_path_;
-  static inline GainsKey key_{};
+  static inline gains::GainsKey key_{};
   static inline pid_t rt_pid_ = -1;
   static inline pid_t side_pid_ = -1;
-  lcm::LCM lcm_{std::string(kDefaultLcmUrl)};
+  lcm::LCM lcm_{std::string(side::kDefaultLcmUrl)};
   Inbox in_;
 };
 
 TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   const std::int64_t v0 = in_.states.back().gains_version;
-  const GainValues g0 = default_gains();  // romeo.toml holds the THEORY.md defaults
+  const gains::GainValues g0 = gains::default_gains();  // romeo.toml holds the THEORY.md defaults
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
 
   // Accepted first (and replayed last): every case below has a higher seq.
-  const GainsRequest replay = request({"force_kf"}, {0.25});
+  const gains::GainsRequest replay = request({"force_kf"}, {0.25});
   const auto first = exchange(bytes_of(replay), replay.seq);
   ASSERT_TRUE(first && first->accepted) << (first ? first->reason + ": " + first->detail : "no ack");
   const std::int64_t v1 = first->gains_version;
-  GainValues g1 = g0;
-  g1[*find_gain("force_kf")] = 0.25;
+  gains::GainValues g1 = g0;
+  g1[*gains::find_gain("force_kf")] = 0.25;
   struct Case {
     const char* what;
     std::vector<std::uint8_t> bytes;
@@ -187,7 +187,8 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
     const char* field;
   };
   std::vector<Case> cases;
-  const auto add = [&](const char* what, const GainsRequest& r, const char* reason, const char* field = "") {
+  const auto add = [&](const char* what, const gains::GainsRequest& r, const char* reason,
+                       const char* field = "") {
     cases.push_back({what, bytes_of(r), r.seq, reason, field});
     std::this_thread::sleep_for(std::chrono::microseconds(5));  // distinct seq (µs stamps)
   };
@@ -196,9 +197,9 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   add("out of range", request({"force_kf"}, {3.0}), "out_of_range", "force_kf");
   add("unknown field", request({"kp"}, {1.0}), "unknown_field", "kp");
   {
-    GainsRequest r = request({"force_kf"}, {0.25}, false);
+    gains::GainsRequest r = request({"force_kf"}, {0.25}, false);
     r.vehicle = "juliet";
-    sign_request(r, key_);
+    gains::sign_request(r, key_);
     add("wrong vehicle", r, "wrong_vehicle");
   }
   add("oversize", request(std::vector<std::string>(40, "force_kf"), std::vector<double>(40, 0.2)),
@@ -210,8 +211,8 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
     cases.push_back({"garbage", {0x13, 0x37, 0, 1, 2, 3, 4, 5, 6, 7, 8}, 0, "garbage", ""});
   }
   {
-    GainsRequest r = request({"force_kf"}, {0.25}, false);
-    sign_request(r, generate_gains_key());
+    gains::GainsRequest r = request({"force_kf"}, {0.25}, false);
+    gains::sign_request(r, gains::generate_gains_key());
     add("wrong MAC", r, "bad_mac");
   }
   add("unsigned", request({"force_kf"}, {0.25}, false), "unsigned");
@@ -225,9 +226,9 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
     EXPECT_EQ(ack->reason, c.reason) << c.what << ": " << ack->detail;
     EXPECT_EQ(ack->field, c.field) << c.what;
     EXPECT_EQ(ack->cycle_applied, -1) << c.what;
-    ASSERT_EQ(ack->value.size(), kNumGains) << c.what;
-    for (std::size_t i = 0; i < kNumGains; ++i) {
-      EXPECT_EQ(ack->value[i], g1[i]) << c.what << ": " << kGainFields[i].name;
+    ASSERT_EQ(ack->value.size(), gains::kNumGains) << c.what;
+    for (std::size_t i = 0; i < gains::kNumGains; ++i) {
+      EXPECT_EQ(ack->value[i], g1[i]) << c.what << ": " << gains::kGainFields[i].name;
     }
     const std::string r = c.reason;
     auth_failures += (r == "bad_mac" || r == "unsigned" || r == "replayed" || r == "stale") ? 1 : 0;
@@ -239,7 +240,7 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   EXPECT_EQ(v1, v0 + 1);
 
   // The accepted request: applied within 2 cycles, visible in telemetry at that cycle.
-  const GainsRequest ok = request({"task_kp_lin_1_s2", "task_kv_lin_1_s"}, {450.0, 45.0});
+  const gains::GainsRequest ok = request({"task_kp_lin_1_s2", "task_kv_lin_1_s"}, {450.0, 45.0});
   const auto ack = exchange(bytes_of(ok), ok.seq);
   ASSERT_TRUE(ack);
   ASSERT_TRUE(ack->accepted) << ack->reason << ": " << ack->detail;
@@ -250,7 +251,7 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   std::printf("RESULT accepted: received at cycle %lld, applied at cycle %lld (version %lld)\n",
               static_cast<long long>(ack->cycle_received), static_cast<long long>(ack->cycle_applied),
               static_cast<long long>(ack->gains_version));
-  EXPECT_EQ(ack->value[*find_gain("task_kp_lin_1_s2")], 450.0);
+  EXPECT_EQ(ack->value[*gains::find_gain("task_kp_lin_1_s2")], 450.0);
   pump(50);
   bool at_applied = false;
   for (const auto& s : in_.states) {
@@ -264,8 +265,8 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   EXPECT_TRUE(at_applied) << "no STATE for cycle " << ack->cycle_applied;
   // gains_applied is read back from the controller, not echoed from the
   // mailbox: the null bus's zero-torque controller has none.
-  ASSERT_EQ(in_.states.back().gains_applied.size(), kNumGains);
-  EXPECT_TRUE(std::isnan(in_.states.back().gains_applied[*find_gain("task_kp_lin_1_s2")]));
+  ASSERT_EQ(in_.states.back().gains_applied.size(), gains::kNumGains);
+  EXPECT_TRUE(std::isnan(in_.states.back().gains_applied[*gains::find_gain("task_kp_lin_1_s2")]));
 
   // The same through tandem-gains: exit codes and what it prints.
   const std::string key = key_path_.string();
@@ -379,27 +380,27 @@ class GainsOverCan : public SideGainsE2E {
 TEST_F(GainsOverCan, EveryGainChangedOverLcmIsWhatTheLawRunsWith) {
   std::optional<tandem::lcmt_state> s = state_of_version(in_.states.back().gains_version);
   ASSERT_TRUE(s);
-  ASSERT_EQ(s->gains_applied.size(), kNumGains) << slurp(dir_ / "rt.log") << slurp(dir_ / "sim.log");
-  GainValues running = default_gains();  // romeo.toml holds the defaults
-  for (std::size_t k = 0; k < kNumGains; ++k)
+  ASSERT_EQ(s->gains_applied.size(), gains::kNumGains) << slurp(dir_ / "rt.log") << slurp(dir_ / "sim.log");
+  gains::GainValues running = gains::default_gains();  // romeo.toml holds the defaults
+  for (std::size_t k = 0; k < gains::kNumGains; ++k)
     ASSERT_EQ(s->gains_applied[k], running[k])
-        << kGainFields[k].name << ": the law does not run the file's gains";
-  for (std::size_t k = 0; k < kNumGains; ++k) {
-    const GainField& f = kGainFields[k];
+        << gains::kGainFields[k].name << ": the law does not run the file's gains";
+  for (std::size_t k = 0; k < gains::kNumGains; ++k) {
+    const gains::GainField& f = gains::kGainFields[k];
     // A change the table allows from the running value: half a step (or
     // 20 % of the range) towards the far end.
     const double step = f.max_step > 0 ? 0.5 * f.max_step : 0.2 * (f.max - f.min);
     const double value = running[k] + step <= f.max ? running[k] + step : running[k] - step;
-    const GainsRequest r = request({std::string(f.name)}, {value});
+    const gains::GainsRequest r = request({std::string(f.name)}, {value});
     const auto ack = exchange(bytes_of(r), r.seq);
     ASSERT_TRUE(ack) << f.name << ": no ack";
     ASSERT_TRUE(ack->accepted) << f.name << ": " << ack->reason << ": " << ack->detail;
     running[k] = value;
     s = state_of_version(ack->gains_version);
     ASSERT_TRUE(s) << f.name << ": no STATE of version " << ack->gains_version;
-    for (std::size_t i = 0; i < kNumGains; ++i) {
+    for (std::size_t i = 0; i < gains::kNumGains; ++i) {
       EXPECT_EQ(s->gains_applied[i], running[i])
-          << "after setting " << f.name << ": " << kGainFields[i].name << " in the law";
+          << "after setting " << f.name << ": " << gains::kGainFields[i].name << " in the law";
     }
     std::this_thread::sleep_for(std::chrono::microseconds(5));  // distinct seq (µs stamps)
   }
@@ -407,4 +408,4 @@ TEST_F(GainsOverCan, EveryGainChangedOverLcmIsWhatTheLawRunsWith) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

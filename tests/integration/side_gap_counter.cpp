@@ -58,14 +58,14 @@ int main(int argc, char** argv) {
                "fail unless the ring dropped samples (the outage was long enough)");
   CLI11_PARSE(app, argc, argv);
 
-  lcm::LCM lc{std::string(tandem::apps::kDefaultLcmUrl)};
+  lcm::LCM lc{std::string(tandem::side::kDefaultLcmUrl)};
   if (!lc.good()) {
     std::fprintf(stderr, "side_gap_counter: LCM init failed\n");
     return 1;
   }
   Collector c;
   c.s.reserve(static_cast<std::size_t>(seconds * 1100) + 16);
-  lcm::Subscription* sub = lc.subscribe(tandem::apps::channel(vehicle, "STATE"), &Collector::on, &c);
+  lcm::Subscription* sub = lc.subscribe(tandem::side::channel(vehicle, "STATE"), &Collector::on, &c);
   // LCM queues at most 30 undelivered messages per subscription by default
   // and drops the rest: a 30 ms stall of this process would lose telemetry
   // that tandem-side did publish. A real subscriber must size this too.

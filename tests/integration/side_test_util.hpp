@@ -13,7 +13,7 @@
 #include "tandem/lcmt_state.hpp"
 #include "tandem/lcmt_timing.hpp"
 
-namespace tandem::apps::testing {
+namespace tandem::testing {
 
 /// Everything received, per type, in arrival order.
 struct Inbox {
@@ -36,22 +36,22 @@ struct Inbox {
 };
 
 /// A set request for "romeo", stamped now, signed with `key` unless null.
-inline GainsRequest set_request(std::vector<std::string> names, std::vector<double> values, std::int64_t seq,
-                                const GainsKey* key) {
-  GainsRequest r;
-  r.stamp_us = realtime_us();
+inline gains::GainsRequest set_request(std::vector<std::string> names, std::vector<double> values,
+                                       std::int64_t seq, const gains::GainsKey* key) {
+  gains::GainsRequest r;
+  r.stamp_us = side::realtime_us();
   r.seq = seq;
   r.vehicle = "romeo";
   r.names = std::move(names);
   r.values = std::move(values);
   if (key != nullptr) {
-    sign_request(r, *key);
+    gains::sign_request(r, *key);
   }
   return r;
 }
 
-inline std::vector<std::uint8_t> bytes_of(const GainsRequest& r) {
-  return encode_lcm(to_lcm(r));
+inline std::vector<std::uint8_t> bytes_of(const gains::GainsRequest& r) {
+  return gains::encode_lcm(gains::to_lcm(r));
 }
 
-}  // namespace tandem::apps::testing
+}  // namespace tandem::testing

@@ -9,11 +9,11 @@
 #include "gains/request.hpp"
 #include "gains/table.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
-GainsRequest set_request(std::vector<std::string> names, std::vector<double> values) {
-  GainsRequest r;
+gains::GainsRequest set_request(std::vector<std::string> names, std::vector<double> values) {
+  gains::GainsRequest r;
   r.vehicle = "romeo";
   r.names = std::move(names);
   r.values = std::move(values);
@@ -21,27 +21,27 @@ GainsRequest set_request(std::vector<std::string> names, std::vector<double> val
 }
 
 TEST(GainsTable, DefaultsAreInRangeAndNamesResolve) {
-  const GainValues d = default_gains();
-  for (std::size_t i = 0; i < kNumGains; ++i) {
-    EXPECT_GE(d[i], kGainFields[i].min) << kGainFields[i].name;
-    EXPECT_LE(d[i], kGainFields[i].max) << kGainFields[i].name;
-    ASSERT_TRUE(find_gain(kGainFields[i].name).has_value());
-    EXPECT_EQ(*find_gain(kGainFields[i].name), i);
+  const gains::GainValues d = gains::default_gains();
+  for (std::size_t i = 0; i < gains::kNumGains; ++i) {
+    EXPECT_GE(d[i], gains::kGainFields[i].min) << gains::kGainFields[i].name;
+    EXPECT_LE(d[i], gains::kGainFields[i].max) << gains::kGainFields[i].name;
+    ASSERT_TRUE(gains::find_gain(gains::kGainFields[i].name).has_value());
+    EXPECT_EQ(*gains::find_gain(gains::kGainFields[i].name), i);
   }
-  EXPECT_FALSE(find_gain("task_kp").has_value());
-  EXPECT_FALSE(find_gain("").has_value());
+  EXPECT_FALSE(gains::find_gain("task_kp").has_value());
+  EXPECT_FALSE(gains::find_gain("").has_value());
   // THEORY.md defaults: task ω_n = 20 rad/s, arm posture ω_n = 5 rad/s.
-  EXPECT_EQ(d[*find_gain("task_kp_lin_1_s2")], 400.0);
-  EXPECT_EQ(d[*find_gain("posture_kv_arm_1_s")], 10.0);
+  EXPECT_EQ(d[*gains::find_gain("task_kp_lin_1_s2")], 400.0);
+  EXPECT_EQ(d[*gains::find_gain("posture_kv_arm_1_s")], 10.0);
 }
 
 TEST(GainsCheck, ValidRequestChangesOnlyTheNamedFields) {
-  const GainValues cur = default_gains();
-  const GainsVerdict v =
-      check_gain_values(set_request({"task_kp_lin_1_s2", "force_kf"}, {350.0, 0.25}), cur, false);
+  const gains::GainValues cur = gains::default_gains();
+  const gains::GainsVerdict v =
+      gains::check_gain_values(set_request({"task_kp_lin_1_s2", "force_kf"}, {350.0, 0.25}), cur, false);
   ASSERT_TRUE(v.ok()) << v.detail;
-  for (std::size_t i = 0; i < kNumGains; ++i) {
-    const std::string_view n = kGainFields[i].name;
+  for (std::size_t i = 0; i < gains::kNumGains; ++i) {
+    const std::string_view n = gains::kGainFields[i].name;
     const double want = n == "task_kp_lin_1_s2" ? 350.0 : n == "force_kf" ? 0.25 : cur[i];
     EXPECT_EQ(v.next[i], want) << n;
   }
@@ -51,7 +51,7 @@ struct BadCase {
   const char* what;
   std::vector<std::string> names;
   std::vector<double> values;
-  GainsReason reason;
+  gains::GainsReason reason;
   const char* field;
   bool moving;
 };
@@ -60,29 +60,44 @@ TEST(GainsCheck, EveryBadRequestHasItsReasonAndChangesNothing) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<BadCase> cases = {
-      {"NaN", {"task_kv_lin_1_s"}, {nan}, GainsReason::kNotFinite, "task_kv_lin_1_s", false},
-      {"+inf", {"task_kv_lin_1_s"}, {inf}, GainsReason::kNotFinite, "task_kv_lin_1_s", false},
-      {"-inf", {"task_kv_lin_1_s"}, {-inf}, GainsReason::kNotFinite, "task_kv_lin_1_s", false},
-      {"below min", {"base_kv_1_s"}, {-0.5}, GainsReason::kOutOfRange, "base_kv_1_s", false},
-      {"above max", {"force_filter_Hz"}, {201.0}, GainsReason::kOutOfRange, "force_filter_Hz", false},
-      {"unknown", {"task_kp_lin_1_s2", "kp"}, {400.0, 1.0}, GainsReason::kUnknownField, "kp", false},
-      {"duplicate", {"force_kf", "force_kf"}, {0.2, 0.25}, GainsReason::kDuplicateField, "force_kf", false},
-      {"step too big", {"task_kp_lin_1_s2"}, {601.0}, GainsReason::kRateLimited, "task_kp_lin_1_s2", false},
-      {"at rest only", {"force_filter_Hz"}, {40.0}, GainsReason::kWhileMoving, "force_filter_Hz", true},
+      {"NaN", {"task_kv_lin_1_s"}, {nan}, gains::GainsReason::kNotFinite, "task_kv_lin_1_s", false},
+      {"+inf", {"task_kv_lin_1_s"}, {inf}, gains::GainsReason::kNotFinite, "task_kv_lin_1_s", false},
+      {"-inf", {"task_kv_lin_1_s"}, {-inf}, gains::GainsReason::kNotFinite, "task_kv_lin_1_s", false},
+      {"below min", {"base_kv_1_s"}, {-0.5}, gains::GainsReason::kOutOfRange, "base_kv_1_s", false},
+      {"above max", {"force_filter_Hz"}, {201.0}, gains::GainsReason::kOutOfRange, "force_filter_Hz", false},
+      {"unknown", {"task_kp_lin_1_s2", "kp"}, {400.0, 1.0}, gains::GainsReason::kUnknownField, "kp", false},
+      {"duplicate",
+       {"force_kf", "force_kf"},
+       {0.2, 0.25},
+       gains::GainsReason::kDuplicateField,
+       "force_kf",
+       false},
+      {"step too big",
+       {"task_kp_lin_1_s2"},
+       {601.0},
+       gains::GainsReason::kRateLimited,
+       "task_kp_lin_1_s2",
+       false},
+      {"at rest only",
+       {"force_filter_Hz"},
+       {40.0},
+       gains::GainsReason::kWhileMoving,
+       "force_filter_Hz",
+       true},
       // All-or-nothing: the first field is fine, the second is not.
       {"partly bad",
        {"force_kf", "force_kvf_1_s"},
        {0.25, 700.0},
-       GainsReason::kOutOfRange,
+       gains::GainsReason::kOutOfRange,
        "force_kvf_1_s",
        false},
-      {"empty", {}, {}, GainsReason::kEmpty, "", false},
-      {"length mismatch", {"force_kf"}, {}, GainsReason::kTruncated, "", false},
+      {"empty", {}, {}, gains::GainsReason::kEmpty, "", false},
+      {"length mismatch", {"force_kf"}, {}, gains::GainsReason::kTruncated, "", false},
   };
-  const GainValues cur = default_gains();
+  const gains::GainValues cur = gains::default_gains();
   for (const BadCase& c : cases) {
-    const GainsVerdict v = check_gain_values(set_request(c.names, c.values), cur, c.moving);
-    EXPECT_EQ(v.reason, c.reason) << c.what << ": " << reason_name(v.reason) << " " << v.detail;
+    const gains::GainsVerdict v = gains::check_gain_values(set_request(c.names, c.values), cur, c.moving);
+    EXPECT_EQ(v.reason, c.reason) << c.what << ": " << gains::reason_name(v.reason) << " " << v.detail;
     EXPECT_EQ(v.field, c.field) << c.what;
     EXPECT_EQ(v.next, cur) << c.what << ": a refused request must not change any gain";
     EXPECT_FALSE(v.detail.empty()) << c.what;
@@ -90,30 +105,30 @@ TEST(GainsCheck, EveryBadRequestHasItsReasonAndChangesNothing) {
 }
 
 TEST(GainsCheck, AtRestOnlyFieldsMayChangeAtRestAndBeRepeatedWhileMoving) {
-  const GainValues cur = default_gains();
-  EXPECT_TRUE(check_gain_values(set_request({"force_filter_Hz"}, {40.0}), cur, false).ok());
+  const gains::GainValues cur = gains::default_gains();
+  EXPECT_TRUE(gains::check_gain_values(set_request({"force_filter_Hz"}, {40.0}), cur, false).ok());
   // Sending the value it already has is not a change.
-  EXPECT_TRUE(check_gain_values(set_request({"force_filter_Hz"}, {30.0}), cur, true).ok());
+  EXPECT_TRUE(gains::check_gain_values(set_request({"force_filter_Hz"}, {30.0}), cur, true).ok());
   // max_step == 0 means no step limit: a big at-rest change is fine.
-  EXPECT_TRUE(check_gain_values(set_request({"force_filter_Hz"}, {190.0}), cur, false).ok());
+  EXPECT_TRUE(gains::check_gain_values(set_request({"force_filter_Hz"}, {190.0}), cur, false).ok());
   // Exactly max_step is allowed, just above is not.
-  EXPECT_TRUE(check_gain_values(set_request({"task_kp_lin_1_s2"}, {600.0}), cur, true).ok());
-  EXPECT_EQ(check_gain_values(set_request({"task_kp_lin_1_s2"}, {600.001}), cur, true).reason,
-            GainsReason::kRateLimited);
+  EXPECT_TRUE(gains::check_gain_values(set_request({"task_kp_lin_1_s2"}, {600.0}), cur, true).ok());
+  EXPECT_EQ(gains::check_gain_values(set_request({"task_kp_lin_1_s2"}, {600.001}), cur, true).reason,
+            gains::GainsReason::kRateLimited);
 }
 
 TEST(GainsCheck, ReasonNamesAreDistinct) {
   std::vector<std::string_view> seen;
-  for (int r = 0; r <= static_cast<int>(GainsReason::kNoRt); ++r) {
-    const std::string_view n = reason_name(static_cast<GainsReason>(r));
+  for (int r = 0; r <= static_cast<int>(gains::GainsReason::kNoRt); ++r) {
+    const std::string_view n = gains::reason_name(static_cast<gains::GainsReason>(r));
     EXPECT_NE(n, "unknown_reason") << r;
     for (const std::string_view s : seen) {
       EXPECT_NE(s, n);
     }
     seen.push_back(n);
   }
-  EXPECT_TRUE(is_auth_failure(GainsReason::kReplayed));
-  EXPECT_FALSE(is_auth_failure(GainsReason::kOutOfRange));
+  EXPECT_TRUE(gains::is_auth_failure(gains::GainsReason::kReplayed));
+  EXPECT_FALSE(gains::is_auth_failure(gains::GainsReason::kOutOfRange));
 }
 
 // docs/lcm.md repeats the table for readers; it must not drift from the code.
@@ -137,9 +152,9 @@ TEST(GainsTable, DocumentationTableMatchesTheCode) {
       continue;  // another table (channels)
     }
     const std::string name = cells[0].substr(1, cells[0].size() - 2);
-    const auto idx = find_gain(name);
+    const auto idx = gains::find_gain(name);
     ASSERT_TRUE(idx.has_value()) << "docs/lcm.md lists unknown gain " << name;
-    const GainField& g = kGainFields[*idx];
+    const gains::GainField& g = gains::kGainFields[*idx];
     EXPECT_EQ(std::stod(cells[2]), g.min) << name;
     EXPECT_EQ(std::stod(cells[3]), g.max) << name;
     EXPECT_EQ(std::stod(cells[4]), g.default_value) << name;
@@ -150,8 +165,8 @@ TEST(GainsTable, DocumentationTableMatchesTheCode) {
     }
     ++rows;
   }
-  EXPECT_EQ(rows, kNumGains) << "docs/lcm.md must list every gain once";
+  EXPECT_EQ(rows, gains::kNumGains) << "docs/lcm.md must list every gain once";
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

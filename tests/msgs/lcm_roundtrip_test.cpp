@@ -54,8 +54,8 @@ TEST(LcmMessages, StateSizeFollowsTheJointCountAndRoundTrips) {
     out.tau_meas_Nm.front() = 3.5;
     out.wrench_sensor_N_Nm[5] = 9.81;
     out.gains_version = 7;
-    out.num_gains = static_cast<std::int16_t>(tandem::apps::kNumGains);
-    out.gains_applied.assign(tandem::apps::kNumGains, 0.5);
+    out.num_gains = static_cast<std::int16_t>(tandem::gains::kNumGains);
+    out.gains_applied.assign(tandem::gains::kNumGains, 0.5);
     out.gains_applied.back() = 30.0;
     const auto buf = encode(out);
     // The encoded size depends on the joint count only (tandem-side always
@@ -65,7 +65,7 @@ TEST(LcmMessages, StateSizeFollowsTheJointCountAndRoundTrips) {
     // and its doubles.
     EXPECT_EQ(buf.size(), 8u + 4u + 7u + 1u + 1u +
                               8u * (3 + 4 * static_cast<std::size_t>(n) + 3 + 4 + 3 + 4 + 6 + 1 + 1 + 6 + 6) +
-                              2u + 8u * tandem::apps::kNumGains);
+                              2u + 8u * tandem::gains::kNumGains);
     tandem::lcmt_state in{};
     ASSERT_EQ(in.decode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
     EXPECT_EQ(in.cycle, 42);

@@ -12,11 +12,11 @@
 #include "robot/wbc_controller.hpp"
 #include "vehicle/vehicle_config.hpp"
 
-namespace tandem::apps {
+namespace tandem {
 namespace {
 
-RobotState ready_state(const VehicleConfig& v) {
-  RobotState s;
+robot::RobotState ready_state(const vehicle::VehicleConfig& v) {
+  robot::RobotState s;
   s.n_joints = static_cast<std::uint32_t>(v.n_joints);
   for (std::size_t i = 0; i < v.n_joints; ++i) s.q_rad[i] = v.robot.q_nominal[i];
   s.ready = true;
@@ -25,41 +25,42 @@ RobotState ready_state(const VehicleConfig& v) {
 
 /// Torque of the second cycle: the first starts the hold task at the
 /// nominal pose, the second sees the state moved away from it.
-std::array<double, shm::kMaxJoints> torque_after_offset(const VehicleConfig& v, const GainValues& g) {
-  WbcController c(v, std::nullopt);
-  c.set_gains(to_gains(g));
-  RobotState s = ready_state(v);
+std::array<double, shm::kMaxJoints> torque_after_offset(const vehicle::VehicleConfig& v,
+                                                        const gains::GainValues& g) {
+  robot::WbcController c(v, std::nullopt);
+  c.set_gains(gains::to_gains(g));
+  robot::RobotState s = ready_state(v);
   (void)c.update(s, 1e-3);
   for (std::size_t i = 0; i < v.n_joints; ++i) {
     s.q_rad[i] += 0.02 * static_cast<double>(i % 3 + 1);
     s.dq_rad_s[i] = 0.05 * static_cast<double>(i % 2 ? 1 : -1);
   }
   EXPECT_EQ(c.prepare(s), 0u);
-  const Command cmd = c.update(s, 1e-3);
+  const robot::Command cmd = c.update(s, 1e-3);
   EXPECT_EQ(cmd.fault_bits, 0u);
   return cmd.tau_Nm;
 }
 
 TEST(WbcGains, EveryGainTakesEffect) {
-  const VehicleConfig v = load_vehicle("config/vehicles/romeo.toml");
-  const GainValues base = v.gains;
+  const vehicle::VehicleConfig v = vehicle::load_vehicle("config/vehicles/romeo.toml");
+  const gains::GainValues base = v.gains;
   const auto tau0 = torque_after_offset(v, base);
-  for (std::size_t k = 0; k < kNumGains; ++k) {
-    const GainField& f = kGainFields[k];
-    GainValues g = base;
+  for (std::size_t k = 0; k < gains::kNumGains; ++k) {
+    const gains::GainField& f = gains::kGainFields[k];
+    gains::GainValues g = base;
     // A change the table allows: half a step (or 20 %) towards the far end.
     const double step = f.max_step > 0 ? 0.5 * f.max_step : 0.2 * (f.max - f.min);
     g[k] = g[k] + step <= f.max ? g[k] + step : g[k] - step;
     ASSERT_NE(g[k], base[k]) << f.name;
-    WbcController c(v, std::nullopt);
-    c.set_gains(to_gains(g));
+    robot::WbcController c(v, std::nullopt);
+    c.set_gains(gains::to_gains(g));
     const control::ControllerConfig& law = c.law_config();
-    const Gain id = static_cast<Gain>(k);
-    if (id == Gain::force_kf) {
+    const gains::Gain id = static_cast<gains::Gain>(k);
+    if (id == gains::Gain::force_kf) {
       EXPECT_EQ(law.force.kf, g[k]) << f.name;
-    } else if (id == Gain::force_kvf_1_s) {
+    } else if (id == gains::Gain::force_kvf_1_s) {
       EXPECT_EQ(law.force.kvf_1_s, g[k]) << f.name;
-    } else if (id == Gain::force_filter_Hz) {
+    } else if (id == gains::Gain::force_filter_Hz) {
       EXPECT_EQ(law.force_filter_hz, g[k]) << f.name;
     } else {
       const auto tau = torque_after_offset(v, g);
@@ -71,4 +72,4 @@ TEST(WbcGains, EveryGainTakesEffect) {
 }
 
 }  // namespace
-}  // namespace tandem::apps
+}  // namespace tandem

@@ -47,7 +47,7 @@ struct WipeResult {
 // The scene file's plant and task (config/scenes/), the same ones tandem-sim
 // and tandem-rt run over CAN in tests/integration/scenario_test.py.
 WipeResult run_wipe(const std::string& scene_file) {
-  const apps::SceneFile sc = apps::load_scene(scene_file);
+  const scene::SceneFile sc = scene::load_scene(scene_file);
   dynamics::ModelOptions opt;
   opt.armature = kArmature;
   const dynamics::Model model = dynamics::load_urdf_model(kUrdf, opt);
