@@ -1,7 +1,7 @@
-# tests/cooperation/: THEORY.md 7.1–7.4, 7.6 and oracle tests 23–24 (unit).
+# tests/cooperation/: THEORY.md 7.1–7.6 and oracle tests 23–24 (unit).
 tandem_gtest(cooperation_test
   SOURCES grasp_transfer_test.cpp object_model_test.cpp augmented_object_test.cpp virtual_linkage_test.cpp
-          decentralized_share_test.cpp
+          decentralized_share_test.cpp team_law_test.cpp
   LIBS tandem::cooperation tandem::dynamics_urdf)
 target_compile_definitions(cooperation_test PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

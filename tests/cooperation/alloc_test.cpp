@@ -1,7 +1,8 @@
 // Everything a control cycle calls in the cooperation library allocates
 // nothing (STYLE.md 7 and anti-pattern 2; THEORY.md 10 test 27): the
 // transfers, ζ, the object terms, the augmented object, the linkage's
-// world blocks, distribute/decompose, the per-robot shares. Counted by the
+// world blocks, distribute/decompose, the per-robot shares, the object
+// estimates and both laws (per grasp and centralized). Counted by the
 // project's allocation guard (tandem::rt_guard: operator new and malloc & co.).
 #include <gtest/gtest.h>
 
@@ -11,8 +12,11 @@
 #include <vector>
 
 #include "cooperation/augmented_object.hpp"
+#include "cooperation/centralized_law.hpp"
 #include "cooperation/decentralized_share.hpp"
+#include "cooperation/grasp_law.hpp"
 #include "cooperation/grasp_transfer.hpp"
+#include "cooperation/object_estimate.hpp"
 #include "cooperation/object_model.hpp"
 #include "cooperation/virtual_linkage.hpp"
 #include "rt/guard.hpp"
@@ -53,6 +57,18 @@ void cycle_allocates_nothing(const std::array<Vec3, N>& r_O) {
   Vec6 w_res;
   VecInternal w_int(linkage.internal_size());
   w_int.setConstant(2.0);
+  std::vector<GraspLaw> laws;
+  std::array<Mat3, N> R_O_G;
+  for (int i = 0; i < n; ++i) {
+    R_O_G[static_cast<std::size_t>(i)] = Eigen::AngleAxisd(0.5 * i, Vec3::UnitZ()).toRotationMatrix();
+    laws.emplace_back(linkage, object, i, R_O_G[static_cast<std::size_t>(i)], TeamGains{});
+  }
+  const CentralizedLaw central(linkage, object, R_O_G, TeamGains{});
+  TeamTarget target;
+  target.w_int_d = w_int;
+  std::array<GraspInput, N> inputs;
+  GraspCommand command;
+  CentralizedOutput central_out;
   double acc = 0.0;
 
   const rt::GuardCounts before = rt::thread_guard_counts();
@@ -95,6 +111,21 @@ void cycle_allocates_nothing(const std::array<Vec3, N>& r_O) {
                                                  w_res, w_int, out);
       acc += out.f_motion.sum() + out.f_load.sum() + out.f_d.sum();
     }
+    // 7.5, 7.6: the laws on grasp states of one object.
+    ObjectEstimate object_state;
+    object_state.R_W_O = R;
+    object_state.twist_O << omega, fstar_O.tail<3>();
+    for (int i = 0; i < n; ++i) {
+      GraspInput& in = inputs[static_cast<std::size_t>(i)];
+      in.robot = robots[static_cast<std::size_t>(i)];
+      grasp_from_object(laws[static_cast<std::size_t>(i)].frame(), object_state, in.R_W_G, in.p_W_G_m);
+      in.twist_G = twist_to_grasp(r_W[static_cast<std::size_t>(i)], object_state.twist_O);
+      laws[static_cast<std::size_t>(i)].update(target, in, command);
+      acc += command.f.sum();
+    }
+    central.update(target, inputs, central_out);
+    acc += central_out.F[0].sum() + central_out.F_O.sum() +
+           mean_estimate(std::span<const ObjectEstimate>(&command.object, 1)).p_W_O_m.sum();
   }
   const rt::GuardCounts used = rt::thread_guard_counts() - before;
   g_sink = acc;

@@ -23,7 +23,7 @@ ALLOWED = {
     "error": set(),  # the error hierarchy: the standard library only
     "dynamics": set(),
     "control": {"dynamics"},
-    "cooperation": {"dynamics"},
+    "cooperation": {"dynamics", "control"},
     "rt": set(),
     "drivers": {"rt"},
     "schema": set(),
