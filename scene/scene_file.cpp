@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "control/rotation.hpp"
 #include "schema/schema.hpp"
 
 namespace tandem::scene {
@@ -222,39 +223,6 @@ Eigen::Vector3d vec3(const std::vector<double>& v) {
   return x;
 }
 
-Eigen::Matrix3d rpy_matrix(const Eigen::Vector3d& rpy_rad) {
-  return (Eigen::AngleAxisd(rpy_rad.z(), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy_rad.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy_rad.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
-/// [[name]] arrays of tables: each element checked against `fields`.
-std::vector<Values> check_array(const toml::table& parent, std::string_view key, const std::string& dotted,
-                                std::span<const schema::FieldSpec> fields, const schema::Context& ctx) {
-  std::vector<Values> out;
-  const toml::node* n = parent.get(key);
-  if (n == nullptr) return out;
-  const toml::array* a = n->as_array();
-  if (a == nullptr) {
-    ctx.issues->add(ctx.file, schema::line_of(*n), dotted,
-                    "wrong type: expected an array of tables [[" + dotted + "]]");
-    return out;
-  }
-  for (std::size_t i = 0; i < a->size(); ++i) {
-    const std::string item = dotted + "[" + std::to_string(i) + "]";
-    const toml::table* t = (*a)[i].as_table();
-    if (t == nullptr) {
-      ctx.issues->add(ctx.file, schema::line_of((*a)[i]), item, "wrong type: expected a table");
-      continue;
-    }
-    Values v;
-    schema::check_table(t, item, fields, ctx, v);
-    out.push_back(std::move(v));
-  }
-  return out;
-}
-
 void check_unit(const Values& v, const std::string& key, const schema::Context& ctx) {
   const Eigen::Vector3d d = vec3(v.reals(key));
   if (std::abs(d.norm() - 1.0) > 1e-6)
@@ -274,13 +242,13 @@ SceneFile load_scene(const std::string& path) {
   Values v;
   schema::check_table(&root, "", kTop, ctx, v, kTopSections);
   schema::check_table(schema::section(root, "plant", "plant", ctx), "plant", kPlant, ctx, v);
-  const std::vector<Values> surfaces = check_array(root, "surfaces", "surfaces", kSurface, ctx);
+  const std::vector<Values> surfaces = schema::check_array(root, "surfaces", "surfaces", kSurface, ctx);
   const toml::table* task = schema::section(root, "task", "task", ctx);
   schema::check_table(task, "task", kTask, ctx, v, kTaskSections);
   std::vector<Values> waypoints;
   const toml::table* wipe = nullptr;
   if (task != nullptr) {
-    waypoints = check_array(*task, "waypoints", "task.waypoints", kWaypoint, ctx);
+    waypoints = schema::check_array(*task, "waypoints", "task.waypoints", kWaypoint, ctx);
     wipe = schema::section(*task, "wipe", "task.wipe", ctx);
   }
   const std::string kind = v.text("task.kind");
@@ -362,10 +330,7 @@ SceneFile load_scene(const std::string& path) {
     const std::string k = "task.waypoints[" + std::to_string(i) + "]";
     control::Waypoint& w = t.waypoints[i];
     w.pose.p_world = vec3(waypoints[i].reals(k + ".dp_m"));
-    const Eigen::Vector3d rot = vec3(waypoints[i].reals(k + ".drot_deg")) * kDeg;
-    const double angle = rot.norm();
-    w.pose.R_world =
-        angle > 0.0 ? Eigen::AngleAxisd(angle, rot / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+    w.pose.R_world = control::rotation_from_vector(vec3(waypoints[i].reals(k + ".drot_deg")) * kDeg);
     w.hold_s = waypoints[i].real(k + ".hold_s");
   }
   if (t.kind == control::TaskSpec::Kind::kWipe) {
@@ -374,7 +339,7 @@ SceneFile load_scene(const std::string& path) {
     w.stroke_dir = vec3(v.reals("task.wipe.stroke_dir"));
     w.step_dir = vec3(v.reals("task.wipe.step_dir"));
     w.contact_point_m = vec3(v.reals("task.wipe.contact_point_m"));
-    w.R_world_tool = rpy_matrix(vec3(v.reals("task.wipe.tool_rpy_deg")) * kDeg);
+    w.R_world_tool = control::rotation_from_rpy(vec3(v.reals("task.wipe.tool_rpy_deg")) * kDeg);
     w.width_m = v.real("task.wipe.width_m");
     w.step_m = v.real("task.wipe.step_m");
     w.strokes = static_cast<int>(v.integer("task.wipe.strokes"));

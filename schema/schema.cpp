@@ -259,6 +259,31 @@ const std::string& file_of(const toml::node& node, const Context& ctx) noexcept 
   return path != nullptr && !path->empty() ? *path : ctx.file;
 }
 
+std::vector<Values> check_array(const toml::table& parent, std::string_view key, const std::string& dotted,
+                                std::span<const FieldSpec> fields, const Context& ctx) {
+  std::vector<Values> out;
+  const toml::node* n = parent.get(key);
+  if (n == nullptr) return out;
+  const toml::array* a = n->as_array();
+  if (a == nullptr) {
+    ctx.issues->add(file_of(*n, ctx), line_of(*n), dotted,
+                    "wrong type: expected an array of tables [[" + dotted + "]]");
+    return out;
+  }
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const std::string item = dotted + "[" + std::to_string(i) + "]";
+    const toml::table* t = (*a)[i].as_table();
+    if (t == nullptr) {
+      ctx.issues->add(file_of((*a)[i], ctx), line_of((*a)[i]), item, "wrong type: expected a table");
+      continue;
+    }
+    Values v;
+    check_table(t, item, fields, ctx, v);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 const toml::table* section(const toml::table& parent, std::string_view key, const std::string& dotted,
                            const Context& ctx) {
   const toml::node* n = parent.get(key);

@@ -114,6 +114,13 @@ void check_table(const toml::table* table, std::string_view prefix, std::span<co
 [[nodiscard]] const toml::table* section(const toml::table& parent, std::string_view key,
                                          const std::string& dotted, const Context& ctx);
 
+/// An array of tables `[[dotted]]` under `key` of `parent`: each element
+/// checked against `fields` (as "dotted[i].key"); empty if absent. An
+/// element or array of another type is reported as an issue.
+[[nodiscard]] std::vector<Values> check_array(const toml::table& parent, std::string_view key,
+                                              const std::string& dotted, std::span<const FieldSpec> fields,
+                                              const Context& ctx);
+
 /// 1-based source line of a node (0 if unknown).
 [[nodiscard]] std::size_t line_of(const toml::node& node) noexcept;
 
