@@ -30,6 +30,7 @@ ALLOWED = {
     "gains": {"schema", "msgs"},
     "vehicle": {"schema", "gains", "drivers", "rt"},
     "scene": {"schema", "control", "dynamics", "sim"},
+    "team": {"schema", "cooperation", "control", "dynamics"},
     "ipc": {"rt", "gains"},
     "robot": {"ipc", "vehicle", "scene", "gains", "schema", "drivers", "rt", "control", "dynamics"},
     "side": {"ipc", "gains", "schema", "rt", "msgs"},
@@ -47,7 +48,7 @@ for _deps in ALLOWED.values():
         _deps.add("error")
 ALLOWED["error"] = set()
 PROJECT_FOLDERS = {"error", "dynamics", "control", "cooperation", "rt", "drivers", "sim", "msgs", "apps", "config",
-                   "tests", "bench", "schema", "gains", "vehicle", "scene", "ipc", "robot", "side", "sim/vehicle"}
+                   "tests", "bench", "schema", "gains", "vehicle", "scene", "team", "ipc", "robot", "side", "sim/vehicle"}
 
 # Third-party include prefixes a folder must not use ("<prefix").
 # dynamics/urdf/ is the one place urdfdom may be used: building a Model from a
@@ -67,6 +68,7 @@ FORBIDDEN_EXTERNAL = {
     "gains": ["Eigen", "mujoco", "urdf", "kdl", "CLI"],
     "vehicle": ["lcm", "mujoco", "kdl", "sodium", "CLI"],
     "scene": ["lcm", "mujoco", "kdl", "sodium", "CLI"],
+    "team": ["lcm", "mujoco", "kdl", "sodium", "CLI", "urdf", "nlohmann"],
     "ipc": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium"],
     "robot": ["lcm", "mujoco", "kdl", "sodium", "CLI", "toml"],
     "side": ["Eigen", "mujoco", "urdf", "kdl", "CLI", "toml"],

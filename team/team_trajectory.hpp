@@ -1,0 +1,20 @@
+#pragma once
+// The object's motion of a team file as one trajectory, and the team target
+// at a time since the common start: what every vehicle evaluates on its own
+// clock (nothing of it is exchanged while the team moves).
+#include "control/trajectory.hpp"
+#include "cooperation/team_target.hpp"
+#include "team/team_file.hpp"
+
+namespace tandem::team {
+
+/// hold_start_s at `start`, each segment (minimum jerk, then its hold),
+/// final_hold_s. Configuration time.
+[[nodiscard]] control::Trajectory object_trajectory(const TeamFile& team, const control::Pose& start);
+
+/// x_O,d, ẋ_O,d, ẍ_O,d at t_s since the start, with the file's w_int,d (and
+/// no resultant contact wrench: a carried object touches nothing). RT-safe.
+void team_target(const control::Trajectory& trajectory, const TeamFile& team, double t_s,
+                 cooperation::TeamTarget& out) noexcept;
+
+}  // namespace tandem::team
