@@ -68,20 +68,34 @@ dynamics::Status WholeBodyController::compute_dynamics(const RobotState& s) noex
   return out_.status;
 }
 
-dynamics::Status WholeBodyController::compute_torque(const RobotState& s, const TaskTarget& target,
-                                                     Eigen::Ref<Eigen::VectorXd> tau) noexcept {
-  using dynamics::Status;
-  const int n = model_.n;
-  if (out_.status != Status::kOk) {
-    tau.setZero();
-    return out_.status;
-  }
+dynamics::Status WholeBodyController::sense(const RobotState& s) noexcept {
+  if (out_.status != dynamics::Status::kOk) return out_.status;
   const dynamics::TaskSpace& t = ws_.task;
   out_.R_world = ws_.T_world_frame.R;
   out_.p_world_m = ws_.T_world_frame.p;
   out_.xdot.noalias() = ws_.J * s.qd;
   out_.m_min = t.m_min;
+  // Sensed wrench: remove the tool's weight, move to P (world orientation).
+  if (s.wrench_valid) {
+    const dynamics::Transform T_ws = dynamics::frame_pose(ws_, config_.sensor);
+    const Vec3 f_tool_world(0.0, 0.0, config_.tool_mass_kg * dynamics::kGravity_m_s2);  // support of the tool
+    Vec3 f = T_ws.R * s.wrench_sensor.tail<3>() - f_tool_world;
+    Vec3 n_s = T_ws.R * s.wrench_sensor.head<3>() - (T_ws.R * config_.tool_com_sensor_m).cross(f_tool_world);
+    Vec6 w;
+    w.head<3>() = n_s + (T_ws.p - out_.p_world_m).cross(f);
+    w.tail<3>() = f;
+    out_.wrench_at_P = filter_.update(w);
+  }
+  return dynamics::Status::kOk;
+}
 
+dynamics::Status WholeBodyController::compute_torque(const RobotState& s, const TaskTarget& target,
+                                                     Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+  if (sense(s) != dynamics::Status::kOk) {
+    tau.setZero();
+    return out_.status;
+  }
+  const dynamics::TaskSpace& t = ws_.task;
   // Singularity response: scale the task gains down inside the margin.
   const double eps = 1.0 / model_.effective_mass_cap_kg;
   out_.gain_scale = std::clamp(t.m_min / (config_.singular_margin * eps), 0.2, 1.0);
@@ -94,27 +108,26 @@ dynamics::Status WholeBodyController::compute_torque(const RobotState& s, const 
   st.p_world_m = out_.p_world_m;
   st.xdot = out_.xdot;
   out_.f_star = motion_command(target, st, g, &out_.pose_error);
-
-  // Sensed wrench: remove the tool's weight, move to P (world orientation).
   Vec6 F_force = Vec6::Zero();
-  if (s.wrench_valid) {
-    const dynamics::Transform T_ws = dynamics::frame_pose(ws_, config_.sensor);
-    const Vec3 f_tool_world(0.0, 0.0, config_.tool_mass_kg * dynamics::kGravity_m_s2);  // support of the tool
-    Vec3 f = T_ws.R * s.wrench_sensor.tail<3>() - f_tool_world;
-    Vec3 n_s = T_ws.R * s.wrench_sensor.head<3>() - (T_ws.R * config_.tool_com_sensor_m).cross(f_tool_world);
-    Vec6 w;
-    w.head<3>() = n_s + (T_ws.p - out_.p_world_m).cross(f);
-    w.tail<3>() = f;
-    out_.wrench_at_P = filter_.update(w);
-  }
   if (force_task_)
     F_force = force_command(f_desired_, out_.wrench_at_P, out_.xdot, t.Lambda, Omega_bar_, config_.force);
-  out_.F_task = unified_task_force(t.Lambda, t.mu, t.p, Omega_, Omega_bar_, out_.f_star, F_force);
+  const Vec6 F_task = unified_task_force(t.Lambda, t.mu, t.p, Omega_, Omega_bar_, out_.f_star, F_force);
+  return apply_task_wrench(s, F_task, target.xdot.tail<3>(), target.xddot.tail<3>(), tau);
+}
 
-  // Coordination posture (THEORY 6.1).
-  if (config_.base_feedforward) {
-    base_feedforward(target.xdot.tail<3>(), target.xddot.tail<3>(), config_.base, qd_ref_, qdd_ref_);
+dynamics::Status WholeBodyController::apply_task_wrench(const RobotState& s, const Vec6& F_task,
+                                                        const Vec3& v_ref, const Vec3& a_ref,
+                                                        Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+  using dynamics::Status;
+  const int n = model_.n;
+  if (out_.status != Status::kOk) {
+    tau.setZero();
+    return out_.status;
   }
+  const dynamics::TaskSpace& t = ws_.task;
+  out_.F_task = F_task;
+  // Coordination posture (THEORY 6.1).
+  if (config_.base_feedforward) base_feedforward(v_ref, a_ref, config_.base, qd_ref_, qdd_ref_);
   if (config_.heading_pull && config_.wrist.body >= 0) {
     const dynamics::Transform T_ww = dynamics::frame_pose(ws_, config_.wrist);
     q0_(2) = base_heading_target(T_ww.p, s.q(0), s.q(1), s.q(2), config_.psi0_rad);

@@ -120,6 +120,20 @@ class WholeBodyController {
   [[nodiscard]] dynamics::Status compute_torque(const RobotState& state, const TaskTarget& target,
                                                 Eigen::Ref<Eigen::VectorXd> tau_out) noexcept;
 
+  /// compute_torque() in two halves, for a task wrench computed elsewhere
+  /// (a cooperative grasp law, cooperation/): sense() fills the output's
+  /// pose, twist, m_min and the filtered sensed wrench at P from the
+  /// dynamics of the last compute_dynamics(); apply_task_wrench() then
+  /// takes F (world at P) for the task and adds the coordination posture in
+  /// its null space (v_ref, a_ref: the desired planar velocity and
+  /// acceleration of P, for the base feed-forward) and the joint limits.
+  /// compute_torque() is sense(), the motion/force law, apply_task_wrench().
+  /// Both return the dynamics' status (tau_out zero on error). RT-safe.
+  [[nodiscard]] dynamics::Status sense(const RobotState& state) noexcept;
+  [[nodiscard]] dynamics::Status apply_task_wrench(const RobotState& state, const Vec6& F_task,
+                                                   const Vec3& v_ref_m_s, const Vec3& a_ref_m_s2,
+                                                   Eigen::Ref<Eigen::VectorXd> tau_out) noexcept;
+
   [[nodiscard]] const ControllerOutput& output() const noexcept { return out_; }
   /// σ_w of the whole vehicle+arm and of the arm alone (base locked) at the
   /// last update, along a unit task direction w (angular first, ℓ-scaled

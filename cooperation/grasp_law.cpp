@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cooperation/cooperation_error.hpp"
+#include "cooperation/grasp_transfer.hpp"
 
 namespace tandem::cooperation {
 
@@ -48,6 +49,8 @@ void GraspLaw::update(const TeamTarget& target, const GraspInput& in, GraspComma
   // as the contact and internal forces: the loop compares only the latter.
   out.f_force = out.share.f_d + gains_.kf * (out.share.f_d - (in.f_sensed - out.share.f_load));
   out.f = out.share.f_motion + out.f_force;
+  out.xdot_G_d = twist_to_grasp(out.object.r_m, target.object.xdot);
+  out.xddot_G_d = acceleration_to_grasp(out.object.r_m, target.object.xdot.head<3>(), target.object.xddot);
 }
 
 }  // namespace tandem::cooperation

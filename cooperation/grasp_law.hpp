@@ -26,6 +26,10 @@ struct GraspCommand {
   ShareOutput share;               ///< Λ_g,i, μ_g,i, p_g,i, f_motion,i, f_load,i, f_d,i
   Vec6 f_force = Vec6::Zero();     ///< f_force,i
   Vec6 f = Vec6::Zero();           ///< f_i = f_motion,i + f_force,i, the task wrench at G_i
+  /// The grasp's desired twist and acceleration, T_i ẋ_O,d and T_i ẍ_O,d + ζ_i(ω_d):
+  /// what the vehicle's base feed-forward follows (THEORY.md 6.1).
+  Vec6 xdot_G_d = Vec6::Zero();
+  Vec6 xddot_G_d = Vec6::Zero();
 };
 
 /// Robot i's law. Built before the motion (it copies the model and the
