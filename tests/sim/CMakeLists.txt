@@ -2,4 +2,4 @@ tandem_gtest(sim_test SOURCES mujoco_model_test.cpp plant_test.cpp LIBS tandem::
 tandem_gtest(closed_loop_test SOURCES closed_loop_test.cpp wipe_test.cpp
   LIBS tandem::sim tandem::control tandem::dynamics_urdf tandem::scene tandem::sim_vehicle tandem::vehicle LABELS integration)
 tandem_gtest(team_carry_test SOURCES team_carry_test.cpp
-  LIBS tandem::sim tandem::control tandem::cooperation tandem::dynamics_urdf LABELS integration)
+  LIBS tandem::sim tandem::control tandem::cooperation tandem::team tandem::dynamics_urdf LABELS integration)

@@ -26,6 +26,8 @@
 #include "dynamics/kinematics.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
 #include "sim/team_plant.hpp"
+#include "team/team_file.hpp"
+#include "team/team_trajectory.hpp"
 #include "tests/sim/vehicle_fixture.hpp"
 
 namespace tandem {
@@ -52,6 +54,14 @@ struct Team {
   std::vector<Vec3> r_O;
   std::vector<cooperation::Mat3> R_O_G;
   cooperation::ObjectModel object{4.0, Vec3(0.0, 0.0, -0.05), Vec3(0.06, 0.10, 0.13).asDiagonal()};
+  cooperation::TeamGains gains;  // K_p 400, K_v 40, K_f 0.1
+  cooperation::VecInternal w_int_d = squeeze();
+
+  static cooperation::VecInternal squeeze() {
+    cooperation::VecInternal w = cooperation::VecInternal::Zero(6);
+    w(0) = kSqueezeN;
+    return w;
+  }
 };
 
 // romeo at the origin at its nominal posture; juliet facing it (yaw π),
@@ -90,6 +100,7 @@ enum class Law { kDecentralized, kCentralized };
 struct Result {
   double rms_pos_m = 0, max_pos_m = 0, rms_ang_rad = 0, max_ang_rad = 0;
   double rms_tension_err_N = 0, max_tension_err_N = 0;
+  double rms_moment_err_Nm = 0;  ///< the other internal components (torsion, bending), norm
   std::array<double, 2> base_travel_m{};
   double sensed_vs_truth_N = 0;  ///< max |sensed − weld force| per axis at the end
   bool limit_fault = false, dynamics_ok = true;
@@ -105,8 +116,7 @@ Result carry(const Team& team, const control::Trajectory& traj, double measure_f
   plant.grasp();
 
   const cooperation::VirtualLinkage linkage(team.r_O);
-  cooperation::TeamGains gains;
-  gains.kf = 0.1;
+  const cooperation::TeamGains& gains = team.gains;
   std::vector<cooperation::GraspLaw> laws;
   for (int i = 0; i < 2; ++i)
     laws.emplace_back(linkage, team.object, i, team.R_O_G[static_cast<std::size_t>(i)], gains);
@@ -119,8 +129,7 @@ Result carry(const Team& team, const control::Trajectory& traj, double measure_f
     ctl.push_back(std::make_unique<control::WholeBodyController>(team.model, c));
   }
   cooperation::TeamTarget target;
-  target.w_int_d = cooperation::VecInternal::Zero(6);
-  target.w_int_d(0) = kSqueezeN;
+  target.w_int_d = team.w_int_d;
 
   Result r;
   std::array<Eigen::VectorXd, 2> tau{Eigen::VectorXd::Zero(9), Eigen::VectorXd::Zero(9)};
@@ -152,7 +161,9 @@ Result carry(const Team& team, const control::Trajectory& traj, double measure_f
       Vec6 w_res;
       cooperation::VecInternal w_int;
       linkage.decompose(T_o.linear(), w, w_res, w_int);
-      const double e_t = w_int(0) - kSqueezeN;
+      const double e_t = w_int(0) - team.w_int_d(0);
+      const double e_m = (w_int.tail(5) - team.w_int_d.tail(5)).norm();  // torsion, bending
+      r.rms_moment_err_Nm += e_m * e_m;
       r.rms_pos_m += e_p * e_p;
       r.rms_ang_rad += e_a * e_a;
       r.rms_tension_err_N += e_t * e_t;
@@ -204,17 +215,18 @@ Result carry(const Team& team, const control::Trajectory& traj, double measure_f
   r.rms_pos_m = std::sqrt(r.rms_pos_m / samples);
   r.rms_ang_rad = std::sqrt(r.rms_ang_rad / samples);
   r.rms_tension_err_N = std::sqrt(r.rms_tension_err_N / samples);
+  r.rms_moment_err_Nm = std::sqrt(r.rms_moment_err_Nm / samples);
   r.end_p = plant.T_world_object().translation();
   return r;
 }
 
 void print(const char* what, const Result& r) {
   std::printf(
-      "%s: object RMS %.2f mm (max %.2f), %.3f deg (max %.3f); squeeze error RMS %.2f N (max %.2f); "
-      "base travel %.3f / %.3f m\n",
+      "%s: object RMS %.2f mm (max %.2f), %.3f deg (max %.3f); squeeze error RMS %.2f N (max %.2f), "
+      "internal moments %.2f N m; base travel %.3f / %.3f m\n",
       what, r.rms_pos_m * 1e3, r.max_pos_m * 1e3, r.rms_ang_rad * 180 / std::numbers::pi,
-      r.max_ang_rad * 180 / std::numbers::pi, r.rms_tension_err_N, r.max_tension_err_N, r.base_travel_m[0],
-      r.base_travel_m[1]);
+      r.max_ang_rad * 180 / std::numbers::pi, r.rms_tension_err_N, r.max_tension_err_N, r.rms_moment_err_Nm,
+      r.base_travel_m[0], r.base_travel_m[1]);
 }
 
 control::Pose start_pose(const Team& t) {
@@ -294,6 +306,42 @@ TEST(TeamCarry, AnObjectHeavierThanItsModelIsStillCarried) {
   // 0.1) rejects only a part of what that puts into the squeeze: measured
   // 2.3 N RMS, against 0.2 N with the right mass. Bound: 3 N.
   EXPECT_LE(d.rms_tension_err_N, 3.0);
+}
+
+// The shipped team file config/teams/basket.toml, in this plant: its
+// grasp geometry is the start of make_team() (checked), and its object,
+// gains, squeeze and 3 m / 90 deg path are what both laws run.
+TEST(TeamCarry, TheBasketTeamFile) {
+  Team team = make_team();
+  const std::vector<std::string> vehicles{"romeo", "juliet"};
+  const team::TeamFile file = team::load_team("config/teams/basket.toml", vehicles);
+  ASSERT_EQ(file.grasps.size(), 2U);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(file.grasps[i].vehicle, vehicles[i]);
+    EXPECT_LT((file.grasps[i].frame.r_O_m - team.r_O[i]).norm(), 1e-12) << "grasp " << i;
+    EXPECT_LT((file.grasps[i].frame.R_O_G - team.R_O_G[i]).norm(), 1e-9) << "grasp " << i;
+  }
+  team.object = *file.object;
+  team.gains = file.gains;
+  team.w_int_d = file.w_int_d;
+  const control::Trajectory traj = team::object_trajectory(file, start_pose(team));
+  const Result d = carry(team, traj, file.hold_start_s, Law::kDecentralized);
+  const Result c = carry(team, traj, file.hold_start_s, Law::kCentralized);
+  print("basket (decentralized)", d);
+  print("basket (centralized)", c);
+  for (const Result* r : {&d, &c}) {
+    EXPECT_TRUE(r->dynamics_ok);
+    EXPECT_FALSE(r->limit_fault);
+    EXPECT_LE(r->rms_pos_m, 5e-3);
+    EXPECT_LE(r->rms_ang_rad, 1.0 * std::numbers::pi / 180);
+    EXPECT_LE(r->rms_tension_err_N, 2.0);
+    EXPECT_LE(r->rms_moment_err_Nm, 2.0);
+    EXPECT_GE(r->base_travel_m[0], 2.5);  // the carry is 3 m
+    EXPECT_GE(r->base_travel_m[1], 2.5);
+  }
+  EXPECT_LE(d.rms_pos_m, std::max(2.0 * c.rms_pos_m, 0.5e-3));
+  EXPECT_LE(d.rms_tension_err_N, std::max(2.0 * c.rms_tension_err_N, 0.5));
+  EXPECT_LT((d.end_p - traj.end_pose().p_world).norm(), 5e-3);
 }
 
 }  // namespace

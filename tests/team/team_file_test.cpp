@@ -59,8 +59,9 @@ TEST(TeamFile, ShippedBasketLoadsAsWritten) {
   ASSERT_TRUE(t.object && t.linkage);
   EXPECT_DOUBLE_EQ(t.object->mass(), 4.0);
   EXPECT_EQ(t.linkage->grasps(), 2);
-  // Juliet's grasp frame faces romeo's: 180 deg about z.
-  EXPECT_LT((t.grasps[1].frame.R_O_G.col(0) + Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  // The tools' z axes point into the handles: romeo's along +x, juliet's along -x.
+  EXPECT_LT((t.grasps[0].frame.R_O_G.col(2) - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  EXPECT_LT((t.grasps[1].frame.R_O_G.col(2) + Eigen::Vector3d::UnitX()).norm(), 1e-12);
   // The squeeze: t_12 = -20 N, every other internal component 0.
   ASSERT_EQ(t.w_int_d.size(), 6);
   EXPECT_DOUBLE_EQ(t.w_int_d(0), -20.0);
