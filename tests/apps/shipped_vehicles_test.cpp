@@ -1,8 +1,8 @@
 // The shipped vehicle files, each read on its robot type, load to exactly
 // what they loaded to when each was written out in full (issue 14): the
-// copies in tests/apps/data/<name>_flat.toml are those files, their URDF
-// path made relative to that folder. Every field of the VehicleConfig and of
-// the bus layout is compared, and the bus-load table tandem-canbus prints.
+// copies in tests/apps/data/<name>_flat.toml are those files (benvolio's: juliet's with its name, buses, core
+// and priority), their URDF path made relative to that folder. Every field of the VehicleConfig and of the
+// bus layout is compared, and the bus-load table tandem-canbus prints.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -119,7 +119,8 @@ TEST_P(ShippedVehicle, LoadsLikeItsFlatCopy) {
             drivers::format_load_table(drivers::compute_bus_load(flat_can)));
 }
 
-INSTANTIATE_TEST_SUITE_P(RobotTypes, ShippedVehicle, ::testing::Values("romeo", "juliet", "mercutio"));
+INSTANTIATE_TEST_SUITE_P(RobotTypes, ShippedVehicle,
+                         ::testing::Values("romeo", "juliet", "mercutio", "benvolio"));
 
 }  // namespace
 }  // namespace tandem

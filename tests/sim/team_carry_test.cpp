@@ -49,46 +49,65 @@ dynamics::Model vehicle_model() {
 
 struct Team {
   dynamics::Model model = vehicle_model();
-  std::array<dynamics::VecX, 2> q0;
+  std::vector<std::string> names;
+  std::vector<dynamics::VecX> q0;
   Eigen::Isometry3d T_world_object = Eigen::Isometry3d::Identity();
   std::vector<Vec3> r_O;
   std::vector<cooperation::Mat3> R_O_G;
   cooperation::ObjectModel object{4.0, Vec3(0.0, 0.0, -0.05), Vec3(0.06, 0.10, 0.13).asDiagonal()};
   cooperation::TeamGains gains;  // K_p 400, K_v 40, K_f 0.1
-  cooperation::VecInternal w_int_d = squeeze();
-
-  static cooperation::VecInternal squeeze() {
-    cooperation::VecInternal w = cooperation::VecInternal::Zero(6);
-    w(0) = kSqueezeN;
-    return w;
-  }
+  cooperation::VecInternal w_int_d;
+  [[nodiscard]] int size() const { return static_cast<int>(names.size()); }
+  [[nodiscard]] int tensions() const { return size() == 2 ? 1 : 3; }
 };
 
-// romeo at the origin at its nominal posture; juliet facing it (yaw π),
-// placed so that the two tools are kGraspSeparationM apart along world x
-// with the same height: the object's frame O at their midpoint, world-aligned.
-Team make_team() {
+// The vehicles at their nominal postures around the object, each facing
+// its centre: grasp k at radius `radius_m` and angle phi_k in the object's
+// frame O (world-aligned, at the tools' height), vehicle k turned to
+// phi_k + π so that its tool's z axis points into the object. Vehicle 0
+// stands at the origin. The tools are then exactly at the grasp points with
+// the grasp frames R_O_Gk = Rz(phi_k + π) R_tool(q_n).
+Team make_team(const std::vector<std::string>& names, const std::vector<double>& phi, double radius_m) {
   Team t;
+  t.names = names;
   const control::ControllerConfig cfg = testing::vehicle_controller_config(t.model);
   dynamics::Workspace ws(t.model);
   EXPECT_EQ(dynamics::forward_kinematics(t.model, ws, cfg.q_nominal), dynamics::Status::kOk);
-  const dynamics::Transform T1 = dynamics::frame_pose(ws, cfg.ee);
-  t.q0[0] = cfg.q_nominal;
-  t.q0[1] = cfg.q_nominal;
-  t.q0[1](0) = 2.0 * T1.p.x() + kGraspSeparationM;
-  t.q0[1](1) = 2.0 * T1.p.y();
-  t.q0[1](2) = std::numbers::pi;
-  t.T_world_object.translation() = T1.p + Vec3(kGraspSeparationM / 2, 0.0, 0.0);
-  t.r_O = {Vec3(-kGraspSeparationM / 2, 0.0, 0.0), Vec3(kGraspSeparationM / 2, 0.0, 0.0)};
-  const cooperation::Mat3 Rz = Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitZ()).toRotationMatrix();
-  t.R_O_G = {T1.R, Rz * T1.R};
+  const dynamics::Transform T1 = dynamics::frame_pose(ws, cfg.ee);  // the tool of a vehicle at the origin
+  const auto yaw = [](double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); };
+  const auto grasp_point = [&](std::size_t k) {
+    return Vec3(radius_m * std::cos(phi[k]), radius_m * std::sin(phi[k]), 0.0);
+  };
+  // O such that vehicle 0's base is at the origin.
+  const double psi0 = phi[0] + std::numbers::pi;
+  t.T_world_object.translation() = yaw(psi0) * T1.p - grasp_point(0);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const double psi = std::remainder(phi[k] + std::numbers::pi, 2.0 * std::numbers::pi);
+    const Vec3 tool = t.T_world_object.translation() + grasp_point(k);
+    const Vec3 base = tool - yaw(psi) * T1.p;
+    dynamics::VecX q = cfg.q_nominal;
+    q(0) = base.x();
+    q(1) = base.y();
+    q(2) = psi;
+    t.q0.push_back(q);
+    t.r_O.push_back(grasp_point(k));
+    t.R_O_G.push_back(yaw(psi) * T1.R);
+  }
+  t.w_int_d = cooperation::VecInternal::Zero(6 * t.size() - 6);
+  return t;
+}
+
+// romeo and juliet 0.7 m apart along x, a 20 N squeeze.
+Team make_team() {
+  Team t = make_team({"romeo", "juliet"}, {std::numbers::pi, 0.0}, kGraspSeparationM / 2);
+  t.w_int_d(0) = kSqueezeN;
   return t;
 }
 
 sim::TeamSceneSpec scene(const Team& t, double mass_scale = 1.0) {
   sim::TeamSceneSpec s;
   s.name = "carry";
-  for (const char* name : {"romeo", "juliet"}) s.members.push_back({name, testing::kVehicleUrdf, kArmature});
+  for (const std::string& name : t.names) s.members.push_back({name, testing::kVehicleUrdf, kArmature});
   s.object.mass_kg = t.object.mass() * mass_scale;
   s.object.com_m = t.object.com();
   s.object.inertia_com_kg_m2 = t.object.inertia_com() * mass_scale;
@@ -101,7 +120,7 @@ struct Result {
   double rms_pos_m = 0, max_pos_m = 0, rms_ang_rad = 0, max_ang_rad = 0;
   double rms_tension_err_N = 0, max_tension_err_N = 0;
   double rms_moment_err_Nm = 0;  ///< the other internal components (torsion, bending), norm
-  std::array<double, 2> base_travel_m{};
+  std::vector<double> base_travel_m;
   double sensed_vs_truth_N = 0;  ///< max |sensed − weld force| per axis at the end
   bool limit_fault = false, dynamics_ok = true;
   Eigen::Vector3d end_p = Eigen::Vector3d::Zero();
@@ -109,73 +128,76 @@ struct Result {
 
 Result carry(const Team& team, const control::Trajectory& traj, double measure_from_s, Law law,
              double plant_mass_scale = 1.0) {
+  const auto n = static_cast<std::size_t>(team.size());
   sim::TeamPlant plant(scene(team, plant_mass_scale));
-  for (int k = 0; k < 2; ++k)
-    plant.set_state(k, Eigen::VectorXd(team.q0[static_cast<std::size_t>(k)]), Eigen::VectorXd::Zero(9));
+  for (std::size_t k = 0; k < n; ++k)
+    plant.set_state(static_cast<int>(k), Eigen::VectorXd(team.q0[k]), Eigen::VectorXd::Zero(9));
   plant.set_object_pose(team.T_world_object);
   plant.grasp();
 
   const cooperation::VirtualLinkage linkage(team.r_O);
-  const cooperation::TeamGains& gains = team.gains;
   std::vector<cooperation::GraspLaw> laws;
-  for (int i = 0; i < 2; ++i)
-    laws.emplace_back(linkage, team.object, i, team.R_O_G[static_cast<std::size_t>(i)], gains);
-  const cooperation::CentralizedLaw central(linkage, team.object, team.R_O_G, gains);
+  for (std::size_t k = 0; k < n; ++k)
+    laws.emplace_back(linkage, team.object, static_cast<int>(k), team.R_O_G[k], team.gains);
+  const cooperation::CentralizedLaw central(linkage, team.object, team.R_O_G, team.gains);
 
   std::vector<std::unique_ptr<control::WholeBodyController>> ctl;
-  for (int k = 0; k < 2; ++k) {
+  for (std::size_t k = 0; k < n; ++k) {
     control::ControllerConfig c = testing::vehicle_controller_config(team.model);
-    c.q_nominal(2) = team.q0[static_cast<std::size_t>(k)](2);
+    c.q_nominal(2) = team.q0[k](2);
     ctl.push_back(std::make_unique<control::WholeBodyController>(team.model, c));
   }
   cooperation::TeamTarget target;
   target.w_int_d = team.w_int_d;
 
   Result r;
-  std::array<Eigen::VectorXd, 2> tau{Eigen::VectorXd::Zero(9), Eigen::VectorXd::Zero(9)};
-  std::array<Eigen::VectorXd, 2> q, qd;
-  std::array<Vec6, 2> wrench_sensor{};
-  std::array<Eigen::Vector2d, 2> base_last;
-  for (int k = 0; k < 2; ++k)
-    base_last[static_cast<std::size_t>(k)] = team.q0[static_cast<std::size_t>(k)].head<2>();
-  std::array<cooperation::GraspInput, 2> in;
-  std::array<cooperation::GraspCommand, 2> cmd;
-  cooperation::CentralizedOutput cout_;
+  r.base_travel_m.assign(n, 0.0);
+  std::vector<Eigen::VectorXd> tau(n, Eigen::VectorXd::Zero(9)), q(n), qd(n);
+  std::vector<Vec6> wrench_sensor(n);
+  std::vector<Eigen::Vector2d> base_last;
+  for (std::size_t k = 0; k < n; ++k) base_last.push_back(team.q0[k].head<2>());
+  std::vector<cooperation::GraspInput> in(n);
+  std::vector<cooperation::GraspCommand> cmd(n);
+  cooperation::CentralizedOutput central_out;
+  const int nt = team.tensions();
+  const auto ni = static_cast<Eigen::Index>(team.w_int_d.size());
   int samples = 0;
   const int steps = static_cast<int>(traj.duration_s() / kDt);
   for (int step = 0; step < steps; ++step) {
     const double t = step * kDt;
-    for (std::size_t k = 0; k < 2; ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       q[k] = plant.q(static_cast<int>(k));  // measured at the start of the cycle ...
       qd[k] = plant.qd(static_cast<int>(k));
       wrench_sensor[k] = plant.sensor_wrench(static_cast<int>(k));
     }
-    // Ground truth of this instant: object pose against the target, internal force.
+    // Ground truth of this instant: object pose against the target, internal forces.
     const control::TaskReference ref = traj.evaluate(t);
     const Eigen::Isometry3d T_o = plant.T_world_object();
     if (t >= measure_from_s) {
       const double e_p = (T_o.translation() - ref.pose.p_world).norm();
       const double e_a = control::orientation_error(ref.pose.R_world, T_o.linear()).norm();
-      cooperation::VecStack w(12);
-      for (int k = 0; k < 2; ++k) w.segment<6>(6 * k) = plant.grasp_wrench_world(k);
+      cooperation::VecStack w(static_cast<Eigen::Index>(6 * n));
+      for (std::size_t k = 0; k < n; ++k)
+        w.segment<6>(static_cast<Eigen::Index>(6 * k)) = plant.grasp_wrench_world(static_cast<int>(k));
       Vec6 w_res;
       cooperation::VecInternal w_int;
       linkage.decompose(T_o.linear(), w, w_res, w_int);
-      const double e_t = w_int(0) - team.w_int_d(0);
-      const double e_m = (w_int.tail(5) - team.w_int_d.tail(5)).norm();  // torsion, bending
+      // The worst linkage member's tension error, and the internal moments.
+      const double e_t = (w_int.head(nt) - team.w_int_d.head(nt)).cwiseAbs().maxCoeff();
+      const double e_m = (w_int.tail(ni - nt) - team.w_int_d.tail(ni - nt)).norm();
       r.rms_moment_err_Nm += e_m * e_m;
       r.rms_pos_m += e_p * e_p;
       r.rms_ang_rad += e_a * e_a;
       r.rms_tension_err_N += e_t * e_t;
       r.max_pos_m = std::max(r.max_pos_m, e_p);
       r.max_ang_rad = std::max(r.max_ang_rad, e_a);
-      r.max_tension_err_N = std::max(r.max_tension_err_N, std::abs(e_t));
+      r.max_tension_err_N = std::max(r.max_tension_err_N, e_t);
       ++samples;
     }
-    for (int k = 0; k < 2; ++k) plant.set_torque(k, tau[static_cast<std::size_t>(k)]);
+    for (std::size_t k = 0; k < n; ++k) plant.set_torque(static_cast<int>(k), tau[k]);
     plant.step(kDt);  // ... while the previous command acts for this cycle
     target.object = control::to_target(ref);
-    for (std::size_t k = 0; k < 2; ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       const control::RobotState s{t, q[k], qd[k], wrench_sensor[k], true};
       r.dynamics_ok = r.dynamics_ok && ctl[k]->compute_dynamics(s) == dynamics::Status::kOk &&
                       ctl[k]->sense(s) == dynamics::Status::kOk;
@@ -186,12 +208,13 @@ Result carry(const Team& team, const control::Trajectory& traj, double measure_f
       in[k].p_W_G_m = o.p_world_m;
       in[k].twist_G = o.xdot;
       in[k].f_sensed = o.wrench_at_P;
-      if (law == Law::kDecentralized) laws[k].update(target, in[k], cmd[k]);  // own state only
+      // Vehicle k's own law, from its own inputs only (the centralized run
+      // uses it for the grasp's desired motion, the base feed-forward).
+      laws[k].update(target, in[k], cmd[k]);
     }
-    if (law == Law::kCentralized) central.update(target, in, cout_);
-    for (std::size_t k = 0; k < 2; ++k) {
-      const Vec6 F = law == Law::kDecentralized ? cmd[k].f : cout_.F[k];
-      laws[k].update(target, in[k], cmd[k]);  // the grasp's desired motion, for the base feed-forward
+    if (law == Law::kCentralized) central.update(target, in, central_out);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec6 F = law == Law::kDecentralized ? cmd[k].f : central_out.F[k];
       const control::RobotState s{t, q[k], qd[k], wrench_sensor[k], true};
       r.dynamics_ok = r.dynamics_ok &&
                       ctl[k]->apply_task_wrench(s, F, cmd[k].xdot_G_d.tail<3>(), cmd[k].xddot_G_d.tail<3>(),
@@ -204,13 +227,11 @@ Result carry(const Team& team, const control::Trajectory& traj, double measure_f
   }
   // What each controller sensed (filtered, tool weight removed) against the
   // weld's wrench on the object, at the end (at rest).
-  for (int k = 0; k < 2; ++k) {
-    const Vec6 truth = plant.grasp_wrench_world(k);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec6 truth = plant.grasp_wrench_world(static_cast<int>(k));
     r.sensed_vs_truth_N =
         std::max(r.sensed_vs_truth_N,
-                 (ctl[static_cast<std::size_t>(k)]->output().wrench_at_P.tail<3>() - truth.tail<3>())
-                     .cwiseAbs()
-                     .maxCoeff());
+                 (ctl[k]->output().wrench_at_P.tail<3>() - truth.tail<3>()).cwiseAbs().maxCoeff());
   }
   r.rms_pos_m = std::sqrt(r.rms_pos_m / samples);
   r.rms_ang_rad = std::sqrt(r.rms_ang_rad / samples);
@@ -221,12 +242,15 @@ Result carry(const Team& team, const control::Trajectory& traj, double measure_f
 }
 
 void print(const char* what, const Result& r) {
+  std::string bases;
+  for (const double b : r.base_travel_m)
+    bases += (bases.empty() ? "" : " / ") + std::to_string(b).substr(0, 5);
   std::printf(
-      "%s: object RMS %.2f mm (max %.2f), %.3f deg (max %.3f); squeeze error RMS %.2f N (max %.2f), "
-      "internal moments %.2f N m; base travel %.3f / %.3f m\n",
+      "%s: object RMS %.2f mm (max %.2f), %.3f deg (max %.3f); tension error RMS %.2f N (max %.2f), "
+      "internal moments %.2f N m; base travel %s m\n",
       what, r.rms_pos_m * 1e3, r.max_pos_m * 1e3, r.rms_ang_rad * 180 / std::numbers::pi,
       r.max_ang_rad * 180 / std::numbers::pi, r.rms_tension_err_N, r.max_tension_err_N, r.rms_moment_err_Nm,
-      r.base_travel_m[0], r.base_travel_m[1]);
+      bases.c_str());
 }
 
 control::Pose start_pose(const Team& t) {
@@ -338,6 +362,40 @@ TEST(TeamCarry, TheBasketTeamFile) {
     EXPECT_LE(r->rms_moment_err_Nm, 2.0);
     EXPECT_GE(r->base_travel_m[0], 2.5);  // the carry is 3 m
     EXPECT_GE(r->base_travel_m[1], 2.5);
+  }
+  EXPECT_LE(d.rms_pos_m, std::max(2.0 * c.rms_pos_m, 0.5e-3));
+  EXPECT_LE(d.rms_tension_err_N, std::max(2.0 * c.rms_tension_err_N, 0.5));
+  EXPECT_LT((d.end_p - traj.end_pose().p_world).norm(), 5e-3);
+}
+
+// The shipped three-vehicle team file config/teams/basket3.toml: the
+// 3-grasp linkage (three tensions and three grasp moments), 6 kg tray.
+TEST(TeamCarry, TheThreeVehicleTrayTeamFile) {
+  const std::vector<std::string> vehicles{"romeo", "juliet", "benvolio"};
+  Team team = make_team(vehicles, {std::numbers::pi, -std::numbers::pi / 3, std::numbers::pi / 3}, 0.35);
+  const team::TeamFile file = team::load_team("config/teams/basket3.toml", vehicles);
+  ASSERT_EQ(file.grasps.size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(file.grasps[i].vehicle, vehicles[i]);
+    EXPECT_LT((file.grasps[i].frame.r_O_m - team.r_O[i]).norm(), 1e-12) << "grasp " << i;
+    EXPECT_LT((file.grasps[i].frame.R_O_G - team.R_O_G[i]).norm(), 1e-9) << "grasp " << i;
+  }
+  team.object = *file.object;
+  team.gains = file.gains;
+  team.w_int_d = file.w_int_d;
+  const control::Trajectory traj = team::object_trajectory(file, start_pose(team));
+  const Result d = carry(team, traj, file.hold_start_s, Law::kDecentralized);
+  const Result c = carry(team, traj, file.hold_start_s, Law::kCentralized);
+  print("basket3 (decentralized)", d);
+  print("basket3 (centralized)", c);
+  for (const Result* r : {&d, &c}) {
+    EXPECT_TRUE(r->dynamics_ok);
+    EXPECT_FALSE(r->limit_fault);
+    EXPECT_LE(r->rms_pos_m, 5e-3);
+    EXPECT_LE(r->rms_ang_rad, 1.0 * std::numbers::pi / 180);
+    EXPECT_LE(r->rms_tension_err_N, 2.0);  // the worst of the three members
+    EXPECT_LE(r->rms_moment_err_Nm, 2.0);
+    for (const double b : r->base_travel_m) EXPECT_GE(b, 1.2);  // the carry is 1.6 m
   }
   EXPECT_LE(d.rms_pos_m, std::max(2.0 * c.rms_pos_m, 0.5e-3));
   EXPECT_LE(d.rms_tension_err_N, std::max(2.0 * c.rms_tension_err_N, 0.5));

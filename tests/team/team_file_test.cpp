@@ -71,6 +71,22 @@ TEST(TeamFile, ShippedBasketLoadsAsWritten) {
   ASSERT_EQ(t.segments.size(), 4U);
 }
 
+TEST(TeamFile, ShippedThreeVehicleTrayLoadsAsWritten) {
+  const std::vector<std::string> three{"romeo", "juliet", "benvolio"};
+  const team::TeamFile t = team::load_team("config/teams/basket3.toml", three);
+  ASSERT_EQ(t.grasps.size(), 3U);
+  ASSERT_TRUE(t.linkage);
+  EXPECT_EQ(t.linkage->grasps(), 3);
+  ASSERT_EQ(t.w_int_d.size(), 12);
+  EXPECT_EQ(t.w_int_d.head(3), Eigen::Vector3d::Constant(-10.0));  // t_12, t_13, t_23
+  EXPECT_DOUBLE_EQ(t.w_int_d.tail(9).cwiseAbs().sum(), 0.0);
+  // The grasps 0.35 m from the centre, 120 deg apart.
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(t.grasps[i].frame.r_O_m.norm(), 0.35, 1e-12);
+  EXPECT_NEAR(t.grasps[1].frame.r_O_m.dot(t.grasps[2].frame.r_O_m), 0.35 * 0.35 * -0.5, 1e-12);
+  // Not a team of romeo, juliet and mercutio.
+  EXPECT_THROW((void)team::load_team("config/teams/basket3.toml", kKnown), schema::ConfigError);
+}
+
 TEST(TeamFile, TheTrajectoryGoesWhereTheSegmentsSay) {
   const team::TeamFile t = team::load_team("config/teams/basket.toml", kKnown);
   control::Pose start;
