@@ -175,6 +175,14 @@ TeamPlant::TeamPlant(const TeamSceneSpec& spec) : spec_(spec) {
   m->opt.gravity[0] = 0.0;
   m->opt.gravity[1] = 0.0;
   m->opt.gravity[2] = -spec.gravity_m_s2;
+  m->opt.tolerance = spec.solver_tolerance;
+  m->opt.iterations = spec.solver_iterations;
+  if (spec.weld_impedance > 0.0) {
+    for (int e = 0; e < m->neq; ++e) {
+      m->eq_solimp[mjNIMP * e] = spec.weld_impedance;
+      m->eq_solimp[mjNIMP * e + 1] = spec.weld_impedance;
+    }
+  }
   // Vehicles and the object do not touch each other or the floor: the
   // grasps are the welds, and nothing else is in contact.
   for (int g = 0; g < m->ngeom; ++g) {
@@ -240,6 +248,17 @@ void TeamPlant::set_object_pose(const Eigen::Isometry3d& T) {
   p[5] = q.y();
   p[6] = q.z();
   for (int i = 0; i < 6; ++i) data_->qvel[object_dof_ + i] = 0.0;
+  mj_forward(model_.get(), data_.get());
+}
+
+void TeamPlant::set_object_twist(const Vec6& twist) {
+  // Free joint: linear velocity of the body origin (world), angular velocity in the body frame.
+  const Eigen::Vector3d w_local = T_world_object().linear().transpose() * twist.head<3>();
+  double* v = data_->qvel + object_dof_;
+  for (int i = 0; i < 3; ++i) {
+    v[i] = twist(3 + i);
+    v[3 + i] = w_local(i);
+  }
   mj_forward(model_.get(), data_.get());
 }
 
@@ -323,6 +342,16 @@ TeamPlant::Vec6 TeamPlant::object_twist() const {
   t.head<3>() = R * Eigen::Vector3d(v[3], v[4], v[5]);
   t.tail<3>() << v[0], v[1], v[2];
   return t;
+}
+
+TeamPlant::Vec6 TeamPlant::object_acceleration() {
+  mj_forward(model_.get(), data_.get());
+  const double* a = data_->qacc + object_dof_;
+  // d/dt (R ω_local) = R ω̇_local: the ω × ω term vanishes.
+  Vec6 out;
+  out.head<3>() = T_world_object().linear() * Eigen::Vector3d(a[3], a[4], a[5]);
+  out.tail<3>() << a[0], a[1], a[2];
+  return out;
 }
 
 TeamPlant::Vec6 TeamPlant::weld_wrench_at_object(int k) {

@@ -39,6 +39,13 @@ struct TeamSceneSpec {
   /// stiff grasp, still a few timesteps wide so it is integrated stably.
   double weld_timeconst_s = 0.004;
   double weld_dampratio = 1.0;
+  /// MuJoCo solimp d of the welds (dmin = dmax; MuJoCo allows up to 0.9999):
+  /// 0 keeps MuJoCo's default (0.9 .. 0.95). The closer to 1, the nearer a
+  /// weld is to a rigid constraint (its regularisation is (1 − d)/d).
+  double weld_impedance = 0.0;
+  /// The constraint solver's tolerance and iterations (MuJoCo's defaults).
+  double solver_tolerance = 1e-8;
+  int solver_iterations = 100;
 };
 
 class TeamPlant {
@@ -55,6 +62,8 @@ class TeamPlant {
   void set_state(int k, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
   /// Places the object (at rest).
   void set_object_pose(const Eigen::Isometry3d& T_world_object);
+  /// Sets the object's twist [ω; v] at its frame origin, world-aligned.
+  void set_object_twist(const Eigen::Matrix<double, 6, 1>& twist);
   /// Welds every member's tool to the object at their present relative pose.
   void grasp();
   [[nodiscard]] bool grasped() const noexcept { return grasped_; }
@@ -72,6 +81,9 @@ class TeamPlant {
   [[nodiscard]] Eigen::Isometry3d T_world_object() const;
   /// The object's twist [ω; v] at its frame origin, world-aligned.
   [[nodiscard]] Vec6 object_twist() const;
+  /// The object's classical acceleration [ω̇; a] at its frame origin,
+  /// world-aligned, from a forward pass at the present state and torques.
+  [[nodiscard]] Vec6 object_acceleration();
 
   /// Ground truth: the wrench member k's weld applies to the object, world-
   /// aligned, moment about the member's tool point (zero before grasp()).

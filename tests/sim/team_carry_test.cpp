@@ -21,9 +21,12 @@
 #include "control/task_plan.hpp"
 #include "control/trajectory.hpp"
 #include "control/whole_body_controller.hpp"
+#include "cooperation/augmented_object.hpp"
 #include "cooperation/centralized_law.hpp"
 #include "cooperation/grasp_law.hpp"
+#include "cooperation/grasp_transfer.hpp"
 #include "dynamics/kinematics.hpp"
+#include "dynamics/op_space.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
 #include "sim/team_plant.hpp"
 #include "team/team_file.hpp"
@@ -400,6 +403,90 @@ TEST(TeamCarry, TheThreeVehicleTrayTeamFile) {
   EXPECT_LE(d.rms_pos_m, std::max(2.0 * c.rms_pos_m, 0.5e-3));
   EXPECT_LE(d.rms_tension_err_N, std::max(2.0 * c.rms_tension_err_N, 0.5));
   EXPECT_LT((d.end_p - traj.end_pose().p_world).norm(), 5e-3);
+}
+
+// THEORY.md 10, oracle test 22: Λ_⊕ is the inertia of robots + rigid object
+// as one closed-chain system. With Γ_i = J_iᵀ G_res,i F_O (no null-space
+// torque), the object accelerates by ẍ_O = Λ_⊕⁻¹(F_O − μ_⊕ − p_⊕) (our
+// dynamics and cooperation/), against MuJoCo's constrained forward dynamics
+// of the welded team at rest. Two properties of MuJoCo's constraints bound
+// what such a comparison can show. Its welds are soft, regularised by
+// (1 − d)/d with the impedance d ≤ 0.9999, so its acceleration differs from
+// the rigid one by O((1 − d)/d): the test shows the difference shrinking
+// tenfold per decade of (1 − d) and bounds it at the stiffest weld MuJoCo
+// allows (THEORY.md's 1e-6 is out of a soft-constraint simulator's reach).
+// And MuJoCo imposes a constraint on J q̈ alone, leaving out the J̇ q̇ of
+// the constraint (the drift it leaves is corrected by its reference
+// acceleration), so a moving team differs at second order in the velocity:
+// measured 3.5 % of ẍ_O at ω = 0.37 rad/s, v = 0.19 m/s whatever d, while
+// the weld's constraint velocity was 1e-16. Hence at rest; μ_⊕ is checked
+// by the DecentralizedShare/AugmentedObject tests instead.
+Vec6 oracle22_error(const Team& team, double impedance, const Vec6& twist_O, const Vec6& F_O, Vec6* predicted,
+                    Vec6* simulated) {
+  const auto n = static_cast<std::size_t>(team.size());
+  sim::TeamSceneSpec spec = scene(team);
+  spec.weld_impedance = impedance;
+  spec.solver_tolerance = 1e-15;
+  spec.solver_iterations = 1000;
+  sim::TeamPlant plant(spec);
+  const cooperation::VirtualLinkage linkage(team.r_O);
+  const Eigen::Isometry3d T_o = team.T_world_object;
+  const cooperation::Mat3& R = T_o.linear();
+  const Vec3 omega = twist_O.head<3>();
+  std::vector<cooperation::OperationalTerms> robots;
+  std::vector<Vec3> r_W;
+  const control::ControllerConfig cfg = testing::vehicle_controller_config(team.model);
+  for (std::size_t k = 0; k < n; ++k) {
+    dynamics::Workspace ws(team.model);
+    const Vec3 r = R * team.r_O[k];
+    const dynamics::VecX zero = dynamics::VecX::Zero(9);
+    EXPECT_EQ(dynamics::operational_space(team.model, ws, cfg.ee, team.q0[k], zero, dynamics::Task::kPose),
+              dynamics::Status::kOk);
+    const dynamics::VecX qd = ws.task.Jbar * cooperation::twist_to_grasp(r, twist_O);  // J J̄ = I
+    EXPECT_EQ(dynamics::operational_space(team.model, ws, cfg.ee, team.q0[k], qd, dynamics::Task::kPose),
+              dynamics::Status::kOk);
+    EXPECT_FALSE(ws.task.damped);
+    robots.push_back({ws.task.Lambda, ws.task.mu, ws.task.p});
+    r_W.push_back(r);
+    plant.set_state(static_cast<int>(k), Eigen::VectorXd(team.q0[k]), Eigen::VectorXd(qd));
+    const Vec6 F_i = linkage.resultant_block(static_cast<int>(k), R) * F_O;
+    plant.set_torque(static_cast<int>(k), Eigen::VectorXd(ws.task.J.transpose() * F_i));
+  }
+  plant.set_object_pose(T_o);
+  plant.set_object_twist(twist_O);
+  plant.grasp();
+  const cooperation::OperationalTerms aug =
+      cooperation::augmented_object(team.object.terms(R, omega), robots, r_W, omega);
+  *predicted = aug.Lambda.ldlt().solve(F_O - aug.mu - aug.p);
+  *simulated = plant.object_acceleration();
+  return *simulated - *predicted;
+}
+
+TEST(TeamCarry, Oracle22AugmentedObjectAgainstMuJoCosConstrainedDynamics) {
+  for (const int n : {2, 3}) {
+    const Team team = n == 2
+                          ? make_team()
+                          : make_team({"romeo", "juliet", "benvolio"},
+                                      {std::numbers::pi, -std::numbers::pi / 3, std::numbers::pi / 3}, 0.35);
+    const Vec6 twist_O = Vec6::Zero();
+    Vec6 F_O;
+    F_O << 3.0, -2.0, 1.5, 20.0, -10.0, 60.0;  // N m, N: lifts and turns it
+    std::vector<double> rel_err;
+    for (const double d : {0.99, 0.999, 0.9999}) {
+      Vec6 predicted, simulated;
+      const Vec6 e = oracle22_error(team, d, twist_O, F_O, &predicted, &simulated);
+      rel_err.push_back(e.cwiseAbs().maxCoeff() / std::max(1.0, predicted.cwiseAbs().maxCoeff()));
+      std::printf(
+          "oracle 22, N = %d, weld impedance %.4f: predicted [%.5f %.5f %.5f %.5f %.5f %.5f], MuJoCo "
+          "[%.5f %.5f %.5f %.5f %.5f %.5f], rel error %.2e\n",
+          n, d, predicted(0), predicted(1), predicted(2), predicted(3), predicted(4), predicted(5),
+          simulated(0), simulated(1), simulated(2), simulated(3), simulated(4), simulated(5), rel_err.back());
+    }
+    // MuJoCo converges on ours as its welds stiffen: ~10x per step of (1 − d)/d.
+    EXPECT_LT(rel_err[1], 0.3 * rel_err[0]) << "N = " << n;
+    EXPECT_LT(rel_err[2], 0.3 * rel_err[1]) << "N = " << n;
+    EXPECT_LT(rel_err[2], 1e-3) << "N = " << n;
+  }
 }
 
 }  // namespace
