@@ -21,6 +21,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 #include "gains/table.hpp"
@@ -47,8 +48,38 @@ enum FaultBit : std::uint32_t {
   kFaultFtSensor = 1U << 5,      ///< the F/T sensor is stale, saturated or faulty during a force task
   kFaultDynamics = 1U << 6,      ///< the dynamics failed (non-finite state, singular A)
   kFaultLimits = 1U << 7,        ///< a hard joint position or velocity limit was crossed
+  kFaultTorque = 1U << 8,        ///< a commanded torque was not finite (never sent: brakes instead)
   kFaultSafeStop = 1U << 31,     ///< the robot is in (or driving to) its safe state
 };
+
+/// The name of one fault bit as tandem-rt's summary and tandem-side's fault
+/// messages print it ("drive-silent"); "" for a bit without a name.
+[[nodiscard]] constexpr std::string_view fault_name(std::uint32_t bit) noexcept {
+  switch (bit) {
+    case kFaultOverrun:
+      return "overrun";
+    case kFaultRtAllocation:
+      return "rt-allocation";
+    case kFaultDriveSilent:
+      return "drive-silent";
+    case kFaultDrive:
+      return "drive-fault";
+    case kFaultBusOff:
+      return "bus-off";
+    case kFaultFtSensor:
+      return "ft-sensor";
+    case kFaultDynamics:
+      return "dynamics";
+    case kFaultLimits:
+      return "joint-limit";
+    case kFaultTorque:
+      return "torque-not-finite";
+    case kFaultSafeStop:
+      return "safe-stop";
+    default:
+      return "";
+  }
+}
 
 /// One control cycle; field names and units mirror msgs/lcmt_state.lcm.
 /// Spatial 6-vectors are [angular; linear].

@@ -254,7 +254,10 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
 
 IoStatus CanRobotBus::write(const Command& cmd) noexcept {
   for (auto& p : ports_) p->tx_count = 0;
-  const bool enable = !cmd.brakes;
+  // The loop never sends a non-finite torque (ControlLoop); this layer does
+  // not trust that either: such a command disables the drives.
+  bool enable = !cmd.brakes;
+  for (std::size_t i = 0; i < cmd.tau_Nm.size(); ++i) enable = enable && std::isfinite(cmd.tau_Nm[i]);
   for (auto& a : arms_) {
     a.drive.node().master().set_enabled(enable);
     Port& p = *ports_[a.port];

@@ -1,6 +1,7 @@
 #include "robot/control_loop.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <ctime>
 #include <limits>
 
@@ -50,6 +51,12 @@ Command ControlLoop::safe_command(const RobotState& s) const noexcept {
     c.brakes = true;  // zero torque + brakes
   }
   return c;
+}
+
+bool ControlLoop::finite(const Command& cmd) const noexcept {
+  for (std::size_t i = 0; i < vehicle_.n_joints; ++i)
+    if (!std::isfinite(cmd.tau_Nm[i])) return false;
+  return true;
 }
 
 void ControlLoop::clamp(Command& cmd) const noexcept {
@@ -140,6 +147,13 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
     cmd = controller_.update(state, dt_s_);
     faults_ |= cmd.fault_bits;  // the safe state takes over from the next cycle
     clamp(cmd);
+  }
+  // Nothing non-finite reaches a drive (NaN passes std::clamp and would be
+  // encoded as some count with the brakes released): brakes, fault.
+  if (!finite(cmd)) {
+    faults_ |= shm::kFaultTorque;
+    cmd = Command{};
+    cmd.brakes = true;
   }
   const std::int64_t t3 = rt::monotonic_ns();
   (void)bus_.write(cmd);

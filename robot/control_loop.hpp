@@ -70,6 +70,8 @@ class ControlLoop {
 
  private:
   [[nodiscard]] Command safe_command(const RobotState& s) const noexcept;
+  /// Every joint's torque finite (NaN, inf: false).
+  [[nodiscard]] bool finite(const Command& cmd) const noexcept;
   void clamp(Command& cmd) const noexcept;
   void publish(const RobotState& s, const Command& cmd, const rt::Tick& tick,
                const std::array<std::int32_t, rt::kPhaseCount>& phase_ns) noexcept;

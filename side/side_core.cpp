@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "gains/lcm_codec.hpp"
+#include "ipc/shm_layout.hpp"
 #include "side/channels.hpp"
 #include "tandem/lcmt_fault.hpp"
 
@@ -138,7 +139,10 @@ void SideCore::publish_faults(const tandem::lcmt_state& s, std::int64_t now_us) 
     f.code = bit;
     f.fault_bits = s.fault_bits;
     f.vehicle = config_.vehicle;
-    f.detail = "fault bit " + std::to_string(bit) + " raised in cycle " + std::to_string(s.cycle);
+    const std::string_view name = bit < 32 ? shm::fault_name(1U << bit) : std::string_view();
+    f.detail = (name.empty() ? "fault bit " + std::to_string(bit)
+                             : std::string(name) + " (bit " + std::to_string(bit) + ")") +
+               " raised in cycle " + std::to_string(s.cycle);
     if (lcm_.publish(ch_fault_, &f) != 0) {
       ++counters_.lcm_errors;
     } else {

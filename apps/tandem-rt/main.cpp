@@ -78,15 +78,12 @@ int wait_for_end(const robot::ControlLoop& loop, double seconds, const robot::Wb
 }
 
 std::string fault_names(std::uint32_t bits) {
-  static const std::pair<std::uint32_t, const char*> kNames[] = {
-      {shm::kFaultOverrun, "overrun"},          {shm::kFaultRtAllocation, "rt-allocation"},
-      {shm::kFaultDriveSilent, "drive-silent"}, {shm::kFaultDrive, "drive-fault"},
-      {shm::kFaultBusOff, "bus-off"},           {shm::kFaultFtSensor, "ft-sensor"},
-      {shm::kFaultDynamics, "dynamics"},        {shm::kFaultLimits, "joint-limit"},
-      {shm::kFaultSafeStop, "safe-stop"}};
   std::string s;
-  for (const auto& [bit, name] : kNames) {
-    if ((bits & bit) != 0) s += (s.empty() ? "" : ", ") + std::string(name);
+  for (int k = 0; k < 32; ++k) {
+    const std::uint32_t bit = 1U << k;
+    if ((bits & bit) == 0) continue;
+    const std::string_view name = shm::fault_name(bit);
+    s += (s.empty() ? "" : ", ") + (name.empty() ? "bit " + std::to_string(k) : std::string(name));
   }
   return s;
 }

@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <thread>
 #include <vector>
@@ -30,12 +33,13 @@ vehicle::VehicleConfig test_vehicle(int overrun_limit) {
 }
 
 struct Harness {
-  explicit Harness(const vehicle::VehicleConfig& v, robot::Controller& controller)
+  /// `bus`: the vehicle interface the loop drives (default: a NullBus).
+  explicit Harness(const vehicle::VehicleConfig& v, robot::Controller& controller, robot::Bus* bus = nullptr)
       : tele_shm(rt::ShmRegion::create(shm::telemetry_shm_name(v.name), shm::kTelemetryLayout)),
         gains_shm(rt::ShmRegion::create(shm::gains_shm_name(v.name), shm::kGainsLayout)),
         telemetry(tele_shm.construct<shm::TelemetryRegion>()),
         gains(gains_shm.construct<shm::GainsRegion>()),
-        loop(v, bus, controller, *telemetry, *gains, tele_shm) {
+        loop(v, bus != nullptr ? *bus : null_bus, controller, *telemetry, *gains, tele_shm) {
     telemetry->timing.init();
     gains->mailbox.write(shm::GainsMessage{0, v.gains});
   }
@@ -61,7 +65,7 @@ struct Harness {
   rt::ShmRegion gains_shm;
   shm::TelemetryRegion* telemetry;
   shm::GainsRegion* gains;
-  robot::NullBus bus;
+  robot::NullBus null_bus;
   robot::ControlLoop loop;
   rt::RtThread thread;
 };
@@ -214,6 +218,69 @@ TEST(ControlLoop, SystemCallsInTheRtSectionAreCounted) {
   EXPECT_EQ(run_with_monitor(quiet), 0);
   SyscallingController noisy;
   EXPECT_GE(run_with_monitor(noisy), 50) << "one getppid per cycle, ~200 cycles + safe cycles";
+}
+
+// Issue 16, "torques not checked before the write": a NaN torque passes
+// std::clamp; before this check it reached the bus with the brakes
+// released. Now the cycle that computed it sends brakes instead, raises
+// torque-not-finite and the loop ends in its safe state.
+class NanController final : public robot::Controller {
+ public:
+  robot::Command update(const robot::RobotState&, double) noexcept override {
+    robot::Command c;
+    c.tau_Nm.fill(1.0);
+    if (++cycles_ >= 50) c.tau_Nm[4] = std::numeric_limits<double>::quiet_NaN();
+    return c;
+  }
+
+ private:
+  int cycles_ = 0;
+};
+
+// Records what reaches the vehicle interface.
+class RecordingBus final : public robot::Bus {
+ public:
+  [[nodiscard]] robot::IoStatus read(robot::RobotState& s) noexcept override {
+    s.ready = true;
+    return robot::IoStatus::kOk;
+  }
+  [[nodiscard]] robot::IoStatus write(const robot::Command& cmd) noexcept override {
+    bool finite = true;
+    for (const double t : cmd.tau_Nm) finite = finite && std::isfinite(t);
+    if (!finite) ++nonfinite_writes;
+    if (!cmd.brakes) ++released_writes;
+    if (cmd.brakes) ++brake_writes;
+    return robot::IoStatus::kOk;
+  }
+  std::atomic<int> nonfinite_writes{0}, released_writes{0}, brake_writes{0};
+};
+
+TEST(ControlLoop, ANonFiniteTorqueIsNeverSentAndStopsTheLoop) {
+  const vehicle::VehicleConfig v = test_vehicle(1000);
+  NanController controller;
+  RecordingBus bus;
+  Harness h(v, controller, &bus);
+  h.start();
+  // The fault ends the loop by itself; without it the loop would run on.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!h.loop.finished() && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_TRUE(h.loop.finished()) << "the loop did not stop on the non-finite torque";
+  h.loop.request_stop();
+  h.wait_finished();
+  std::vector<shm::TelemetrySample> samples;
+  h.drain(samples);
+  EXPECT_EQ(h.loop.end(), robot::LoopEnd::kFault);
+  EXPECT_EQ(bus.nonfinite_writes.load(), 0) << "a NaN torque reached the bus";
+  EXPECT_EQ(bus.released_writes.load(), 49) << "the 49 finite cycles, then brakes only";
+  EXPECT_GE(bus.brake_writes.load(), 1 + robot::ControlLoop::kSafeCycles);
+  ASSERT_GE(samples.size(), 50u);
+  const shm::TelemetrySample& at = samples[49];
+  EXPECT_NE(at.fault_bits & shm::kFaultTorque, 0u) << "raised in the cycle that computed it";
+  for (std::size_t j = 0; j < v.n_joints; ++j) EXPECT_EQ(at.tau_cmd_Nm[j], 0.0) << "joint " << j;
+  EXPECT_EQ(samples[48].fault_bits, 0u);
+  expect_safe_tail(samples);
+  EXPECT_EQ(shm::fault_name(shm::kFaultTorque), "torque-not-finite");
 }
 
 }  // namespace
