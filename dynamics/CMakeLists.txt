@@ -3,6 +3,9 @@
 tandem_library(dynamics
   SOURCES spatial/skew.cpp model.cpp workspace.cpp kinematics.cpp rnea.cpp crba.cpp jacobian.cpp
           op_space.cpp sigma.cpp lambda_inv_recursive.cpp
+          # one joint count per file: detail/task_fixed_decl.hpp
+          op_space_fixed_3_8.cpp op_space_fixed_9.cpp op_space_fixed_10.cpp op_space_fixed_11.cpp
+          op_space_fixed_12.cpp op_space_fixed_13.cpp op_space_fixed_14.cpp op_space_fixed_15.cpp op_space_fixed_16.cpp
   DEPS tandem::error Eigen3::Eigen)
 
 # dynamics/urdf/: Model from a URDF (urdfdom). Configuration time only; not part

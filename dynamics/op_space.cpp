@@ -2,9 +2,13 @@
 
 #include "dynamics/detail/fixed_n.hpp"
 #include "dynamics/detail/passes.hpp"
-#include "dynamics/detail/task_fixed.hpp"
+#include "dynamics/detail/task_fixed_decl.hpp"
 
 namespace tandem::dynamics {
+
+static_assert(kMaxDof == 16,
+              "op_space_fixed_*.cpp instantiate every n up to 16: one file per added joint count");
+
 namespace {
 
 /// S = diag(ℓ I3, I3) for a 6-D task (angular rows first), I for 3-D.

@@ -1,7 +1,8 @@
 #pragma once
 // THEORY.md 3.3 steps 1–6 with compile-time sizes (n joints, m task rows),
-// instantiated in op_space.cpp for every n from m to kMaxDof (m = 3, 6;
-// detail/fixed_n.hpp); n < m takes the fixed-maximum-size path. The arm
+// instantiated for every n from m to kMaxDof (m = 3, 6; detail/fixed_n.hpp),
+// one joint count per file (op_space_fixed_*.cpp, through
+// detail/task_fixed_decl.hpp); n < m takes the fixed-maximum-size path. The arm
 // part for σ_w (arm_inverse_inertia_fixed) is instantiated for a 6-joint
 // arm only; other arms take the fixed-maximum-size path there. Same
 // quantities as task_quantities() and arm_inverse_inertia(); not a public API.
@@ -9,6 +10,7 @@
 
 #include "dynamics/detail/small_cholesky.hpp"
 #include "dynamics/detail/smallest_eigenvalue.hpp"
+#include "dynamics/detail/task_fixed_decl.hpp"
 #include "dynamics/op_space.hpp"
 
 namespace tandem::dynamics::detail {

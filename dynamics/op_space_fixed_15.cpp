@@ -1,0 +1,6 @@
+// Explicit instantiations of the fixed-size operational-space path for
+// n = 15 (detail/task_fixed_decl.hpp says why one joint count per file).
+#include "dynamics/detail/task_fixed.hpp"
+
+TANDEM_TASK_FIXED_INSTANCE(15, 3);
+TANDEM_TASK_FIXED_INSTANCE(15, 6);
