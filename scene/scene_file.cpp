@@ -352,19 +352,12 @@ SceneFile load_scene(const std::string& path) {
 
 namespace scene_schema {
 std::string markdown() {
-  std::string md;
-  md += schema::markdown_table("", kTop);
-  md += "\n";
-  md += schema::markdown_table("plant", kPlant);
-  md += "\n";
-  md += schema::markdown_table("[[surfaces]]", kSurface);
-  md += "\n";
-  md += schema::markdown_table("task", kTask);
-  md += "\n";
-  md += schema::markdown_table("[[task.waypoints]]", kWaypoint);
-  md += "\n";
-  md += schema::markdown_table("task.wipe", kWipe);
-  return md;
+  return schema::markdown_tables({{"", kTop},
+                                  {"plant", kPlant},
+                                  {"[[surfaces]]", kSurface},
+                                  {"task", kTask},
+                                  {"[[task.waypoints]]", kWaypoint},
+                                  {"task.wipe", kWipe}});
 }
 }  // namespace scene_schema
 

@@ -365,4 +365,13 @@ std::string markdown_table(std::string_view prefix, std::span<const FieldSpec> f
   return s;
 }
 
+std::string markdown_tables(std::initializer_list<DocSection> sections) {
+  std::string md;
+  for (const DocSection& d : sections) {
+    if (!md.empty()) md += "\n";
+    md += markdown_table(d.prefix, d.fields);
+  }
+  return md;
+}
+
 }  // namespace tandem::schema

@@ -11,6 +11,7 @@
 // Configuration time only; nothing here is RT-safe.
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <span>
@@ -137,5 +138,13 @@ void check_table(const toml::table* table, std::string_view prefix, std::span<co
 /// Markdown table of `fields` (key, type, unit, default, allowed, live, description),
 /// so the documentation is generated from the one declaration.
 [[nodiscard]] std::string markdown_table(std::string_view prefix, std::span<const FieldSpec> fields);
+
+/// One table of a file's documentation: its prefix and fields.
+struct DocSection {
+  std::string_view prefix;
+  std::span<const FieldSpec> fields;
+};
+/// markdown_table() of each section, separated by a blank line.
+[[nodiscard]] std::string markdown_tables(std::initializer_list<DocSection> sections);
 
 }  // namespace tandem::schema

@@ -338,17 +338,11 @@ TeamFile load_team(const std::string& path, std::span<const std::string> known_v
 
 namespace team_schema {
 std::string markdown() {
-  std::string md;
-  md += schema::markdown_table("", kTop);
-  md += "\n";
-  md += schema::markdown_table("object", kObject);
-  md += "\n";
-  md += schema::markdown_table("[[grasps]]", kGrasp);
-  md += "\n";
-  md += schema::markdown_table("gains", kGains);
-  md += "\n";
-  md += schema::markdown_table("[[segments]]", kSegment);
-  return md;
+  return schema::markdown_tables({{"", kTop},
+                                  {"object", kObject},
+                                  {"[[grasps]]", kGrasp},
+                                  {"gains", kGains},
+                                  {"[[segments]]", kSegment}});
 }
 }  // namespace team_schema
 

@@ -335,16 +335,14 @@ TEST(TeamCarry, AnObjectHeavierThanItsModelIsStillCarried) {
   EXPECT_LE(d.rms_tension_err_N, 3.0);
 }
 
-// The shipped team file config/teams/basket.toml, in this plant: its
-// grasp geometry is the start of make_team() (checked), and its object,
-// gains, squeeze and 3 m / 90 deg path are what both laws run.
-TEST(TeamCarry, TheBasketTeamFile) {
-  Team team = make_team();
-  const std::vector<std::string> vehicles{"romeo", "juliet"};
-  const team::TeamFile file = team::load_team("config/teams/basket.toml", vehicles);
-  ASSERT_EQ(file.grasps.size(), 2U);
-  for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(file.grasps[i].vehicle, vehicles[i]);
+// A shipped team file in this plant: its grasp geometry is the start of
+// `team` (checked), and its object, gains, internal forces and path are
+// what both laws run; the bounds on MuJoCo's ground truth.
+void run_team_file(Team team, const char* path, const char* label, double min_base_travel_m) {
+  const team::TeamFile file = team::load_team(path, team.names);
+  ASSERT_EQ(file.grasps.size(), team.names.size());
+  for (std::size_t i = 0; i < file.grasps.size(); ++i) {
+    EXPECT_EQ(file.grasps[i].vehicle, team.names[i]);
     EXPECT_LT((file.grasps[i].frame.r_O_m - team.r_O[i]).norm(), 1e-12) << "grasp " << i;
     EXPECT_LT((file.grasps[i].frame.R_O_G - team.R_O_G[i]).norm(), 1e-9) << "grasp " << i;
   }
@@ -354,55 +352,33 @@ TEST(TeamCarry, TheBasketTeamFile) {
   const control::Trajectory traj = team::object_trajectory(file, start_pose(team));
   const Result d = carry(team, traj, file.hold_start_s, Law::kDecentralized);
   const Result c = carry(team, traj, file.hold_start_s, Law::kCentralized);
-  print("basket (decentralized)", d);
-  print("basket (centralized)", c);
+  print((std::string(label) + " (decentralized)").c_str(), d);
+  print((std::string(label) + " (centralized)").c_str(), c);
   for (const Result* r : {&d, &c}) {
     EXPECT_TRUE(r->dynamics_ok);
     EXPECT_FALSE(r->limit_fault);
     EXPECT_LE(r->rms_pos_m, 5e-3);
     EXPECT_LE(r->rms_ang_rad, 1.0 * std::numbers::pi / 180);
-    EXPECT_LE(r->rms_tension_err_N, 2.0);
+    EXPECT_LE(r->rms_tension_err_N, 2.0);  // the worst linkage member
     EXPECT_LE(r->rms_moment_err_Nm, 2.0);
-    EXPECT_GE(r->base_travel_m[0], 2.5);  // the carry is 3 m
-    EXPECT_GE(r->base_travel_m[1], 2.5);
+    for (const double b : r->base_travel_m) EXPECT_GE(b, min_base_travel_m);
   }
   EXPECT_LE(d.rms_pos_m, std::max(2.0 * c.rms_pos_m, 0.5e-3));
   EXPECT_LE(d.rms_tension_err_N, std::max(2.0 * c.rms_tension_err_N, 0.5));
   EXPECT_LT((d.end_p - traj.end_pose().p_world).norm(), 5e-3);
 }
 
-// The shipped three-vehicle team file config/teams/basket3.toml: the
-// 3-grasp linkage (three tensions and three grasp moments), 6 kg tray.
+// config/teams/basket.toml: romeo and juliet, 4 kg basket, 3 m turning 90 deg.
+TEST(TeamCarry, TheBasketTeamFile) {
+  run_team_file(make_team(), "config/teams/basket.toml", "basket", 2.5);
+}
+
+// config/teams/basket3.toml: the 3-grasp linkage (three tensions and three
+// grasp moments), a 6 kg tray carried 1.6 m.
 TEST(TeamCarry, TheThreeVehicleTrayTeamFile) {
-  const std::vector<std::string> vehicles{"romeo", "juliet", "benvolio"};
-  Team team = make_team(vehicles, {std::numbers::pi, -std::numbers::pi / 3, std::numbers::pi / 3}, 0.35);
-  const team::TeamFile file = team::load_team("config/teams/basket3.toml", vehicles);
-  ASSERT_EQ(file.grasps.size(), 3U);
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(file.grasps[i].vehicle, vehicles[i]);
-    EXPECT_LT((file.grasps[i].frame.r_O_m - team.r_O[i]).norm(), 1e-12) << "grasp " << i;
-    EXPECT_LT((file.grasps[i].frame.R_O_G - team.R_O_G[i]).norm(), 1e-9) << "grasp " << i;
-  }
-  team.object = *file.object;
-  team.gains = file.gains;
-  team.w_int_d = file.w_int_d;
-  const control::Trajectory traj = team::object_trajectory(file, start_pose(team));
-  const Result d = carry(team, traj, file.hold_start_s, Law::kDecentralized);
-  const Result c = carry(team, traj, file.hold_start_s, Law::kCentralized);
-  print("basket3 (decentralized)", d);
-  print("basket3 (centralized)", c);
-  for (const Result* r : {&d, &c}) {
-    EXPECT_TRUE(r->dynamics_ok);
-    EXPECT_FALSE(r->limit_fault);
-    EXPECT_LE(r->rms_pos_m, 5e-3);
-    EXPECT_LE(r->rms_ang_rad, 1.0 * std::numbers::pi / 180);
-    EXPECT_LE(r->rms_tension_err_N, 2.0);  // the worst of the three members
-    EXPECT_LE(r->rms_moment_err_Nm, 2.0);
-    for (const double b : r->base_travel_m) EXPECT_GE(b, 1.2);  // the carry is 1.6 m
-  }
-  EXPECT_LE(d.rms_pos_m, std::max(2.0 * c.rms_pos_m, 0.5e-3));
-  EXPECT_LE(d.rms_tension_err_N, std::max(2.0 * c.rms_tension_err_N, 0.5));
-  EXPECT_LT((d.end_p - traj.end_pose().p_world).norm(), 5e-3);
+  run_team_file(make_team({"romeo", "juliet", "benvolio"},
+                          {std::numbers::pi, -std::numbers::pi / 3, std::numbers::pi / 3}, 0.35),
+                "config/teams/basket3.toml", "basket3", 1.2);
 }
 
 // THEORY.md 10, oracle test 22: Λ_⊕ is the inertia of robots + rigid object
