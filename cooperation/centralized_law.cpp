@@ -24,6 +24,7 @@ CentralizedLaw::CentralizedLaw(const VirtualLinkage& linkage, const ObjectModel&
     frames_[k].r_O_m = linkage.grasp_point(i);
     frames_[k].R_O_G = R_O_G[k];
   }
+  no_internal_ = VecInternal::Zero(linkage.internal_size());
 }
 
 void CentralizedLaw::update(const TeamTarget& target, std::span<const GraspInput> in,
@@ -60,11 +61,12 @@ void CentralizedLaw::update(const TeamTarget& target, std::span<const GraspInput
   out.F_O = out.augmented.wrench(out.fstar_O);
 
   const Vec6 load_wrench = load.wrench(out.fstar_O);
+  const VecInternal& w_int = target.w_int_d.size() == no_internal_.size() ? target.w_int_d : no_internal_;
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const Mat6 G_res = linkage_.resultant_block(i, R);
     out.f_load[k] = G_res * load_wrench;
-    out.w_d[k] = linkage_.grasp_wrench(i, R, target.w_c_d, target.w_int_d);
+    out.w_d[k] = linkage_.grasp_wrench(i, R, target.w_c_d, w_int);
     out.f_force[k] = out.w_d[k] + gains_.kf * (out.w_d[k] - (in[k].f_sensed - out.f_load[k]));
     out.F[k] =
         in[k].robot.wrench(acceleration_to_grasp(r[k], omega, out.fstar_O)) + out.f_load[k] + out.f_force[k];

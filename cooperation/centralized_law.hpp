@@ -48,7 +48,8 @@ class CentralizedLaw {
   [[nodiscard]] int grasps() const noexcept { return linkage_.grasps(); }
   [[nodiscard]] const GraspFrame& frame(int i) const noexcept { return frames_[static_cast<std::size_t>(i)]; }
 
-  /// One cycle; `in` has one entry per grasp, in grasp order. RT-safe.
+  /// One cycle; `in` has one entry per grasp, in grasp order. A
+  /// `target.w_int_d` of another size asks for no internal force. RT-safe.
   void update(const TeamTarget& target, std::span<const GraspInput> in,
               CentralizedOutput& out) const noexcept;
 
@@ -57,6 +58,7 @@ class CentralizedLaw {
   ObjectModel object_;
   std::array<GraspFrame, kMaxGrasps> frames_{};
   TeamGains gains_;
+  VecInternal no_internal_;
 };
 
 }  // namespace tandem::cooperation

@@ -34,6 +34,7 @@ GraspLaw::GraspLaw(const VirtualLinkage& linkage, const ObjectModel& object, int
   check_team_gains(gains);
   frame_.r_O_m = linkage.grasp_point(grasp);
   frame_.R_O_G = R_O_G;
+  no_internal_ = VecInternal::Zero(linkage.internal_size());
 }
 
 void GraspLaw::update(const TeamTarget& target, const GraspInput& in, GraspCommand& out) const noexcept {
@@ -43,8 +44,11 @@ void GraspLaw::update(const TeamTarget& target, const GraspInput& in, GraspComma
   s.p_world_m = out.object.p_W_O_m;
   s.xdot = out.object.twist_O;
   out.fstar_O = control::motion_command(target.object, s, gains_.object, &out.pose_error);
-  share_.update(out.object.R_W_O, out.object.twist_O.head<3>(), in.robot, out.fstar_O, target.w_c_d,
-                target.w_int_d, out.share);
+  const VecInternal& w_int = target.w_int_d.size() == no_internal_.size()
+                                 ? target.w_int_d
+                                 : no_internal_;  // never a wrong-sized product
+  share_.update(out.object.R_W_O, out.object.twist_O.head<3>(), in.robot, out.fstar_O, target.w_c_d, w_int,
+                out.share);
   // The sensed wrench holds the robot's share of the object's load as well
   // as the contact and internal forces: the loop compares only the latter.
   out.f_force = out.share.f_d + gains_.kf * (out.share.f_d - (in.f_sensed - out.share.f_load));

@@ -47,13 +47,15 @@ class GraspLaw {
   [[nodiscard]] const DecentralizedShare& share() const noexcept { return share_; }
   [[nodiscard]] const TeamGains& gains() const noexcept { return gains_; }
 
-  /// One cycle: `target.w_int_d` must have linkage.internal_size() entries. RT-safe.
+  /// One cycle. A `target.w_int_d` without linkage.internal_size() entries
+  /// (a default TeamTarget's is empty) asks for no internal force. RT-safe.
   void update(const TeamTarget& target, const GraspInput& in, GraspCommand& out) const noexcept;
 
  private:
   DecentralizedShare share_;
   GraspFrame frame_;
   TeamGains gains_;
+  VecInternal no_internal_;  ///< zero, linkage.internal_size() entries
 };
 
 /// Checks a team's gains (finite, K_p, K_v, K_f ≥ 0, saturations > 0).

@@ -45,8 +45,7 @@ Command ControlLoop::safe_command(const RobotState& s) const noexcept {
   Command c;
   if (vehicle_.limits.safe_state == vehicle::SafeState::kJointDamping) {
     for (std::size_t i = 0; i < vehicle_.n_joints; ++i)
-      c.tau_Nm[i] = -vehicle_.limits.safe_damping_Nms_rad * s.dq_rad_s[i];
-    clamp(c);
+      c.tau_Nm[i] = -vehicle_.limits.safe_damping_Nms_rad * s.dq_rad_s[i];  // checked and clamped in cycle()
   } else {
     c.brakes = true;  // zero torque + brakes
   }
@@ -146,11 +145,13 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
   } else {
     cmd = controller_.update(state, dt_s_);
     faults_ |= cmd.fault_bits;  // the safe state takes over from the next cycle
-    clamp(cmd);
   }
-  // Nothing non-finite reaches a drive (NaN passes std::clamp and would be
-  // encoded as some count with the brakes released): brakes, fault.
-  if (!finite(cmd)) {
+  // Nothing non-finite reaches a drive, checked before the clamp: NaN passes
+  // std::clamp (and would be encoded as some count with the brakes
+  // released), and an infinite torque would become the full torque limit.
+  if (finite(cmd)) {
+    clamp(cmd);
+  } else {
     faults_ |= shm::kFaultTorque;
     cmd = Command{};
     cmd.brakes = true;

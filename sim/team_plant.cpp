@@ -4,7 +4,9 @@
 #include <tinyxml.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -382,20 +384,31 @@ TeamPlant::Vec6 TeamPlant::grasp_wrench_world(int k) {
 TeamPlant::Vec6 TeamPlant::sensor_wrench(int k) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
-  // The forces of this state (the welds' included: MuJoCo's post-constraint
-  // pass counts equality constraints in cfrc_ext), then the RNE.
-  mj_forward(m, d);
+  const Vec6 w_obj = weld_wrench_at_object(k);  // exact (efc rows through the Jacobian); runs mj_forward
   mj_rnePostConstraint(m, d);
   const Member& mem = members_[idx(k)];
   // cfrc_int: force of the parent on the body's subtree, [torque; force],
-  // world orientation, about subtree_com of the tree's root body.
+  // world orientation, about subtree_com of the tree's root body; it is the
+  // subtree's inertial and gravity load minus its cfrc_ext.
   const double* f = d->cfrc_int + 6 * mem.sensor_body;
   const int root = m->body_rootid[mem.sensor_body];
   const Eigen::Vector3d c(d->subtree_com[3 * root], d->subtree_com[3 * root + 1],
                           d->subtree_com[3 * root + 2]);
-  const Eigen::Vector3d force(f[3], f[4], f[5]);
+  Eigen::Vector3d n_c(f[0], f[1], f[2]);
+  Eigen::Vector3d force(f[3], f[4], f[5]);
+  // MuJoCo 2.2's post-constraint pass puts the weld into the tool's
+  // cfrc_ext with the right force but not the right torque (its rotational
+  // rows enter as a world torque, while the weld's rotational Jacobian is
+  // ½ R_objᵀ(Jω₁ − Jω₂)). Take MuJoCo's weld term out and put the exact one
+  // in: the weld pushes the tool with −w_obj at the object's origin.
+  const double* e = d->cfrc_ext + 6 * mem.tool_body;
+  const Eigen::Vector3d f_obj = w_obj.tail<3>();
+  const Eigen::Vector3d p_o = T_world_object().translation();
+  const Eigen::Vector3d n_tool_c = -(Eigen::Vector3d(w_obj.head<3>()) + (p_o - c).cross(f_obj));
+  n_c += Eigen::Vector3d(e[0], e[1], e[2]) - n_tool_c;
+  force += Eigen::Vector3d(e[3], e[4], e[5]) + f_obj;
   const Eigen::Isometry3d T_ws = T_world_sensor(k);
-  const Eigen::Vector3d n_s = Eigen::Vector3d(f[0], f[1], f[2]) + (c - T_ws.translation()).cross(force);
+  const Eigen::Vector3d n_s = n_c + (c - T_ws.translation()).cross(force);
   Vec6 w;
   w.head<3>() = T_ws.linear().transpose() * n_s;
   w.tail<3>() = T_ws.linear().transpose() * force;

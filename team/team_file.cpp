@@ -48,7 +48,7 @@ const std::vector<FieldSpec> kTop{
      .type = Type::kFloat,
      .def = 1e8,
      .min = 10,
-     .max = 1e12,
+     .max = 1e8,  // THEORY.md 7.4: cond(G) < 1e8
      .description = "the grasp geometry is refused when cond(G) (2-norm) is at or above this"},
 };
 
@@ -237,8 +237,12 @@ TeamFile load_team(const std::string& path, std::span<const std::string> known_v
     issues.add(path, grasps_line, "grasps", "has " + std::to_string(grasps.size()) + " grasps",
                "2 or 3 [[grasps]] (the virtual linkage of THEORY.md 7.4)");
   }
+  // An element that is not a table was reported and left out: the indices
+  // of the rest no longer name their keys, so the grasps wait for a fix.
+  const toml::array* grasps_array = grasps_node != nullptr ? grasps_node->as_array() : nullptr;
+  const bool grasps_whole = grasps_array == nullptr || grasps_array->size() == grasps.size();
   std::set<std::string> seen;
-  for (std::size_t i = 0; i < grasps.size(); ++i) {
+  for (std::size_t i = 0; grasps_whole && i < grasps.size(); ++i) {
     const std::string k = "grasps[" + std::to_string(i) + "]";
     TeamGrasp g;
     g.vehicle = grasps[i].text(k + ".vehicle");
@@ -260,7 +264,19 @@ TeamFile load_team(const std::string& path, std::span<const std::string> known_v
     issues.add(path, n != nullptr ? schema::line_of(*n) : 0, "segments",
                "has " + std::to_string(segments.size()) + " segments", "1.." + std::to_string(kMaxSegments));
   }
-  // The geometry and the object, as the laws will use them.
+  // THEORY.md 7.6: a rigid grasp is damped by the object's K_v only, and the
+  // sensed wrench is filtered at 30 Hz (the vehicles' force_filter_Hz
+  // default): K_f < K_v / (2π · 30 Hz).
+  const double kf_max =
+      std::min(v.real("gains.kv_lin_1_s"), v.real("gains.kv_ang_1_s")) / (2.0 * std::numbers::pi * 30.0);
+  if (v.real("gains.kf") >= kf_max) {
+    issues.add(path, v.line("gains.kf"), "gains.kf",
+               "K_f = " + std::to_string(v.real("gains.kf")) + " is not below K_v / (2 pi 30 Hz) = " +
+                   std::to_string(kf_max) + " (THEORY.md 7.6: the grasp force loop on a rigid grasp)",
+               "0 <= kf < min(kv_lin_1_s, kv_ang_1_s) / 188.5");
+  }
+  // The geometry and the object, as the laws will use them (once every
+  // field is right: they are built from the fields).
   if (issues.empty()) {
     std::vector<Eigen::Vector3d> r_O;
     for (const TeamGrasp& g : t.grasps) r_O.push_back(g.frame.r_O_m);

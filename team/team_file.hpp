@@ -5,11 +5,13 @@
 // frame in the object frame), the object's motion as timed segments, the
 // desired internal forces by name, the gains, and the start delay. Every
 // field is declared once in team_file.cpp (docs/teams.md is generated from
-// it); every problem is reported as `file:line: field: reason (allowed:
-// ...)`, including a geometry the virtual linkage refuses (coincident or
-// collinear grasps, cond(G) too high), an object model that is not a rigid
-// body, an internal component the linkage does not have, and a vehicle that
-// is not one of the known ones.
+// it); problems are reported as `file:line: field: reason (allowed: ...)`,
+// every field's at once, then (once the fields are right) a geometry the
+// virtual linkage refuses (coincident or collinear grasps, cond(G) too
+// high), an object model that is not a rigid body and an internal component
+// the linkage does not have. A vehicle that is not one of the known ones,
+// or holds two grasps, and a K_f above THEORY.md 7.6's bound are field
+// problems.
 #include <optional>
 #include <span>
 #include <string>

@@ -211,6 +211,27 @@ TEST(TeamLaws, AnObjectBehindItsTargetIsPushedTowardsIt) {
   EXPECT_NEAR(sum1(3) - sum0(3), 400.0 * 24.0 * 0.01, 1e-9);
 }
 
+TEST(TeamLaws, ATargetWithoutInternalComponentsAsksForNone) {
+  // A default TeamTarget has no internal components: the laws take it as
+  // zero internal force instead of a wrong-sized product on the cycle path.
+  Random rnd(905);
+  const ObjectModel object(4.0, Vec3::Zero(), box_inertia(4.0, Vec3(0.6, 0.4, 0.3)));
+  TeamCase c = random_team(rnd, 3);
+  const VirtualLinkage linkage(c.r_O);
+  const GraspLaw law(linkage, object, 2, c.R_O_G[2], TeamGains{});
+  const CentralizedLaw central(linkage, object, c.R_O_G, TeamGains{});
+  c.target.w_int_d = VecInternal::Zero(12);
+  GraspCommand zero, empty;
+  CentralizedOutput zero_c, empty_c;
+  law.update(c.target, c.in[2], zero);
+  central.update(c.target, c.in, zero_c);
+  c.target.w_int_d.resize(0);
+  law.update(c.target, c.in[2], empty);
+  central.update(c.target, c.in, empty_c);
+  EXPECT_EQ(empty.f, zero.f);
+  EXPECT_EQ(empty_c.F[2], zero_c.F[2]);
+}
+
 TEST(TeamLaws, RefuseBadGeometryAndGains) {
   const ObjectModel object(4.0, Vec3::Zero(), box_inertia(4.0, Vec3(0.6, 0.4, 0.3)));
   const std::vector<Vec3> r_O{Vec3(-0.3, 0.0, 0.0), Vec3(0.3, 0.0, 0.0)};

@@ -226,14 +226,16 @@ TEST(ControlLoop, SystemCallsInTheRtSectionAreCounted) {
 // torque-not-finite and the loop ends in its safe state.
 class NanController final : public robot::Controller {
  public:
+  explicit NanController(double bad) : bad_(bad) {}
   robot::Command update(const robot::RobotState&, double) noexcept override {
     robot::Command c;
     c.tau_Nm.fill(1.0);
-    if (++cycles_ >= 50) c.tau_Nm[4] = std::numeric_limits<double>::quiet_NaN();
+    if (++cycles_ >= 50) c.tau_Nm[4] = bad_;
     return c;
   }
 
  private:
+  double bad_;
   int cycles_ = 0;
 };
 
@@ -255,9 +257,10 @@ class RecordingBus final : public robot::Bus {
   std::atomic<int> nonfinite_writes{0}, released_writes{0}, brake_writes{0};
 };
 
-TEST(ControlLoop, ANonFiniteTorqueIsNeverSentAndStopsTheLoop) {
+void expect_never_sent(double bad) {
+  SCOPED_TRACE("torque " + std::to_string(bad));
   const vehicle::VehicleConfig v = test_vehicle(1000);
-  NanController controller;
+  NanController controller(bad);
   RecordingBus bus;
   Harness h(v, controller, &bus);
   h.start();
@@ -274,12 +277,19 @@ TEST(ControlLoop, ANonFiniteTorqueIsNeverSentAndStopsTheLoop) {
   EXPECT_EQ(bus.nonfinite_writes.load(), 0) << "a NaN torque reached the bus";
   EXPECT_EQ(bus.released_writes.load(), 49) << "the 49 finite cycles, then brakes only";
   EXPECT_GE(bus.brake_writes.load(), 1 + robot::ControlLoop::kSafeCycles);
-  ASSERT_GE(samples.size(), 50u);
+  ASSERT_GE(samples.size(), 50u) << "no telemetry";
   const shm::TelemetrySample& at = samples[49];
   EXPECT_NE(at.fault_bits & shm::kFaultTorque, 0u) << "raised in the cycle that computed it";
   for (std::size_t j = 0; j < v.n_joints; ++j) EXPECT_EQ(at.tau_cmd_Nm[j], 0.0) << "joint " << j;
   EXPECT_EQ(samples[48].fault_bits, 0u);
   expect_safe_tail(samples);
+}
+
+// NaN, and ±inf, which std::clamp would turn into the full torque limit.
+TEST(ControlLoop, ANonFiniteTorqueIsNeverSentAndStopsTheLoop) {
+  expect_never_sent(std::numeric_limits<double>::quiet_NaN());
+  expect_never_sent(std::numeric_limits<double>::infinity());
+  expect_never_sent(-std::numeric_limits<double>::infinity());
   EXPECT_EQ(shm::fault_name(shm::kFaultTorque), "torque-not-finite");
 }
 

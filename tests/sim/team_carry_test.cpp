@@ -124,7 +124,8 @@ struct Result {
   double rms_tension_err_N = 0, max_tension_err_N = 0;
   double rms_moment_err_Nm = 0;  ///< the other internal components (torsion, bending), norm
   std::vector<double> base_travel_m;
-  double sensed_vs_truth_N = 0;  ///< max |sensed − weld force| per axis at the end
+  double sensed_vs_truth_N = 0;   ///< max |sensed − weld force| per axis at the end
+  double sensed_vs_truth_Nm = 0;  ///< the same for the moment about the tool point
   bool limit_fault = false, dynamics_ok = true;
   Eigen::Vector3d end_p = Eigen::Vector3d::Zero();
 };
@@ -231,10 +232,9 @@ Result carry(const Team& team, const control::Trajectory& traj, double measure_f
   // What each controller sensed (filtered, tool weight removed) against the
   // weld's wrench on the object, at the end (at rest).
   for (std::size_t k = 0; k < n; ++k) {
-    const Vec6 truth = plant.grasp_wrench_world(static_cast<int>(k));
-    r.sensed_vs_truth_N =
-        std::max(r.sensed_vs_truth_N,
-                 (ctl[k]->output().wrench_at_P.tail<3>() - truth.tail<3>()).cwiseAbs().maxCoeff());
+    const Vec6 diff = ctl[k]->output().wrench_at_P - plant.grasp_wrench_world(static_cast<int>(k));
+    r.sensed_vs_truth_N = std::max(r.sensed_vs_truth_N, diff.tail<3>().cwiseAbs().maxCoeff());
+    r.sensed_vs_truth_Nm = std::max(r.sensed_vs_truth_Nm, diff.head<3>().cwiseAbs().maxCoeff());
   }
   r.rms_pos_m = std::sqrt(r.rms_pos_m / samples);
   r.rms_ang_rad = std::sqrt(r.rms_ang_rad / samples);
@@ -250,10 +250,10 @@ void print(const char* what, const Result& r) {
     bases += (bases.empty() ? "" : " / ") + std::to_string(b).substr(0, 5);
   std::printf(
       "%s: object RMS %.2f mm (max %.2f), %.3f deg (max %.3f); tension error RMS %.2f N (max %.2f), "
-      "internal moments %.2f N m; base travel %s m\n",
+      "internal moments %.2f N m; base travel %s m; sensed vs weld at the end %.3f N, %.3f N m\n",
       what, r.rms_pos_m * 1e3, r.max_pos_m * 1e3, r.rms_ang_rad * 180 / std::numbers::pi,
       r.max_ang_rad * 180 / std::numbers::pi, r.rms_tension_err_N, r.max_tension_err_N, r.rms_moment_err_Nm,
-      bases.c_str());
+      bases.c_str(), r.sensed_vs_truth_N, r.sensed_vs_truth_Nm);
 }
 
 control::Pose start_pose(const Team& t) {
@@ -272,6 +272,7 @@ TEST(TeamCarry, HoldsTheObjectAndTheSqueeze) {
   EXPECT_LT(r.rms_ang_rad, 1.0 * std::numbers::pi / 180);
   EXPECT_LT(r.rms_tension_err_N, 2.0);
   EXPECT_LE(r.sensed_vs_truth_N, 0.1);  // the wrist sensors read what the welds carry
+  EXPECT_LE(r.sensed_vs_truth_Nm, 0.05);
 }
 
 // The basket of issue 15 in short: lift 0.1 m, carry 1.2 m along x and
@@ -362,6 +363,10 @@ void run_team_file(Team team, const char* path, const char* label, double min_ba
     EXPECT_LE(r->rms_tension_err_N, 2.0);  // the worst linkage member
     EXPECT_LE(r->rms_moment_err_Nm, 2.0);
     for (const double b : r->base_travel_m) EXPECT_GE(b, min_base_travel_m);
+    // At rest at the end, each wrist sensor reads its weld's wrench, the
+    // moments included (the three-grasp tray loads every grasp moment).
+    EXPECT_LE(r->sensed_vs_truth_N, 0.1);
+    EXPECT_LE(r->sensed_vs_truth_Nm, 0.05);
   }
   EXPECT_LE(d.rms_pos_m, std::max(2.0 * c.rms_pos_m, 0.5e-3));
   EXPECT_LE(d.rms_tension_err_N, std::max(2.0 * c.rms_tension_err_N, 0.5));

@@ -195,6 +195,20 @@ TEST(TeamFile, EveryProblemOfAFileIsReportedAtOnce) {
   EXPECT_TRUE(has(e, "segments: has 0 segments")) << e;
 }
 
+TEST(TeamFile, AForceGainAboveTheoryBoundIsRefused) {
+  // K_f < K_v / (2 pi 30 Hz): 0.212 for K_v = 40 1/s.
+  const std::string grasps =
+      "[[grasps]]\nvehicle = \"romeo\"\npoint_m = [-0.3, 0, 0]\n"
+      "[[grasps]]\nvehicle = \"juliet\"\npoint_m = [0.3, 0, 0]\n";
+  const std::string object = "[object]\nmass_kg = 4.0\ninertia_kg_m2 = [0.06, 0.1, 0.13]\n";
+  const std::string e = error_of(team_text(grasps, object, "[gains]\nkf = 0.3\n"));
+  EXPECT_TRUE(has(e, "team.toml:15: gains.kf: K_f = 0.3")) << e;
+  EXPECT_TRUE(has(e, "THEORY.md 7.6")) << e;
+  EXPECT_EQ(error_of(team_text(grasps, object, "[gains]\nkf = 0.2\n")), "");
+  // A softer object loop lowers the bound with it.
+  EXPECT_TRUE(has(error_of(team_text(grasps, object, "[gains]\nkf = 0.2\nkv_lin_1_s = 20.0\n")), "gains.kf"));
+}
+
 TEST(TeamFile, DocsListEveryField) {
   const std::string doc = testing::read_text("docs/teams.md");
   EXPECT_TRUE(has(doc, team::team_schema::markdown()))
