@@ -1,5 +1,6 @@
 #pragma once
 // Owning handles for MuJoCo models and data, loaded with a precise error.
+#include <Eigen/Geometry>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,16 @@ using DataPtr = std::unique_ptr<mjData_, DataDeleter>;
 
 /// Loads an MJCF or URDF file. @throws SceneError with file and reason.
 [[nodiscard]] ModelPtr load_model(const std::string& path);
+
+/// Loads model text held in memory through MuJoCo's virtual file system (a
+/// generated scene is never written to disk); `file`'s extension (.urdf,
+/// .xml) chooses MuJoCo's parser. @throws SceneError naming `scene` and
+/// MuJoCo's reason.
+[[nodiscard]] ModelPtr load_model_text(const std::string& text, const std::string& file,
+                                       const std::string& scene);
+
+/// The pose of `body` in the world at the data's last forward pass.
+[[nodiscard]] Eigen::Isometry3d body_pose(const mjData_* data, int body);
 
 /// Allocates the data for a model. @throws SceneError on failure.
 [[nodiscard]] DataPtr make_data(const mjModel_* model);

@@ -9,24 +9,6 @@
 namespace tandem::sim {
 namespace {
 
-// Loads URDF/MJCF text through MuJoCo's virtual file system (the scene is
-// generated in memory and never written to disk).
-ModelPtr load_from_text(const std::string& text, const std::string& name) {
-  auto vfs = std::make_unique<mjVFS>();  // ~2 MB: never on the stack
-  mj_defaultVFS(vfs.get());
-  const std::string file = name + ".urdf";
-  if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(text.size())) != 0) {
-    throw SceneError(name + ": MuJoCo VFS refused the scene");
-  }
-  const int idx = mj_findFileVFS(vfs.get(), file.c_str());
-  std::memcpy(vfs->filedata[idx], text.data(), text.size());
-  std::array<char, 1024> error{};
-  mjModel* m = mj_loadXML(file.c_str(), vfs.get(), error.data(), static_cast<int>(error.size()));
-  mj_deleteVFS(vfs.get());
-  if (m == nullptr) throw SceneError("scene '" + name + "': MuJoCo could not load it: " + error.data());
-  return ModelPtr(m);
-}
-
 int require_id(const mjModel* m, int type, const std::string& name, const std::string& scene,
                const char* what) {
   const int id = mj_name2id(m, type, name.c_str());
@@ -37,7 +19,7 @@ int require_id(const mjModel* m, int type, const std::string& name, const std::s
 }  // namespace
 
 Plant::Plant(const SceneSpec& spec) : spec_(spec), rng_(spec.ft_noise.seed) {
-  model_ = load_from_text(scene_urdf(spec), spec.name);
+  model_ = load_model_text(scene_urdf(spec), spec.name + ".urdf", spec.name);
   mjModel* m = model_.get();
   dof_ = m->nv;
   for (int j = 0; j < m->njnt; ++j) {
@@ -141,19 +123,11 @@ double Plant::time_s() const noexcept {
   return data_->time;
 }
 
-Eigen::Isometry3d Plant::body_pose_(int body) const {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const double* R = data_->xmat + 9 * body;
-  T.linear() << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
-  T.translation() << data_->xpos[3 * body], data_->xpos[3 * body + 1], data_->xpos[3 * body + 2];
-  return T;
-}
-
 Eigen::Isometry3d Plant::T_world_tool() const {
-  return body_pose_(tool_body_);
+  return body_pose(data_.get(), tool_body_);
 }
 Eigen::Isometry3d Plant::T_world_sensor() const {
-  return body_pose_(sensor_body_);
+  return body_pose(data_.get(), sensor_body_);
 }
 
 Vec6 Plant::sensor_wrench() {

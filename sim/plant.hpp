@@ -56,7 +56,6 @@ class Plant {
   [[nodiscard]] mjData_* data() noexcept { return data_.get(); }
 
  private:
-  [[nodiscard]] Eigen::Isometry3d body_pose_(int body) const;
   SceneSpec spec_;
   ModelPtr model_;
   DataPtr data_;

@@ -39,22 +39,6 @@ std::string prefixed(const std::string& member, const char* name) {
   return std::string(name) == kRoot ? std::string(kRoot) : member + "_" + name;
 }
 
-// Loads model text through MuJoCo's virtual file system; `file`'s extension
-// (.urdf, .xml) chooses the parser.
-ModelPtr load_text(const std::string& text, const std::string& file, const std::string& scene) {
-  auto vfs = std::make_unique<mjVFS>();  // ~2 MB: never on the stack
-  mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(text.size())) != 0)
-    throw SceneError("team scene '" + scene + "': MuJoCo VFS refused the scene");
-  const int i = mj_findFileVFS(vfs.get(), file.c_str());
-  std::memcpy(vfs->filedata[i], text.data(), text.size());
-  std::array<char, 1024> error{};
-  mjModel* m = mj_loadXML(file.c_str(), vfs.get(), error.data(), static_cast<int>(error.size()));
-  mj_deleteVFS(vfs.get());
-  if (m == nullptr) throw SceneError("team scene '" + scene + "': MuJoCo could not load it: " + error.data());
-  return ModelPtr(m);
-}
-
 // The MJCF MuJoCo made of the last model it loaded (URDF has no equality
 // constraints; the welds are added to this).
 std::string last_xml_as_mjcf(const mjModel* m, const std::string& scene) {
@@ -145,7 +129,7 @@ std::string team_urdf(const TeamSceneSpec& spec) {
 TeamPlant::TeamPlant(const TeamSceneSpec& spec) : spec_(spec) {
   if (spec.members.empty()) throw SceneError("team scene '" + spec.name + "': no members");
   // URDF -> MJCF (MuJoCo's own import), then the welds, which URDF cannot say.
-  const ModelPtr from_urdf = load_text(team_urdf(spec), spec.name + ".urdf", spec.name);
+  const ModelPtr from_urdf = load_model_text(team_urdf(spec), spec.name + ".urdf", spec.name);
   std::string mjcf = last_xml_as_mjcf(from_urdf.get(), spec.name);
   std::string welds = "  <equality>\n";
   for (const TeamMember& m : spec.members) {
@@ -171,7 +155,7 @@ TeamPlant::TeamPlant(const TeamSceneSpec& spec) : spec_(spec) {
   if (end == std::string::npos)
     throw SceneError("team scene '" + spec.name + "': unexpected MJCF from MuJoCo");
   mjcf.insert(end, welds);
-  model_ = load_text(mjcf, spec.name + ".xml", spec.name);
+  model_ = load_model_text(mjcf, spec.name + ".xml", spec.name);
   mjModel* m = model_.get();
   m->opt.timestep = spec.timestep_s;
   m->opt.gravity[0] = 0.0;
@@ -269,7 +253,7 @@ void TeamPlant::grasp() {
   const Eigen::Isometry3d T_wo = T_world_object();
   for (const Member& mem : members_) {
     // relpose: the object (body2) in the tool's frame (body1).
-    const Eigen::Isometry3d T_to = body_pose(mem.tool_body).inverse() * T_wo;
+    const Eigen::Isometry3d T_to = body_pose(data_.get(), mem.tool_body).inverse() * T_wo;
     const Eigen::Quaterniond q(T_to.linear());
     double* e = m->eq_data + mjNEQDATA * mem.weld;
     e[0] = e[1] = e[2] = 0.0;  // anchor
@@ -318,22 +302,14 @@ double TeamPlant::time_s() const noexcept {
   return data_->time;
 }
 
-Eigen::Isometry3d TeamPlant::body_pose(int body) const {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const double* R = data_->xmat + 9 * body;
-  T.linear() << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];
-  T.translation() << data_->xpos[3 * body], data_->xpos[3 * body + 1], data_->xpos[3 * body + 2];
-  return T;
-}
-
 Eigen::Isometry3d TeamPlant::T_world_tool(int k) const {
-  return body_pose(members_[idx(k)].tool_body);
+  return body_pose(data_.get(), members_[idx(k)].tool_body);
 }
 Eigen::Isometry3d TeamPlant::T_world_sensor(int k) const {
-  return body_pose(members_[idx(k)].sensor_body);
+  return body_pose(data_.get(), members_[idx(k)].sensor_body);
 }
 Eigen::Isometry3d TeamPlant::T_world_object() const {
-  return body_pose(object_body_);
+  return body_pose(data_.get(), object_body_);
 }
 
 TeamPlant::Vec6 TeamPlant::object_twist() const {

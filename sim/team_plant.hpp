@@ -102,7 +102,6 @@ class TeamPlant {
     int tool_body = -1, sensor_body = -1, weld = -1;
   };
   [[nodiscard]] std::size_t idx(int k) const noexcept { return static_cast<std::size_t>(k); }
-  [[nodiscard]] Eigen::Isometry3d body_pose(int body) const;
   /// The weld's generalized force on the object's free joint, as a world wrench at the object origin.
   [[nodiscard]] Vec6 weld_wrench_at_object(int k);
   TeamSceneSpec spec_;

@@ -265,8 +265,12 @@ void expect_never_sent(double bad) {
   Harness h(v, controller, &bus);
   h.start();
   // The fault ends the loop by itself; without it the loop would run on.
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!h.loop.finished() && std::chrono::steady_clock::now() < give_up)
+  // Judged on the cycles the host delivered, not on wall time: a loop still
+  // running 1000 cycles after the bad torque did not stop on it (the wall
+  // clock only bounds a host that delivers nothing).
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!h.loop.finished() && h.telemetry->status.cycles.load() < 1050 &&
+         std::chrono::steady_clock::now() < give_up)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_TRUE(h.loop.finished()) << "the loop did not stop on the non-finite torque";
   h.loop.request_stop();
