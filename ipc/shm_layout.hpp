@@ -49,6 +49,7 @@ enum FaultBit : std::uint32_t {
   kFaultDynamics = 1U << 6,      ///< the dynamics failed (non-finite state, singular A)
   kFaultLimits = 1U << 7,        ///< a hard joint position or velocity limit was crossed
   kFaultTorque = 1U << 8,        ///< a commanded torque was not finite (never sent: brakes instead)
+  kFaultTeam = 1U << 9,          ///< the team task cannot be followed (drives up after the common start)
   kFaultSafeStop = 1U << 31,     ///< the robot is in (or driving to) its safe state
 };
 
@@ -74,6 +75,8 @@ enum FaultBit : std::uint32_t {
       return "joint-limit";
     case kFaultTorque:
       return "torque-not-finite";
+    case kFaultTeam:
+      return "team";
     case kFaultSafeStop:
       return "safe-stop";
     default:

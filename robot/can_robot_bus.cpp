@@ -169,11 +169,15 @@ bool CanRobotBus::dispatch(std::size_t port, const drivers::CanFrame& f, std::in
   return arms_[to - kRouteArm0].drive.node().on_frame(f, now_ns);
 }
 
-IoStatus CanRobotBus::read(RobotState& s) noexcept {
-  const std::int64_t now = rt::monotonic_ns();
+void CanRobotBus::begin_feedback() noexcept {
   for (auto& a : arms_) a.drive.node().begin_cycle();
   base_->node().begin_cycle();
-  std::uint32_t faults = 0;
+  if (ft_) ft_->begin_cycle();
+  feedback_begun_ = true;
+}
+
+std::size_t CanRobotBus::drain(std::int64_t now, std::uint32_t& faults) noexcept {
+  std::size_t total = 0;
   for (std::size_t pi = 0; pi < ports_.size(); ++pi) {
     Port& p = *ports_[pi];
     for (int batch = 0; batch < kRxBatchesPerCycle; ++batch) {
@@ -183,10 +187,44 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
         if (!p.rx[i].error) (void)dispatch(pi, p.rx[i], now);
       }
       stats_.frames_rx += n;
+      total += n;
       if (n < p.rx.size()) break;
     }
     if (p.bus.port->health().state == drivers::BusState::kBusOff) faults |= shm::kFaultBusOff;
   }
+  return total;
+}
+
+bool CanRobotBus::feedback_complete() const noexcept {
+  for (const auto& a : arms_)
+    if (!a.drive.node().feedback_complete()) return false;
+  if (!base_->node().feedback_complete()) return false;
+  return !ft_ || ft_->fresh();
+}
+
+FeedbackWait CanRobotBus::await_feedback(std::int64_t timeout_ns, std::int64_t grace_ns) noexcept {
+  const std::int64_t t0 = rt::monotonic_ns();
+  if (!feedback_begun_) begin_feedback();
+  std::int64_t first_ns = 0;
+  std::uint32_t faults = 0;
+  for (;;) {
+    const std::int64_t now = rt::monotonic_ns();
+    if (drain(now, faults) > 0 && first_ns == 0) first_ns = now;
+    if (feedback_complete()) return FeedbackWait::kComplete;
+    if (faults != 0) return FeedbackWait::kPartial;  // read() reports it
+    if (first_ns != 0 && now - first_ns >= grace_ns) return FeedbackWait::kPartial;
+    if (now - t0 >= timeout_ns) return first_ns != 0 ? FeedbackWait::kPartial : FeedbackWait::kNothing;
+    const timespec nap{0, 100'000};  // a plant step takes ~0.5 ms: a few polls, not dozens
+    ::clock_nanosleep(CLOCK_MONOTONIC, 0, &nap, nullptr);
+  }
+}
+
+IoStatus CanRobotBus::read(RobotState& s) noexcept {
+  const std::int64_t now = rt::monotonic_ns();
+  if (!feedback_begun_) begin_feedback();
+  feedback_begun_ = false;
+  std::uint32_t faults = 0;
+  (void)drain(now, faults);
   if (ft_) ft_->end_cycle();
 
   bool ready = true;

@@ -62,6 +62,7 @@ class CanRobotBus final : public Bus {
 
   [[nodiscard]] IoStatus read(RobotState& state) noexcept override;
   [[nodiscard]] IoStatus write(const Command& cmd) noexcept override;
+  [[nodiscard]] FeedbackWait await_feedback(std::int64_t timeout_ns, std::int64_t grace_ns) noexcept override;
 
   /// Valid after the RT thread ended.
   [[nodiscard]] CanIoStats stats() const;
@@ -77,6 +78,12 @@ class CanRobotBus final : public Bus {
     std::uint32_t heartbeat_ms = 100;
   };
   [[nodiscard]] bool dispatch(std::size_t port, const drivers::CanFrame& f, std::int64_t now_ns) noexcept;
+  /// Starts a cycle's feedback: every node's "fresh" marks cleared (once per cycle).
+  void begin_feedback() noexcept;
+  /// Drains every bus into the nodes; the frames taken. Bus-off into `faults`.
+  std::size_t drain(std::int64_t now_ns, std::uint32_t& faults) noexcept;
+  /// Every drive's TPDOs (and the F/T sample) of this cycle have arrived.
+  [[nodiscard]] bool feedback_complete() const noexcept;
 
   std::vector<std::unique_ptr<Port>> ports_;
   std::vector<ArmDrive> arms_;
@@ -91,7 +98,8 @@ class CanRobotBus final : public Bus {
   double cos_theta_ = 1.0,
          sin_theta_ = 0.0;  ///< base heading from the last odometry (write() rotates with it)
   CanIoStats stats_;
-  int silent_index_ = -2;  ///< -2 none, -1 base, >= 0 arm drive
+  int silent_index_ = -2;        ///< -2 none, -1 base, >= 0 arm drive
+  bool feedback_begun_ = false;  ///< await_feedback() began this cycle's feedback
 };
 
 }  // namespace tandem::robot

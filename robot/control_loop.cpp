@@ -126,12 +126,17 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
   const std::int64_t t0 = rt::monotonic_ns();
   ph[static_cast<std::size_t>(rt::Phase::kWakeup)] = clamp_ns(tick.latency_ns);
 
+  if (first_deadline_ns_ < 0) first_deadline_ns_ = tick.deadline_ns;
+  state.clock_s = clock_source_ == ClockSource::kPlant
+                      ? static_cast<double>(tick.cycle) * dt_s_
+                      : static_cast<double>(tick.deadline_ns - first_deadline_ns_) * 1e-9;
   const IoStatus rx = bus_.read(state);
   const std::int64_t t1 = rt::monotonic_ns();
 
   if (clock_.overrun_fault()) faults_ |= shm::kFaultOverrun;
   if (rx == IoStatus::kFault) faults_ |= state.fault_bits;
-  if (!safe_ && (faults_ != 0 || stop_.load(std::memory_order_acquire))) {
+  if (!safe_ &&
+      (faults_ != 0 || stop_.load(std::memory_order_acquire) || (stop_when_done_ && controller_.done()))) {
     safe_ = true;  // never resumes without a restart
     why_ = faults_ != 0 ? LoopEnd::kFault : LoopEnd::kStopped;
     faults_ |= shm::kFaultSafeStop;
@@ -193,10 +198,38 @@ void ControlLoop::finish() noexcept {
   end_.store(why_, std::memory_order_release);
 }
 
+void ControlLoop::run_plant_clock() noexcept {
+  rt::Tick tick;
+  for (std::uint64_t c = 0;; ++c) {
+    // Cycle 0 sends the first SYNC; every later one reads the plant's answer
+    // to the previous. In the safe state the wait is short: the drives'
+    // disable goes out whether or not the plant still steps.
+    if (c > 0) {
+      const std::int64_t timeout = safe_    ? 2 * vehicle_.rt.period_ns
+                                   : c == 1 ? kPlantFirstTimeout_ns
+                                            : kPlantTimeout_ns;
+      // A plant that stopped stepping (a team member's controller ended, or
+      // tandem-sim did) is the plant clock's silent drive: no heartbeat
+      // watchdog would fire, the simulated drives still send heartbeats.
+      if (bus_.await_feedback(timeout, kPlantGrace_ns) == FeedbackWait::kNothing && !safe_)
+        faults_ |= shm::kFaultDriveSilent;
+    }
+    tick.cycle = c;
+    tick.wake_ns = rt::monotonic_ns();
+    tick.deadline_ns = tick.wake_ns;
+    tick.latency_ns = 0;
+    if (!cycle(tick)) break;
+  }
+}
+
 void ControlLoop::run() noexcept {
   begin();
-  clock_.start();
-  while (cycle(clock_.wait())) {
+  if (clock_source_ == ClockSource::kPlant) {
+    run_plant_clock();
+  } else {
+    clock_.start();
+    while (cycle(clock_.wait())) {
+    }
   }
   finish();
 }

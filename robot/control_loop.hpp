@@ -20,6 +20,14 @@ namespace tandem::robot {
 /// How the loop ended.
 enum class LoopEnd : std::uint32_t { kRunning, kStopped, kFault };
 
+/// What paces the cycles. kRealTime: the absolute-deadline periodic clock.
+/// kPlant (simulation only, tandem-rt --clock plant): the plant is the time
+/// master: each cycle starts as soon as the feedback to the last SYNC has
+/// arrived (the lock-step plant answers after its step), so a run is
+/// deterministic and as fast as the plant and the controllers allow. The
+/// cycle's code is the same; only the wait differs.
+enum class ClockSource : std::uint8_t { kRealTime, kPlant };
+
 class ControlLoop {
  public:
   ControlLoop(const vehicle::VehicleConfig& vehicle, Bus& bus, Controller& controller,
@@ -60,6 +68,20 @@ class ControlLoop {
   /// --check-rt: count the RT section's system calls with `monitor` (its
   /// supervisor already started). Set before the thread starts.
   void set_syscall_monitor(rt::SyscallMonitor* monitor) noexcept { monitor_ = monitor; }
+  /// Set before the thread starts.
+  void set_clock_source(ClockSource c) noexcept { clock_source_ = c; }
+  /// Stop (safe state, LoopEnd::kStopped) in the cycle the controller's task
+  /// is done: every vehicle of a team on the plant clock stops in the same
+  /// cycle, not when a main thread polling at 20 Hz notices. Before the thread starts.
+  void set_stop_when_done(bool on) noexcept { stop_when_done_ = on; }
+  [[nodiscard]] ClockSource clock_source() const noexcept { return clock_source_; }
+
+  /// Plant clock: the first feedback may wait for the other vehicles of a
+  /// team to come up; later ones for a plant step; a partial feedback for
+  /// the rest of it (then the missing nodes count as missed).
+  static constexpr std::int64_t kPlantFirstTimeout_ns = 30'000'000'000;
+  static constexpr std::int64_t kPlantTimeout_ns = 500'000'000;
+  static constexpr std::int64_t kPlantGrace_ns = 20'000'000;
   /// System calls outside the allowlist in the RT section (valid once
   /// finished()); -1 when not counted (no monitor, or the kernel refused:
   /// syscall_monitor_error() says why).
@@ -76,6 +98,7 @@ class ControlLoop {
   void publish(const RobotState& s, const Command& cmd, const rt::Tick& tick,
                const std::array<std::int32_t, rt::kPhaseCount>& phase_ns) noexcept;
   void poll_gains() noexcept;
+  void run_plant_clock() noexcept;
 
   const vehicle::VehicleConfig& vehicle_;
   Bus& bus_;
@@ -99,6 +122,9 @@ class ControlLoop {
   std::array<std::int32_t, rt::kPhaseCount> phase_ns_{};
   std::uint64_t max_consecutive_ = 0;
   int safe_left_ = kSafeCycles;
+  ClockSource clock_source_ = ClockSource::kRealTime;
+  bool stop_when_done_ = false;
+  std::int64_t first_deadline_ns_ = -1;
   bool safe_ = false;
   LoopEnd why_ = LoopEnd::kStopped;
   bool counting_syscalls_ = false;

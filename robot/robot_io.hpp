@@ -13,11 +13,21 @@ namespace tandem::robot {
 
 enum class IoStatus { kOk, kTimeout, kFault };
 
+/// How a plant-clock wait for feedback ended (Bus::await_feedback).
+enum class FeedbackWait : std::uint8_t {
+  kComplete,  ///< every node's feedback arrived
+  kPartial,   ///< some of it arrived, the rest did not within the grace time (or a bus fault)
+  kNothing,   ///< nothing arrived within the timeout: the plant is not stepping
+};
+
 /// Measured state of one cycle (flat, STYLE.md 18): fixed capacity, the
 /// first n_joints entries used (the vehicle's joint count, set once before
 /// the first cycle; a bus fills those entries).
 struct RobotState {
   std::uint32_t n_joints = 0;
+  /// The loop's clock at this state, s: the plant's time with the plant
+  /// clock (the same for every vehicle of a team), else the periods since the first cycle.
+  double clock_s = 0.0;
   std::array<double, shm::kMaxJoints> q_rad{};
   std::array<double, shm::kMaxJoints> dq_rad_s{};
   std::array<double, shm::kMaxJoints> tau_meas_Nm{};
@@ -41,6 +51,14 @@ class Bus {
   [[nodiscard]] virtual IoStatus read(RobotState& state) noexcept = 0;
   /// Sends `cmd`. RT-safe.
   [[nodiscard]] virtual IoStatus write(const Command& cmd) noexcept = 0;
+  /// The plant clock (tandem-rt --clock plant): waits until every node's
+  /// feedback to the last SYNC has arrived, at most `timeout_ns`, and at most
+  /// `grace_ns` after the first of it arrived (a silent node then counts as
+  /// missed, as on the real-time clock). RT-safe.
+  [[nodiscard]] virtual FeedbackWait await_feedback(std::int64_t /*timeout_ns*/,
+                                                    std::int64_t /*grace_ns*/) noexcept {
+    return FeedbackWait::kComplete;
+  }
 };
 
 class Controller {
@@ -55,6 +73,8 @@ class Controller {
   virtual void set_gains(const gains::Gains& /*gains*/) noexcept {}
   /// One control step (after prepare() on the same state). RT-safe.
   [[nodiscard]] virtual Command update(const RobotState& state, double dt_s) noexcept = 0;
+  /// The task's last phase ended (the loop may then stop in the same cycle). RT-safe.
+  [[nodiscard]] virtual bool done() const noexcept { return false; }
   /// Adds the controller's part of the cycle's telemetry (poses, σ_w, the
   /// gains read back from its configuration). RT-safe.
   virtual void fill_telemetry(shm::TelemetrySample& /*sample*/) const noexcept {}

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cooperation/object_estimate.hpp"
 #include "dynamics/kinematics.hpp"
 #include "dynamics/urdf/urdf_model.hpp"
 #include "ipc/shm_layout.hpp"
@@ -110,6 +111,17 @@ WbcController::WbcController(const vehicle::VehicleConfig& vehicle,
   errors_.emplace(*plan_, config_.dt_s);
 }
 
+WbcController::WbcController(const vehicle::VehicleConfig& vehicle, const team::TeamFile& team,
+                             const std::string& member)
+    : WbcController(vehicle, std::nullopt) {
+  team_.emplace(team, member);
+  // The grasp's force loop needs the wrist sensor all along.
+  if (vehicle.robot.sensor_frame.empty())
+    throw schema::ConfigError(vehicle.file +
+                              ": robot.sensor_frame: a team member needs its wrist F/T sensor");
+  team_target_.w_int_d = team.w_int_d;
+}
+
 WbcController::~WbcController() = default;
 
 void WbcController::set_gains(const gains::Gains& g) noexcept {
@@ -156,6 +168,7 @@ Command WbcController::update(const RobotState& s, double dt_s) noexcept {
   const bool prepared = prepared_;
   prepared_ = false;
   if (!s.ready) return cmd;  // drives not up (or fault): no torque, the task clock stands still
+  if (team_) return update_team(s, prepared);
   const Eigen::Map<const Eigen::VectorXd> q(s.q_rad.data(), static_cast<Eigen::Index>(model_.n));
   if (!started_) {
     dynamics::Workspace& ws = *ws_start_;
@@ -200,6 +213,113 @@ Command WbcController::update(const RobotState& s, double dt_s) noexcept {
   return cmd;
 }
 
+std::uint32_t WbcController::team_sense(const RobotState& s, bool prepared,
+                                        cooperation::GraspInput& in) noexcept {
+  const auto n = static_cast<Eigen::Index>(model_.n);
+  const Eigen::Map<const Eigen::VectorXd> q(s.q_rad.data(), n);
+  if (!started_) {
+    // Joining after the common start would mean a different object motion
+    // from the others': refused (this vehicle goes to its safe state).
+    if (s.clock_s > team_->start_s()) return shm::kFaultTeam;
+    dynamics::Workspace& ws = *ws_start_;
+    if (!q.allFinite() || dynamics::forward_kinematics(model_, ws, q) != dynamics::Status::kOk)
+      return shm::kFaultDynamics;
+    const dynamics::Transform T = dynamics::frame_pose(ws, config_.ee);
+    if (!team_->start(T.R, T.p)) return shm::kFaultTeam;
+    started_ = true;
+    base_x_ = q(0);
+    base_y_ = q(1);
+  }
+  t_s_ = s.clock_s;
+  const control::RobotState state = view(s);
+  dynamics::Status st = prepared ? dynamics::Status::kOk : wbc_->compute_dynamics(state);
+  if (st == dynamics::Status::kOk) st = wbc_->sense(state);
+  if (st != dynamics::Status::kOk) return shm::kFaultDynamics;
+  const control::ControllerOutput& o = wbc_->output();
+  const dynamics::TaskSpace& ts = wbc_->workspace().task;
+  in.robot = {ts.Lambda, ts.mu, ts.p};
+  in.R_W_G = o.R_world;
+  in.p_W_G_m = o.p_world_m;
+  in.twist_G = o.xdot;
+  in.f_sensed = o.wrench_at_P;
+  team_->target(s.clock_s, team_target_);
+  // This vehicle's own law: its f_i, and the grasp's desired motion that
+  // the base feed-forward follows (whatever law supplies the wrench).
+  team_->law().update(team_target_, in, grasp_cmd_);
+  return 0;
+}
+
+std::uint32_t WbcController::team_sense(const RobotState& s, cooperation::GraspInput& in) noexcept {
+  const bool prepared = prepared_;
+  prepared_ = false;
+  return team_sense(s, prepared, in);
+}
+
+Command WbcController::team_apply(const RobotState& s, const cooperation::Vec6& F) noexcept {
+  Command cmd;
+  const auto n = static_cast<Eigen::Index>(model_.n);
+  const control::RobotState state = view(s);
+  Eigen::Map<Eigen::VectorXd> tau(cmd.tau_Nm.data(), n);
+  if (wbc_->apply_task_wrench(state, F, grasp_cmd_.xdot_G_d.tail<3>(), grasp_cmd_.xddot_G_d.tail<3>(), tau) !=
+      dynamics::Status::kOk) {
+    cmd.tau_Nm.fill(0.0);
+    cmd.fault_bits |= shm::kFaultDynamics;
+    return cmd;
+  }
+  // The grasp's force loop must not run blind: the F/T watchdog of a force task.
+  ft_stale_cycles_ = s.wrench_valid ? 0 : ft_stale_cycles_ + 1;
+  if (ft_stale_cycles_ >= ft_timeout_cycles_) cmd.fault_bits |= shm::kFaultFtSensor;
+  if (wbc_->output().limits.fault()) cmd.fault_bits |= shm::kFaultLimits;
+  // The grasp's desired pose, for telemetry.
+  cooperation::ObjectEstimate desired;
+  desired.R_W_O = team_target_.object.R_world;
+  desired.p_W_O_m = team_target_.object.p_world_m;
+  cooperation::grasp_from_object(team_->team().grasps[static_cast<std::size_t>(team_->grasp())].frame,
+                                 desired, target_.R_world, target_.p_world_m);
+  measure_team(state, s.clock_s);
+  return cmd;
+}
+
+Command WbcController::update_team(const RobotState& s, bool prepared) noexcept {
+  const std::uint32_t faults = team_sense(s, prepared, grasp_in_);
+  if (faults != 0) {
+    Command cmd;
+    cmd.fault_bits = faults;
+    return cmd;
+  }
+  return team_apply(s, grasp_cmd_.f);
+}
+
+void WbcController::measure_motion(const control::RobotState& s,
+                                   const control::ControllerOutput& out) noexcept {
+  TaskMetrics& m = metrics_;
+  const double dx = s.q(0) - base_x_, dy = s.q(1) - base_y_;
+  m.base_travel_m += std::hypot(dx, dy);
+  base_x_ = s.q(0);
+  base_y_ = s.q(1);
+  m.min_gain_scale = std::min(m.min_gain_scale, out.gain_scale);
+  if (out.limits.fault()) ++m.limit_fault_cycles;
+  if (out.limits.torque_clamped != 0) ++m.torque_clamped_cycles;
+  if (out.limits.in_soft_zone != 0) ++m.soft_zone_cycles;
+}
+
+void WbcController::measure_team(const control::RobotState& s, double clock_s) noexcept {
+  const control::ControllerOutput& out = wbc_->output();
+  TaskMetrics& m = metrics_;
+  ++m.cycles;
+  m.task_time_s = clock_s;
+  m.done = clock_s >= team_->end_s();
+  phase_ = m.done ? control::TaskPhase::kDone : control::TaskPhase::kFree;
+  if (m.done) done_.store(true, std::memory_order_release);
+  measure_motion(s, out);
+  // The object's pose error as this vehicle infers it from its own grasp.
+  const double e = grasp_cmd_.pose_error.tail<3>().norm();
+  m.sum_pos2_all_m2 += e * e;
+  m.max_pos_all_m = std::max(m.max_pos_all_m, e);
+  m.final_pos_err_m = e;
+  m.final_speed_m_s = grasp_cmd_.object.twist_O.tail<3>().norm();
+}
+
 void WbcController::measure(const control::TaskStep& step, const control::RobotState& s) noexcept {
   const control::ControllerOutput& out = wbc_->output();
   TaskMetrics& m = metrics_;
@@ -209,14 +329,7 @@ void WbcController::measure(const control::TaskStep& step, const control::RobotS
   if (m.done) done_.store(true, std::memory_order_release);
   m.final_pos_err_m = out.pose_error.tail<3>().norm();
   m.final_speed_m_s = out.xdot.tail<3>().norm();
-  const double dx = s.q(0) - base_x_, dy = s.q(1) - base_y_;
-  m.base_travel_m += std::hypot(dx, dy);
-  base_x_ = s.q(0);
-  base_y_ = s.q(1);
-  m.min_gain_scale = std::min(m.min_gain_scale, out.gain_scale);
-  if (out.limits.fault()) ++m.limit_fault_cycles;
-  if (out.limits.torque_clamped != 0) ++m.torque_clamped_cycles;
-  if (out.limits.in_soft_zone != 0) ++m.soft_zone_cycles;
+  measure_motion(s, out);
 
   const Eigen::Vector3d e_p = out.pose_error.tail<3>();
   const double e_all = e_p.norm();

@@ -11,9 +11,11 @@
 #include "control/task_error.hpp"
 #include "control/task_plan.hpp"
 #include "control/whole_body_controller.hpp"
+#include "cooperation/grasp_law.hpp"
 #include "dynamics/model.hpp"
 #include "dynamics/workspace.hpp"
 #include "robot/robot_io.hpp"
+#include "robot/team_task.hpp"
 #include "scene/scene_file.hpp"
 #include "vehicle/vehicle_config.hpp"
 
@@ -53,6 +55,11 @@ class WbcController final : public Controller {
   /// (none: hold the pose the drives come up in). @throws ConfigError or
   /// std::runtime_error with the file and reason.
   WbcController(const vehicle::VehicleConfig& vehicle, const std::optional<scene::SceneFile>& scene);
+  /// This vehicle's part of a team task instead of a scene (issue 15): the
+  /// grasp law of THEORY.md 7.6 on the loop's clock (RobotState::clock_s);
+  /// `member`: the vehicle's name in the team file (its instance may run
+  /// under another). @throws as above and as TeamTask.
+  WbcController(const vehicle::VehicleConfig& vehicle, const team::TeamFile& team, const std::string& member);
   ~WbcController() override;
   WbcController(const WbcController&) = delete;
   WbcController& operator=(const WbcController&) = delete;
@@ -70,18 +77,44 @@ class WbcController final : public Controller {
   [[nodiscard]] const TaskMetrics& metrics() const noexcept { return metrics_; }
   /// The task's last phase ended (any thread).
   [[nodiscard]] bool task_done() const noexcept { return done_.load(std::memory_order_acquire); }
+  [[nodiscard]] bool done() const noexcept override { return metrics_.done; }
   [[nodiscard]] const control::TaskPlan* plan() const noexcept { return plan_ ? &*plan_ : nullptr; }
+  [[nodiscard]] const TeamTask* team() const noexcept { return team_ ? &*team_ : nullptr; }
+
+  // A team cycle in two halves, for the centralized baseline (THEORY.md
+  // 7.5), where one controller that sees every vehicle computes all the
+  // grasp wrenches (sim/team's in-process run; update() does both halves
+  // with this vehicle's own law). Team task only; after prepare().
+  /// This vehicle's own quantities at its grasp (and its own law's command,
+  /// grasp_command()). Returns fault bits (0: none). RT-safe.
+  [[nodiscard]] std::uint32_t team_sense(const RobotState& s, cooperation::GraspInput& in) noexcept;
+  /// Γ = Jᵀ F + the coordination posture in its null space, for the grasp wrench F (world, at the grasp).
+  /// RT-safe.
+  [[nodiscard]] Command team_apply(const RobotState& s, const cooperation::Vec6& F) noexcept;
+  [[nodiscard]] const cooperation::GraspCommand& grasp_command() const noexcept { return grasp_cmd_; }
+  [[nodiscard]] const cooperation::TeamTarget& team_target() const noexcept { return team_target_; }
   [[nodiscard]] const dynamics::Model& model() const noexcept { return model_; }
 
  private:
   /// The law's view of `s` (no copy of the joint arrays), at the task clock.
   [[nodiscard]] control::RobotState view(const RobotState& s) const noexcept;
   void measure(const control::TaskStep& step, const control::RobotState& s) noexcept;
+  /// update() for a team task: team_sense(), then team_apply() of this vehicle's own f_i.
+  [[nodiscard]] Command update_team(const RobotState& s, bool prepared) noexcept;
+  [[nodiscard]] std::uint32_t team_sense(const RobotState& s, bool prepared,
+                                         cooperation::GraspInput& in) noexcept;
+  void measure_team(const control::RobotState& s, double clock_s) noexcept;
+  /// What every task measures: base travel, singularity scale, limit activity.
+  void measure_motion(const control::RobotState& s, const control::ControllerOutput& out) noexcept;
 
   dynamics::Model model_;
   control::ControllerConfig config_;
   std::optional<control::WholeBodyController> wbc_;
   std::optional<control::TaskPlan> plan_;
+  std::optional<TeamTask> team_;
+  cooperation::TeamTarget team_target_;
+  cooperation::GraspInput grasp_in_;
+  cooperation::GraspCommand grasp_cmd_;
   std::optional<control::TaskErrorAccumulator> errors_;
   std::optional<dynamics::Workspace> ws_start_;  ///< start pose at the first ready cycle
   control::TaskPhase phase_ = control::TaskPhase::kFree;

@@ -54,6 +54,7 @@ class Plant {
 
   [[nodiscard]] const mjModel_* model() const noexcept { return model_.get(); }
   [[nodiscard]] mjData_* data() noexcept { return data_.get(); }
+  [[nodiscard]] const mjData_* data() const noexcept { return data_.get(); }
 
  private:
   SceneSpec spec_;

@@ -298,6 +298,10 @@ Eigen::VectorXd TeamPlant::qd(int k) const {
   return out;
 }
 
+double TeamPlant::joint_inertia(int k, int j) const noexcept {
+  return data_->qM[model_->dof_Madr[members_[idx(k)].dof[static_cast<std::size_t>(j)]]];
+}
+
 double TeamPlant::time_s() const noexcept {
   return data_->time;
 }

@@ -76,6 +76,8 @@ class TeamPlant {
   [[nodiscard]] Eigen::VectorXd q(int k) const;
   [[nodiscard]] Eigen::VectorXd qd(int k) const;
   [[nodiscard]] double time_s() const noexcept;
+  /// Member k's joint-space inertia diagonal M_jj at joint j, at the last step.
+  [[nodiscard]] double joint_inertia(int k, int j) const noexcept;
   [[nodiscard]] Eigen::Isometry3d T_world_tool(int k) const;
   [[nodiscard]] Eigen::Isometry3d T_world_sensor(int k) const;
   [[nodiscard]] Eigen::Isometry3d T_world_object() const;

@@ -1,20 +1,32 @@
 #include "team/team_trajectory.hpp"
 
 #include <Eigen/Geometry>
+#include <stdexcept>
+#include <string>
 
 namespace tandem::team {
 
-control::Trajectory object_trajectory(const TeamFile& team, const control::Pose& start) {
-  control::Trajectory t(start);
-  if (team.hold_start_s > 0.0) t.hold(team.hold_start_s);
+bool rebuild_object_trajectory(const TeamFile& team, const control::Pose& start,
+                               control::Trajectory& t) noexcept {
+  t.reset(start);
+  bool ok = team.hold_start_s <= 0.0 || t.append(start, team.hold_start_s);
   for (const TeamSegment& s : team.segments) {
     control::Pose to = t.end_pose();
     to.p_world += s.dp_m;
     to.R_world = Eigen::AngleAxisd(s.dyaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * to.R_world;
-    t.move_to(to, s.duration_s);
-    if (s.hold_s > 0.0) t.hold(s.hold_s);
+    ok = ok && t.append(to, s.duration_s);
+    if (s.hold_s > 0.0) ok = ok && t.append(t.end_pose(), s.hold_s);
   }
-  if (team.final_hold_s > 0.0) t.hold(team.final_hold_s);
+  if (team.final_hold_s > 0.0) ok = ok && t.append(t.end_pose(), team.final_hold_s);
+  return ok;
+}
+
+control::Trajectory object_trajectory(const TeamFile& team, const control::Pose& start) {
+  control::Trajectory t(start);
+  if (!rebuild_object_trajectory(team, start, t))
+    throw std::length_error(team.file +
+                            ": segments: the object's motion does not fit a trajectory (at most " +
+                            std::to_string(control::Trajectory::kMaxSegments) + " moves and holds)");
   return t;
 }
 

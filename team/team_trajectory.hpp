@@ -9,8 +9,14 @@
 namespace tandem::team {
 
 /// hold_start_s at `start`, each segment (minimum jerk, then its hold),
-/// final_hold_s. Configuration time.
+/// final_hold_s. Configuration time. @throws std::length_error if it does not fit.
 [[nodiscard]] control::Trajectory object_trajectory(const TeamFile& team, const control::Pose& start);
+
+/// The same into `out`, anchored at `start` (the object's pose when a
+/// vehicle's drives come up): false, `out` then unusable, if a segment does
+/// not fit. RT-safe.
+[[nodiscard]] bool rebuild_object_trajectory(const TeamFile& team, const control::Pose& start,
+                                             control::Trajectory& out) noexcept;
 
 /// x_O,d, ẋ_O,d, ẍ_O,d at t_s since the start, with the file's w_int,d (and
 /// no resultant contact wrench: a carried object touches nothing). RT-safe.

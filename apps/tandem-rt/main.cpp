@@ -26,6 +26,7 @@
 #include "rt/shm_region.hpp"
 #include "scene/scene_file.hpp"
 #include "schema/config_error.hpp"
+#include "team/team_file.hpp"
 #include "vehicle/vehicle_can.hpp"
 #include "vehicle/vehicle_config.hpp"
 
@@ -44,6 +45,8 @@ struct Options {
   std::string timing_json;
   std::string io = "can";
   std::string scene;
+  std::string team;
+  std::string clock = "realtime";
   std::string task_json;
   bool exit_when_done = false;
   bool print_schema = false;
@@ -92,20 +95,35 @@ int run(const Options& opt) {
   vehicle::VehicleConfig vehicle;
   drivers::BusLayout layout;
   std::optional<scene::SceneFile> scene;
+  std::optional<team::TeamFile> team;
+  std::string member;
   try {
     vehicle = vehicle::load_vehicle(opt.vehicle);
     // DESIGN.md "CAN bus budget": a layout whose worst-case load exceeds a
     // bus's limit is refused here, with the per-bus, per-node table.
     layout = vehicle::load_vehicle_can(vehicle);
+    member = vehicle.name;  // the name a team file knows it by
     if (opt.name) vehicle::set_instance_name(vehicle, layout, *opt.name);
     vehicle::require_bus_load_within_limits(layout, vehicle.file);
     if (!opt.scene.empty()) scene = scene::load_scene(opt.scene);
+    if (!opt.team.empty()) team = team::load_team(opt.team);
   } catch (const Error& e) {
     std::cerr << e.what() << "\n";
     return rt_exit::exit_code(e);
   }
-  if (opt.io == "null" && scene) {
-    std::cerr << "tandem-rt: --scene needs --io can (the null bus has no robot to run a task on)\n";
+  if (opt.io == "null" && (scene || team)) {
+    std::cerr << "tandem-rt: --scene and --team need --io can (the null bus has no robot to run a task on)\n";
+    return rt_exit::kUsage;
+  }
+  if (scene && team) {
+    std::cerr << "tandem-rt: --scene and --team: one task at a time\n";
+    return rt_exit::kUsage;
+  }
+  // The team clock must be the same for every vehicle: the plant's, until a
+  // team task carries a common start time on synchronized clocks.
+  if (team && opt.clock != "plant") {
+    std::cerr << "tandem-rt: --team needs --clock plant (the plant's time is the team's clock in simulation; "
+                 "a common start on real clocks is not implemented yet)\n";
     return rt_exit::kUsage;
   }
   if (opt.rights)
@@ -152,7 +170,8 @@ int run(const Options& opt) {
     } else {
       // The controller first: a robot model or task that does not fit the
       // vehicle file is a configuration error, whether the buses are up or not.
-      auto w = std::make_unique<robot::WbcController>(vehicle, scene);
+      auto w = team ? std::make_unique<robot::WbcController>(vehicle, *team, member)
+                    : std::make_unique<robot::WbcController>(vehicle, scene);
       wbc = w.get();
       controller = std::move(w);
       auto c = std::make_unique<robot::CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
@@ -164,6 +183,8 @@ int run(const Options& opt) {
     return rt_exit::exit_code(e);
   }
   robot::ControlLoop loop(vehicle, *bus, *controller, *telemetry, *gains, *tele_shm);
+  if (opt.clock == "plant") loop.set_clock_source(robot::ClockSource::kPlant);
+  loop.set_stop_when_done(opt.exit_when_done);
 
   // Signals are handled by sigtimedwait in this thread only; the RT thread
   // inherits the blocked mask and is never interrupted.
@@ -213,8 +234,10 @@ int run(const Options& opt) {
   if (!opt.timing_json.empty()) std::ofstream(opt.timing_json) << timing_json(facts, *telemetry, loop);
 
   if (wbc != nullptr) {
-    const nlohmann::json task =
-        robot::task_json(scene ? scene->name : std::string("hold"), *wbc, can->stats());
+    const nlohmann::json task = robot::task_json(scene  ? scene->name
+                                                 : team ? team->name
+                                                        : std::string("hold"),
+                                                 *wbc, can->stats());
     std::cout << robot::task_summary(task) << std::flush;
     if (!opt.task_json.empty()) std::ofstream(opt.task_json) << task.dump(2) << "\n";
   }
@@ -277,6 +300,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"can", "null"}))
       ->capture_default_str();
   app.add_option("--scene", opt.scene, "task to run (config/scenes/*.toml); default: hold the start pose");
+  app.add_option("--team", opt.team,
+                 "this vehicle's part of a team task (config/teams/*.toml; needs --clock plant)");
+  app.add_option("--clock", opt.clock,
+                 "realtime: the periodic 1 kHz clock; plant: simulation only, each cycle starts when the "
+                 "lock-step plant's feedback has arrived (deterministic, as fast as the plant allows)")
+      ->check(CLI::IsMember({"realtime", "plant"}))
+      ->capture_default_str();
   app.add_flag("--exit-when-done", opt.exit_when_done,
                "stop (safe state, exit 0) when the scene's task has ended");
   app.add_option("--task-json", opt.task_json,

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "apps/tandem-sim/team_run.hpp"
 #include "rt/rt_thread.hpp"
 #include "scene/scene_file.hpp"
 #include "scene/task_error_json.hpp"
@@ -63,6 +64,27 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 98));
   app.add_option("--core", core, "pin the plant loop to this CPU (-1: any)");
   app.add_flag("--print-schema", print_schema, "print the scene-file schema (Markdown) and exit");
+  tandem::apps::TeamRunOptions team;
+  app.add_option(
+      "--team", team.team_file,
+      "serve a team instead (config/teams/*.toml): every vehicle of the file and the object in one "
+      "world, each vehicle on its own buses (lock-step clock; --silence VEHICLE/NODE@SECONDS)");
+  app.add_option("--vehicles-dir", team.vehicles_dir, "with --team: where <vehicle>.toml are")
+      ->capture_default_str();
+  app.add_option(
+      "--name-suffix", team.name_suffix,
+      "with --team: serve every vehicle as <vehicle><suffix> (tandem-rt --name <vehicle><suffix>)");
+  app.add_option("--in-process", team.in_process,
+                 "with --team: run the whole team in this process instead, no buses (decentralized: each "
+                 "vehicle's own controller and grasp law; centralized: the baseline of THEORY.md 7.5)")
+      ->check(CLI::IsMember({"decentralized", "centralized"}));
+  std::string wire = "fast";
+  app.add_option(
+         "--wire", wire,
+         "with --team: fast: frames cross the buses at once (for tandem-rt --clock plant); wall: each "
+         "frame takes its bit time")
+      ->check(CLI::IsMember({"fast", "wall"}))
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -71,6 +93,22 @@ int main(int argc, char** argv) {
   if (print_schema) {
     std::cout << scene::scene_schema::markdown();
     return 0;
+  }
+  if (!team.team_file.empty()) {
+    if (clock != "lockstep") {
+      std::cerr << "tandem-sim: --team runs on the lock-step clock only\n";
+      return 2;
+    }
+    team.silence = silence;
+    team.fast_wire = wire == "fast";
+    team.report_json = report_json;
+    team.ready_file = ready_file;
+    team.idle_s = idle_s;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    ::sigaction(SIGINT, &sa, nullptr);
+    ::sigaction(SIGTERM, &sa, nullptr);
+    return tandem::apps::run_team(team, g_stop);
   }
   sim::SimOptions opt;
   opt.clock = clock == "realtime" ? sim::SimClock::kRealTime : sim::SimClock::kLockStep;
@@ -131,7 +169,8 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(r.syncs), r.first_enabled_s, r.base_travel_m,
         static_cast<unsigned long long>(r.contact_samples),
         r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0, r.max_contact_N,
-        r.max_loop_gap_ms, r.max_loop_gap_cpu_ms, static_cast<unsigned long long>(r.loop_gaps_over_10ms));
+        r.gaps.max_loop_gap_ms, r.gaps.max_loop_gap_cpu_ms,
+        static_cast<unsigned long long>(r.gaps.loop_gaps_over_10ms));
     const tandem::control::TaskErrorStats& t = r.truth;
     if (t.samples > 0) {
       std::printf(
@@ -157,10 +196,10 @@ int main(int argc, char** argv) {
                        {"max_contact_N", r.max_contact_N},
                        {"base_travel_m", r.base_travel_m},
                        {"max_joint_speed_rad_s", r.max_joint_speed},
-                       {"max_loop_gap_ms", r.max_loop_gap_ms},
-                       {"max_loop_gap_cpu_ms", r.max_loop_gap_cpu_ms},
-                       {"max_loop_gap_end_s", r.max_loop_gap_end_s},
-                       {"loop_gaps_over_10ms", r.loop_gaps_over_10ms}};
+                       {"max_loop_gap_ms", r.gaps.max_loop_gap_ms},
+                       {"max_loop_gap_cpu_ms", r.gaps.max_loop_gap_cpu_ms},
+                       {"max_loop_gap_end_s", r.gaps.max_loop_gap_end_s},
+                       {"loop_gaps_over_10ms", r.gaps.loop_gaps_over_10ms}};
       j["truth"] = {{"samples", t.samples}};
       tandem::scene::put_task_errors(t, j["truth"]);
       std::ofstream(report_json) << j.dump(2) << "\n";

@@ -70,6 +70,7 @@ bool FtSensor::on_frame(const CanFrame& f) noexcept {
   have_a_ = false;
   have_sample_ = true;
   new_sample_ = true;
+  fresh_ = true;
   return true;
 }
 

@@ -53,6 +53,10 @@ class FtSensor {
   bool on_frame(const CanFrame& f) noexcept;
   /// Ends a cycle: counts cycles without a new complete sample. RT-safe.
   void end_cycle() noexcept;
+  /// Starts a cycle's wait for a sample (the plant clock): fresh() from here. RT-safe.
+  void begin_cycle() noexcept { fresh_ = false; }
+  /// A complete sample arrived since begin_cycle(). RT-safe.
+  [[nodiscard]] bool fresh() const noexcept { return fresh_; }
   /// Latest sample in SI units with the tare offset removed. RT-safe.
   [[nodiscard]] FtSample sample() const noexcept;
   /// Host-side tare: the current raw reading becomes zero. RT-safe.
@@ -69,6 +73,7 @@ class FtSensor {
   bool have_a_ = false;
   bool have_sample_ = false;
   bool new_sample_ = false;
+  bool fresh_ = false;
   std::uint8_t status_ = 0;
   std::uint8_t sequence_ = 0;
   std::uint32_t cycles_without_ = 0;

@@ -22,6 +22,7 @@ class CstDrive {
   /// Last decoded feedback in joint units. RT-safe.
   [[nodiscard]] JointFeedback feedback() const noexcept;
   [[nodiscard]] Cia402Node& node() noexcept { return node_; }
+  [[nodiscard]] const Cia402Node& node() const noexcept { return node_; }
   [[nodiscard]] const DriveScaling& scaling() const noexcept { return scaling_; }
 
  private:
@@ -55,6 +56,7 @@ class BaseDrive {
   [[nodiscard]] CanFrame command(const PlanarWrench& w) noexcept;  ///< RT-safe
   [[nodiscard]] PlanarOdometry odometry() const noexcept;          ///< RT-safe
   [[nodiscard]] Cia402Node& node() noexcept { return node_; }
+  [[nodiscard]] const Cia402Node& node() const noexcept { return node_; }
 
  private:
   Cia402Node node_;

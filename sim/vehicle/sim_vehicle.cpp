@@ -62,12 +62,14 @@ struct SimVehicle::Drive {
 
 SimVehicle::SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::BusLayout& layout,
                        const scene::SceneFile& scene, const SimOptions& options)
-    : vehicle_(vehicle), scene_(scene), options_(options) {
+    : vehicle_(vehicle), options_(options) {
   period_s_ = static_cast<double>(vehicle.rt.period_ns) * 1e-9;
+  delay_cycles_ = scene.drive_delay_cycles;
   sim::SceneSpec spec = scene.plant;
   spec.robot_urdf = vehicle.robot.urdf_path;
   spec.armature.assign(vehicle.robot.armature_kg_m2.begin(), vehicle.robot.armature_kg_m2.end());
-  plant_ = std::make_unique<sim::Plant>(spec);
+  single_ = std::make_unique<SinglePlant>(spec);
+  plant_ = single_.get();
   const std::size_t n_joints = vehicle.n_joints;
   if (plant_->dof() != static_cast<int>(n_joints)) {
     throw schema::ConfigError(vehicle.robot.urdf_path + ": MuJoCo sees " + std::to_string(plant_->dof()) +
@@ -82,12 +84,29 @@ SimVehicle::SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::Bus
   Eigen::VectorXd q0(static_cast<Eigen::Index>(n_joints));
   for (std::size_t i = 0; i < n_joints; ++i)
     q0(static_cast<Eigen::Index>(i)) = scene.q_start ? (*scene.q_start)[i] : vehicle.robot.q_nominal[i];
-  plant_->set_state(q0, Eigen::VectorXd::Zero(q0.size()));
-  tau_ = Eigen::VectorXd::Zero(q0.size());
+  single_->plant().set_state(q0, Eigen::VectorXd::Zero(q0.size()));
   const Eigen::Isometry3d T0 = plant_->T_world_tool();
   plan_.emplace(scene.task, control::Pose{T0.rotation(), T0.translation()});
   truth_.emplace(*plan_, period_s_);
+  init_buses(layout, q0);
+}
 
+SimVehicle::SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::BusLayout& layout,
+                       VehiclePlant& plant, const SimOptions& options)
+    : vehicle_(vehicle), options_(options), plant_(&plant) {
+  period_s_ = static_cast<double>(vehicle.rt.period_ns) * 1e-9;
+  if (options.clock != SimClock::kLockStep)
+    throw schema::ConfigError(vehicle.file + ": a team member is served on the lock-step clock only");
+  if (plant.dof() != static_cast<int>(vehicle.n_joints)) {
+    throw schema::ConfigError(vehicle.robot.urdf_path + ": MuJoCo sees " + std::to_string(plant.dof()) +
+                              " joints, " + vehicle.file + " describes " + std::to_string(vehicle.n_joints) +
+                              " (its per-joint arrays)");
+  }
+  init_buses(layout, plant.q());
+}
+
+void SimVehicle::init_buses(const drivers::BusLayout& layout, const Eigen::VectorXd& q0) {
+  tau_ = Eigen::VectorXd::Zero(q0.size());
   for (const drivers::BusConfig& b : layout.buses) {
     if (b.interface.rfind("sim:", 0) != 0) {
       throw schema::ConfigError("bus " + b.name + ": interface \"" + b.interface +
@@ -98,7 +117,7 @@ SimVehicle::SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::Bus
     bus->sync_cob_id = b.sync_cob_id;
     drivers::SimBusConfig c;
     c.rates = {b.bitrate_bps, b.fd ? b.data_bitrate_bps : 0};
-    c.clock = drivers::BusClock::kWall;
+    c.clock = options_.fast_wire ? drivers::BusClock::kLockStep : drivers::BusClock::kWall;
     bus->bus = drivers::SimBus::create(b.interface.substr(4), c);
     bus->port = bus->bus->attach("plant");
     const std::size_t bi = buses_.size();
@@ -217,17 +236,16 @@ void SimVehicle::track_enable_state() {
 }
 
 double SimVehicle::brake(Eigen::Index joint, double dq, double dqd) {
-  const mjModel* m = plant_->model();
-  const double M_jj =
-      plant_->data()->qM[m->dof_Madr[joint]];  // joint-space inertia diagonal, at the last step
+  const double M_jj = plant_->joint_inertia(static_cast<int>(joint));  // at the last step
   return -M_jj * (kBrakeOmega_rad_s * kBrakeOmega_rad_s * dq + 2.0 * kBrakeOmega_rad_s * dqd);
 }
 
-void SimVehicle::step_plant() {
+void SimVehicle::apply_targets() {
   track_enable_state();
   const Eigen::VectorXd q = plant_->q();
   const Eigen::VectorXd qd = plant_->qd();
-  const bool late = scene_.drive_delay_cycles > 0;
+  q_before_ = q.head<2>();
+  const bool late = delay_cycles_ > 0;
   for (auto& d : drives_) {
     const drivers::PdoValues& t = late ? d->targets_late : d->node.targets();
     if (d->base) {
@@ -254,7 +272,10 @@ void SimVehicle::step_plant() {
     }
     d->targets_late = d->node.targets();
   }
-  plant_->step(tau_, period_s_);
+  plant_->set_torque(tau_);
+}
+
+void SimVehicle::stepped() {
   ++report_.steps;
   report_.sim_time_s += period_s_;
   if (options_.silence_at_s >= 0.0 && report_.silenced_at_s < 0.0 &&
@@ -263,11 +284,11 @@ void SimVehicle::step_plant() {
 
   const Eigen::VectorXd q1 = plant_->q();
   const Eigen::VectorXd qd1 = plant_->qd();
-  report_.base_travel_m += std::hypot(q1(0) - q(0), q1(1) - q(1));
+  report_.base_travel_m += std::hypot(q1(0) - q_before_(0), q1(1) - q_before_(1));
   for (Eigen::Index i = 3; i < qd1.size(); ++i)
     report_.max_joint_speed = std::max(report_.max_joint_speed, std::abs(qd1(i)));
-  const Eigen::Vector3d f_contact_world = plant_->contact_wrench_world().tail<3>();
-  measure_truth(f_contact_world);
+  const Eigen::Vector3d f_contact_world = plant_->contact_force_world();
+  if (plan_) measure_truth(f_contact_world);
   const double f_contact = f_contact_world.norm();
   if (f_contact > 0.0) {
     ++report_.contact_samples;
@@ -350,19 +371,60 @@ std::int64_t thread_cpu_ns() noexcept {
 }
 }  // namespace
 
-bool SimVehicle::serve(std::int64_t now_ns) {
+void SimVehicle::advance_wire() {
+  if (!options_.fast_wire) return;
+  for (auto& b : buses_) b->bus->set_time_ns(b->bus->now_ns() + kFastWireStep_ns);
+}
+
+void SimVehicle::take_frames(std::int64_t now_ns) {
+  advance_wire();
   receive_frames();
   send_heartbeats(now_ns);
+}
+
+bool SimVehicle::sync_ready() {
+  bool all_sync = true;
+  for (std::size_t bi = 0; bi < buses_.size(); ++bi) all_sync = consume_to_sync(bi) && all_sync;
+  return all_sync;
+}
+
+std::size_t SimVehicle::drives_enabled() const noexcept {
+  std::size_t n = 0;
+  for (const auto& d : drives_) n += d->enabled ? 1U : 0U;
+  return n;
+}
+
+void SimVehicle::flush() {
+  for (auto& b : buses_) {
+    std::size_t off = 0;
+    while (off < b->out.size()) {
+      std::size_t sent = 0;
+      const std::span<const CanFrame> rest(b->out.data() + off, b->out.size() - off);
+      (void)b->port->send(rest, sent);
+      if (sent == 0) break;  // queue full: the rest goes next pass
+      off += sent;
+    }
+    b->out.erase(b->out.begin(), b->out.begin() + static_cast<std::ptrdiff_t>(off));
+    (void)b->bus->advance();
+  }
+  advance_wire();
+}
+
+void SimVehicle::step_alone() {
+  apply_targets();
+  single_->step(period_s_);
+  stepped();
+}
+
+bool SimVehicle::serve(std::int64_t now_ns) {
+  take_frames(now_ns);
   bool answered = false;
   if (options_.clock == SimClock::kLockStep) {
     // One plant step per SYNC round (the SYNC consumed on every bus).
-    for (;;) {
-      bool all_sync = true;
-      for (std::size_t bi = 0; bi < buses_.size(); ++bi) all_sync = consume_to_sync(bi) && all_sync;
-      if (!all_sync) break;
+    while (sync_ready()) {
       answered = true;
       ++report_.syncs;
-      step_plant();
+      step_alone();
       answer_syncs();
     }
   } else {
@@ -376,7 +438,7 @@ bool SimVehicle::serve(std::int64_t now_ns) {
       }
     }
     if (now_ns >= next_step_ns_) {
-      step_plant();
+      step_alone();
       next_step_ns_ += period_ns;
       if (next_step_ns_ < now_ns) next_step_ns_ = now_ns + period_ns;  // skip, never burst
     }
@@ -386,22 +448,18 @@ bool SimVehicle::serve(std::int64_t now_ns) {
       answer_syncs();
     }
   }
-  for (auto& b : buses_) {
-    std::size_t off = 0;
-    while (off < b->out.size()) {
-      std::size_t sent = 0;
-      const std::span<const CanFrame> rest(b->out.data() + off, b->out.size() - off);
-      (void)b->port->send(rest, sent);
-      if (sent == 0) break;  // queue full: the rest goes next pass
-      off += sent;
-    }
-    b->out.erase(b->out.begin(), b->out.begin() + static_cast<std::ptrdiff_t>(off));
-    (void)b->bus->advance();
-  }
+  flush();
   return answered;
 }
 
-SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
+void SimVehicle::stepped_and_answer() {
+  ++report_.syncs;
+  stepped();
+  answer_syncs();
+}
+
+void serve_until(const volatile bool& stop, double idle_timeout_s, LoopGaps& gaps,
+                 const std::function<bool(std::int64_t)>& serve, const std::function<double()>& sim_time_s) {
   std::int64_t last_sync_ns = 0;
   std::int64_t last_pass_ns = 0;
   std::int64_t last_cpu_ns = 0;
@@ -410,12 +468,12 @@ SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
     const std::int64_t cpu = thread_cpu_ns();
     if (last_sync_ns != 0 && last_pass_ns != 0) {
       const double gap_ms = static_cast<double>(now - last_pass_ns) * 1e-6;
-      if (gap_ms > report_.max_loop_gap_ms) {
-        report_.max_loop_gap_ms = gap_ms;
-        report_.max_loop_gap_cpu_ms = static_cast<double>(cpu - last_cpu_ns) * 1e-6;
-        report_.max_loop_gap_end_s = report_.sim_time_s;
+      if (gap_ms > gaps.max_loop_gap_ms) {
+        gaps.max_loop_gap_ms = gap_ms;
+        gaps.max_loop_gap_cpu_ms = static_cast<double>(cpu - last_cpu_ns) * 1e-6;
+        gaps.max_loop_gap_end_s = sim_time_s();
       }
-      if (gap_ms > 10.0) ++report_.loop_gaps_over_10ms;
+      if (gap_ms > 10.0) ++gaps.loop_gaps_over_10ms;
     }
     last_pass_ns = now;
     last_cpu_ns = cpu;
@@ -424,13 +482,19 @@ SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
     const timespec nap{0, 20'000};  // 20 us: the frames of a cycle arrive within ~0.5 ms
     ::clock_nanosleep(CLOCK_MONOTONIC, 0, &nap, nullptr);
   }
+}
+
+SimReport SimVehicle::run(const volatile bool& stop, double idle_timeout_s) {
+  serve_until(
+      stop, idle_timeout_s, report_.gaps, [this](std::int64_t now) { return serve(now); },
+      [this] { return report_.sim_time_s; });
   return report();
 }
 
 SimReport SimVehicle::report() const {
   SimReport r = report_;
   r.joints = plant_->dof();
-  r.truth = truth_->stats();
+  if (truth_) r.truth = truth_->stats();
   return r;
 }
 

@@ -15,6 +15,7 @@
 // spring-damper to where the joint was when the drive dropped out).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,7 @@
 #include "drivers/motor/sim_drive.hpp"
 #include "scene/scene_file.hpp"
 #include "sim/plant.hpp"
+#include "sim/vehicle/vehicle_plant.hpp"
 #include "vehicle/vehicle_config.hpp"
 
 namespace tandem::sim {
@@ -36,9 +38,34 @@ enum class SimClock { kLockStep, kRealTime };
 
 struct SimOptions {
   SimClock clock = SimClock::kLockStep;
+  /// The simulated wire's clock. False: wall time, every frame takes its
+  /// bit time (what the bus-load proof budgets). True (a team on the plant
+  /// clock): the buses run on a clock this process moves on by kFastWireStep_ns
+  /// before and after each pass, so a cycle's frames are on the other side
+  /// at once and the run is paced by the plant and the controllers only
+  /// (the buses' load statistics then mean nothing).
+  bool fast_wire = false;
   std::string silence_node;    ///< this node stops answering (TPDO, heartbeat) ...
   double silence_at_s = -1.0;  ///< ... from this simulated time on (< 0: never)
 };
+
+/// The plant loop's own gaps (wall time between two passes once SYNCs
+/// flow): a long one means this process did not run, e.g. the VM's vCPU
+/// was held, which the controller sees as silent drives.
+struct LoopGaps {
+  double max_loop_gap_ms = 0.0;
+  std::uint64_t loop_gaps_over_10ms = 0;
+  /// CPU time this thread used during the longest gap: near 0 when the
+  /// process was held (the host), near the gap when it was busy (its own work).
+  double max_loop_gap_cpu_ms = 0.0;
+  double max_loop_gap_end_s = -1.0;  ///< simulated time when the longest gap ended
+};
+
+/// The plant loop of tandem-sim (one vehicle or a team): serve(now) every
+/// ~20 µs until `stop`, or until no SYNC was answered for idle_timeout_s
+/// once one was; the loop's gaps into `gaps`.
+void serve_until(const volatile bool& stop, double idle_timeout_s, LoopGaps& gaps,
+                 const std::function<bool(std::int64_t)>& serve, const std::function<double()>& sim_time_s);
 
 /// Ground truth of a run (the plant's own view).
 struct SimReport {
@@ -54,15 +81,7 @@ struct SimReport {
   double max_contact_N = 0.0;
   double base_travel_m = 0.0;
   double max_joint_speed = 0.0;
-  // The plant loop's own gaps (wall time between two passes once SYNCs
-  // flow): a long one means this process did not run, e.g. the VM's vCPU
-  // was held, which the controller sees as silent drives.
-  double max_loop_gap_ms = 0.0;
-  std::uint64_t loop_gaps_over_10ms = 0;
-  /// CPU time this thread used during the longest gap: near 0 when the
-  /// process was held (the host), near the gap when it was busy (its own work).
-  double max_loop_gap_cpu_ms = 0.0;
-  double max_loop_gap_end_s = -1.0;  ///< simulated time when the longest gap ended
+  LoopGaps gaps;
   // Ground truth against the scene's task, replayed on the plant's clock
   // from when every drive came up (the controller's task clock starts there
   // too, within a cycle): MuJoCo's tool pose and contact force, not what the
@@ -76,6 +95,12 @@ class SimVehicle {
   /// and the plant. @throws ConfigError / std::runtime_error naming what is wrong.
   SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::BusLayout& layout,
              const scene::SceneFile& scene, const SimOptions& options);
+  /// The drive ends of one member of a team's world (lock-step only): the
+  /// plant is already in its start state; the team host steps the world
+  /// between apply_targets() and stepped() of every member. No scene task:
+  /// the team host keeps the ground truth of the object.
+  SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::BusLayout& layout, VehiclePlant& plant,
+             const SimOptions& options);
   ~SimVehicle();
   SimVehicle(const SimVehicle&) = delete;
   SimVehicle& operator=(const SimVehicle&) = delete;
@@ -91,25 +116,51 @@ class SimVehicle {
   bool serve(std::int64_t now_ns);
   /// The report so far (run() returns it at the end).
   [[nodiscard]] SimReport report() const;
-  /// The MuJoCo plant, for a caller that sets its state between passes.
-  [[nodiscard]] sim::Plant& plant() noexcept { return *plant_; }
+  /// The MuJoCo plant, for a caller that sets its state between passes
+  /// (a vehicle alone in its scene only).
+  [[nodiscard]] sim::Plant& plant() noexcept { return single_->plant(); }
+
+  // serve() in parts, for a team host that steps one world for every
+  // member: take_frames(); while every member is sync_ready(): each
+  // apply_targets(), one world step, each stepped(); then each flush().
+  /// Takes the frames that arrived and queues the heartbeats due.
+  void take_frames(std::int64_t now_ns);
+  /// The SYNC of the next round has arrived on every bus (the frames before it handled).
+  [[nodiscard]] bool sync_ready();
+  /// The drives' torques (or brakes) for the coming step, into the plant.
+  void apply_targets();
+  /// After the world stepped one period: the report, and the SYNC answers of the new state.
+  void stepped_and_answer();
+  /// Hands the queued frames to the buses (fast_wire: and delivers them).
+  void flush();
+  /// fast_wire: delivers what the controller sent since the last pass.
+  void advance_wire();
+  static constexpr std::int64_t kFastWireStep_ns = 10'000'000;
+  /// Drives operation-enabled at the last step, of drives().
+  [[nodiscard]] std::size_t drives_enabled() const noexcept;
+  [[nodiscard]] std::size_t drives() const noexcept { return drives_.size(); }
+  /// Simulated time when every drive was first enabled (< 0: not yet).
+  [[nodiscard]] double first_enabled_s() const noexcept { return report_.first_enabled_s; }
 
  private:
   struct Bus;
   struct Drive;
   void receive_frames();
   [[nodiscard]] bool consume_to_sync(std::size_t bus);
-  void step_plant();
   void answer_syncs();
+  void stepped();
+  void step_alone();
   void send_heartbeats(std::int64_t now_ns);
   void track_enable_state();
   [[nodiscard]] bool silenced(const std::string& node) const noexcept;
 
   const vehicle::VehicleConfig& vehicle_;
-  scene::SceneFile scene_;
   SimOptions options_;
   double period_s_ = 1e-3;
-  std::unique_ptr<sim::Plant> plant_;
+  std::unique_ptr<SinglePlant> single_;  ///< a vehicle alone in its scene (else a team member)
+  VehiclePlant* plant_ = nullptr;
+  int delay_cycles_ = 0;                                ///< drive_delay_cycles
+  Eigen::Vector2d q_before_ = Eigen::Vector2d::Zero();  ///< base x, y before the step
   std::vector<std::unique_ptr<Bus>> buses_;
   std::vector<std::unique_ptr<Drive>> drives_;
   std::optional<drivers::FtSensorConfig> ft_;
@@ -122,8 +173,9 @@ class SimVehicle {
   SimReport report_;
   std::int64_t next_step_ns_ = 0;  ///< real-time clock: the plant's next 1 ms step
   bool all_enabled_ = false;
-  std::optional<control::TaskPlan> plan_;
+  std::optional<control::TaskPlan> plan_;  ///< the scene's task (none for a team member)
   std::optional<control::TaskErrorAccumulator> truth_;
+  void init_buses(const drivers::BusLayout& layout, const Eigen::VectorXd& q0);
 };
 
 }  // namespace tandem::sim

@@ -32,12 +32,18 @@ ALLOWED = {
     "scene": {"schema", "control", "dynamics", "sim"},
     "team": {"schema", "cooperation", "control", "dynamics"},
     "ipc": {"rt", "gains"},
-    "robot": {"ipc", "vehicle", "scene", "gains", "schema", "drivers", "rt", "control", "dynamics"},
+    "robot": {"ipc", "vehicle", "scene", "team", "gains", "schema", "drivers", "rt", "control", "cooperation",
+              "dynamics"},
     "side": {"ipc", "gains", "schema", "rt", "msgs"},
     "sim": {"drivers", "rt", "dynamics"},
     # The simulated vehicle composes the plant with the vehicle and scene
     # files; the plant itself (sim/) stays drivers + rt + dynamics.
     "sim/vehicle": {"sim", "drivers", "rt", "dynamics", "control", "vehicle", "scene", "gains", "schema"},
+    # A team in one world: the vehicles' drive ends, placed from the team
+    # file, and (in one process) the vehicles' own controllers: robot/ is the
+    # controller under test here; it never depends on the simulator.
+    "sim/team": {"sim", "sim/vehicle", "drivers", "rt", "dynamics", "control", "cooperation", "vehicle", "scene",
+                 "team", "gains", "schema", "robot", "ipc"},
     "apps": None,  # the executables wire any library together
     "tests": None,  # anything
     "bench": None,
@@ -48,7 +54,8 @@ for _deps in ALLOWED.values():
         _deps.add("error")
 ALLOWED["error"] = set()
 PROJECT_FOLDERS = {"error", "dynamics", "control", "cooperation", "rt", "drivers", "sim", "msgs", "apps", "config",
-                   "tests", "bench", "schema", "gains", "vehicle", "scene", "team", "ipc", "robot", "side", "sim/vehicle"}
+                   "tests", "bench", "schema", "gains", "vehicle", "scene", "team", "ipc", "robot", "side", "sim/vehicle",
+                   "sim/team"}
 
 # Third-party include prefixes a folder must not use ("<prefix").
 # dynamics/urdf/ is the one place urdfdom may be used: building a Model from a
@@ -64,6 +71,7 @@ FORBIDDEN_EXTERNAL = {
     "drivers": ["Eigen", "lcm", "mujoco", "toml", "urdf", "kdl", "nlohmann", "CLI", "sodium"],
     "sim": ["lcm", "kdl", "sodium"],
     "sim/vehicle": ["lcm", "kdl", "sodium"],
+    "sim/team": ["lcm", "kdl", "sodium"],
     "schema": ["Eigen", "lcm", "mujoco", "urdf", "kdl", "sodium", "CLI"],
     "gains": ["Eigen", "mujoco", "urdf", "kdl", "CLI"],
     "vehicle": ["lcm", "mujoco", "kdl", "sodium", "CLI"],
@@ -79,7 +87,7 @@ EXTERNAL_EXCEPTIONS = {("dynamics/urdf", "urdf")}
 # error/ is the one hierarchy every library throws, so it sits in tandem
 # itself; ipc/ holds the shared-memory layout (tandem::shm); the simulated
 # vehicle is part of the simulator's namespace.
-NAMESPACE_OF = {"error": "tandem", "ipc": "tandem::shm", "sim/vehicle": "tandem::sim"}
+NAMESPACE_OF = {"error": "tandem", "ipc": "tandem::shm", "sim/vehicle": "tandem::sim", "sim/team": "tandem::sim"}
 NAMESPACE_RE = re.compile(r"^\s*namespace\s+(tandem(?:::\w+)*)\s*\{", re.M)
 
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
@@ -88,7 +96,7 @@ SOURCE_SUFFIXES = {".hpp", ".cpp", ".h", ".c", ".hxx", ".inl"}
 
 
 # Sub-folders with a row of their own ("sim/vehicle" is not "sim").
-SUBFOLDERS = {"sim/vehicle"}
+SUBFOLDERS = {"sim/vehicle", "sim/team"}
 
 
 def folder_of(rel: pathlib.PurePosixPath) -> str:

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -298,4 +299,81 @@ TEST(ControlLoop, ANonFiniteTorqueIsNeverSentAndStopsTheLoop) {
 }
 
 }  // namespace
+// The plant clock (tandem-rt --clock plant): a cycle starts when the bus's
+// feedback wait returns, not on a deadline; the loop's clock is cycle x T
+// (the team clock); a plant that stops answering is a silent drive.
+class PlantBus final : public robot::Bus {
+ public:
+  explicit PlantBus(int steps) : steps_(steps) {}
+  [[nodiscard]] robot::IoStatus read(robot::RobotState& s) noexcept override {
+    s.ready = true;
+    return robot::IoStatus::kOk;
+  }
+  [[nodiscard]] robot::IoStatus write(const robot::Command&) noexcept override {
+    return robot::IoStatus::kOk;
+  }
+  [[nodiscard]] robot::FeedbackWait await_feedback(std::int64_t, std::int64_t) noexcept override {
+    return ++waits <= steps_ ? robot::FeedbackWait::kComplete : robot::FeedbackWait::kNothing;
+  }
+  std::atomic<int> waits{0};
+
+ private:
+  int steps_;
+};
+
+class ClockRecorder final : public robot::Controller {
+ public:
+  robot::Command update(const robot::RobotState& s, double) noexcept override {
+    if (n_ < clocks.size()) clocks[n_++] = s.clock_s;
+    return {};
+  }
+  [[nodiscard]] bool done() const noexcept override { return done_after > 0 && n_ >= done_after; }
+  std::array<double, 4096> clocks{};
+  std::size_t done_after = 0;
+  [[nodiscard]] std::size_t count() const noexcept { return n_; }
+
+ private:
+  std::size_t n_ = 0;
+};
+
+TEST(ControlLoop, PlantClockCyclesOnFeedbackAndStopsWhenThePlantDoes) {
+  const vehicle::VehicleConfig v = test_vehicle(5);
+  ClockRecorder controller;
+  PlantBus bus(300);
+  Harness h(v, controller, &bus);
+  h.loop.set_clock_source(robot::ClockSource::kPlant);
+  const auto t0 = std::chrono::steady_clock::now();
+  h.start();
+  h.wait_finished();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(h.loop.end(), robot::LoopEnd::kFault);
+  EXPECT_NE(h.loop.faults() & shm::kFaultDriveSilent, 0u) << "the plant stopped: a silent drive";
+  // Cycle 0 sends the first SYNC without waiting; cycles 1..300 each read a
+  // plant step; the 301st wait finds nothing, and that cycle starts the safe stop.
+  ASSERT_EQ(controller.count(), 301u) << "one law cycle per plant step, then none in the safe state";
+  for (std::size_t c = 0; c < controller.count(); ++c)
+    ASSERT_DOUBLE_EQ(controller.clocks[c], static_cast<double>(c) * 1e-3) << "cycle " << c;
+  EXPECT_EQ(h.loop.clock().overruns(), 0u) << "no deadlines on the plant clock";
+  // 321 cycles with waits that return at once: far faster than 0.32 s of real time.
+  EXPECT_LT(wall_s, 30.0);
+}
+
+TEST(ControlLoop, StopsInTheCycleTheTaskIsDone) {
+  const vehicle::VehicleConfig v = test_vehicle(1000);
+  ClockRecorder controller;
+  controller.done_after = 40;
+  PlantBus bus(1'000'000);
+  Harness h(v, controller, &bus);
+  h.loop.set_clock_source(robot::ClockSource::kPlant);
+  h.loop.set_stop_when_done(true);
+  h.start();
+  h.wait_finished();
+  std::vector<shm::TelemetrySample> samples;
+  h.drain(samples);
+  EXPECT_EQ(h.loop.end(), robot::LoopEnd::kStopped);
+  EXPECT_EQ(controller.count(), 40u) << "no law cycle after the task was done";
+  ASSERT_EQ(samples.size(), 40u + robot::ControlLoop::kSafeCycles);
+  expect_safe_tail(samples);
+}
+
 }  // namespace tandem

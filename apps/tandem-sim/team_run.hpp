@@ -1,0 +1,26 @@
+#pragma once
+// tandem-sim --team: the team's world behind every member's buses, its
+// summary and its JSON report (sim::TeamSim does the work).
+#include <string>
+
+namespace tandem::apps {
+
+struct TeamRunOptions {
+  std::string team_file;
+  std::string vehicles_dir = "config/vehicles";
+  std::string silence;  ///< VEHICLE/NODE@SECONDS, or empty
+  std::string report_json;
+  std::string ready_file;
+  double idle_s = 2.0;
+  bool fast_wire = true;
+  /// Every member runs as <vehicle><suffix> (its shared memory and buses; tandem-rt --name the same).
+  std::string name_suffix;
+  /// "": the vehicles behind their buses (one tandem-rt each); "decentralized"
+  /// or "centralized": the whole team in this process (sim::run_in_process).
+  std::string in_process;
+};
+
+/// Runs until SIGINT/SIGTERM or idle; returns the exit code (0 ok, 2 usage, 3 configuration).
+int run_team(const TeamRunOptions& options, const volatile bool& stop);
+
+}  // namespace tandem::apps

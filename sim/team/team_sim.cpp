@@ -1,0 +1,78 @@
+#include "sim/team/team_sim.hpp"
+
+#include "sim/team/team_world.hpp"
+
+#include "schema/config_error.hpp"
+
+namespace tandem::sim {
+
+TeamSim::TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, bool fast_wire)
+    : team_(team), vehicles_(std::move(vehicles)) {
+  if (vehicles_.empty() || vehicles_.size() != team.grasps.size())
+    throw schema::ConfigError(team.file + ": grasps: " + std::to_string(team.grasps.size()) + " grasps, " +
+                              std::to_string(vehicles_.size()) + " vehicles given");
+  period_s_ = static_cast<double>(vehicles_.front().vehicle.rt.period_ns) * 1e-9;
+  for (const TeamVehicle& v : vehicles_) {
+    if (v.vehicle.rt.period_ns != vehicles_.front().vehicle.rt.period_ns)
+      throw schema::ConfigError(v.vehicle.file + ": rt.period_ns: " + std::to_string(v.vehicle.rt.period_ns) +
+                                " (allowed: the team's period, " +
+                                std::to_string(vehicles_.front().vehicle.rt.period_ns) +
+                                " ns: one world steps every vehicle)");
+  }
+  std::vector<const vehicle::VehicleConfig*> configs;
+  for (const TeamVehicle& v : vehicles_) configs.push_back(&v.vehicle);
+  Eigen::Isometry3d T_W_O;
+  plant_ = make_team_world(team, configs, T_W_O);
+  truth_.emplace(team_, *plant_, T_W_O.translation());
+
+  for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+    member_plants_.push_back(std::make_unique<TeamMemberPlant>(*plant_, static_cast<int>(k)));
+    SimOptions o = vehicles_[k].options;
+    o.clock = SimClock::kLockStep;
+    o.fast_wire = fast_wire;
+    sims_.push_back(
+        std::make_unique<SimVehicle>(vehicles_[k].vehicle, vehicles_[k].layout, *member_plants_[k], o));
+  }
+}
+
+TeamSim::~TeamSim() = default;
+
+bool TeamSim::serve(std::int64_t now_ns) {
+  for (auto& s : sims_) s->take_frames(now_ns);
+  bool answered = false;
+  for (;;) {
+    bool all = true;
+    for (auto& s : sims_) all = s->sync_ready() && all;
+    if (!all) break;
+    answered = true;
+    for (auto& s : sims_) s->apply_targets();
+    plant_->step(period_s_);
+    for (auto& s : sims_) s->stepped_and_answer();
+    std::size_t enabled = 0, drives = 0;
+    bool all_up = true;
+    for (const auto& s : sims_) {
+      enabled += s->drives_enabled();
+      drives += s->drives();
+      all_up = all_up && s->first_enabled_s() >= 0.0;
+    }
+    truth_->measure(plant_->time_s(), all_up, enabled, drives);
+  }
+  for (auto& s : sims_) s->flush();
+  return answered;
+}
+
+TeamReport TeamSim::run(const volatile bool& stop, double idle_timeout_s) {
+  serve_until(
+      stop, idle_timeout_s, truth_->report().gaps, [this](std::int64_t now) { return serve(now); },
+      [this] { return truth_->report().sim_time_s; });
+  return report();
+}
+
+TeamReport TeamSim::report() const {
+  TeamReport r = truth_->report();
+  r.members.clear();
+  for (const auto& s : sims_) r.members.push_back(s->report());
+  return r;
+}
+
+}  // namespace tandem::sim

@@ -1,0 +1,73 @@
+#pragma once
+// The team of issue 15 in tandem-sim: one MuJoCo world (sim::TeamPlant)
+// holding every vehicle of a team file and the object, each vehicle behind
+// its own simulated CAN buses exactly as its vehicle file lays them out
+// (one sim::SimVehicle of drive ends per member), so one tandem-rt per
+// vehicle drives it as it drives a vehicle alone.
+//
+// Start: the object level at yaw 0, every vehicle at its nominal posture
+// turned and placed so that its tool is at its grasp (the team file's grasp
+// frame must be reachable so: level with the tool, its tilt the tool's),
+// then the welds close. Brakes hold every joint until the drives come up,
+// so the object hangs still on the arms; the controllers take the object's
+// start pose from their own grasp when their drives come up.
+//
+// Clock: lock-step for the whole world: it steps one control period when
+// the SYNC of the next round has arrived on every bus of every vehicle, so
+// the slowest controller paces the team and every vehicle's cycle c reads
+// the state at plant time c·T. The team clock of the controllers is that
+// plant time (tandem-rt --clock plant); the ground truth uses it too.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drivers/can/bus_layout.hpp"
+#include "sim/team/team_truth.hpp"
+#include "sim/team_plant.hpp"
+#include "sim/vehicle/sim_vehicle.hpp"
+#include "sim/vehicle/vehicle_plant.hpp"
+#include "team/team_file.hpp"
+#include "vehicle/vehicle_config.hpp"
+
+namespace tandem::sim {
+
+/// One member: its vehicle file and bus layout (instance name applied).
+struct TeamVehicle {
+  vehicle::VehicleConfig vehicle;
+  drivers::BusLayout layout;
+  SimOptions options;  ///< silence_node/silence_at_s of this member (clock: lock-step)
+};
+
+class TeamSim {
+ public:
+  /// Builds the world and every member's buses. `vehicles` in the team
+  /// file's grasp order. @throws ConfigError naming the member and what does
+  /// not fit (a grasp frame the vehicle cannot reach at its nominal
+  /// posture, a URDF MuJoCo refuses, a bus that is not simulated).
+  /// fast_wire: SimOptions::fast_wire for every member's buses.
+  TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, bool fast_wire);
+  ~TeamSim();
+  TeamSim(const TeamSim&) = delete;
+  TeamSim& operator=(const TeamSim&) = delete;
+
+  /// One pass: every member's frames, then one world step per complete round.
+  bool serve(std::int64_t now_ns);
+  /// Serves until `stop` or idle_timeout_s without a SYNC round (once one was seen).
+  TeamReport run(const volatile bool& stop, double idle_timeout_s);
+  [[nodiscard]] TeamReport report() const;
+  [[nodiscard]] TeamPlant& plant() noexcept { return *plant_; }
+  [[nodiscard]] std::size_t members() const noexcept { return vehicles_.size(); }
+
+ private:
+  team::TeamFile team_;
+  std::vector<TeamVehicle> vehicles_;
+  std::unique_ptr<TeamPlant> plant_;
+  std::vector<std::unique_ptr<TeamMemberPlant>> member_plants_;
+  std::vector<std::unique_ptr<SimVehicle>> sims_;
+  double period_s_ = 1e-3;
+  std::optional<TeamTruth> truth_;
+};
+
+}  // namespace tandem::sim

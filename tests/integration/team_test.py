@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""Issue 15 over CAN: a team of vehicles carries one object, as processes
+(scripts/run-team): tandem-sim --team (one MuJoCo world, each vehicle behind
+its own simulated buses) and one tandem-rt per vehicle running its own
+grasp law on the plant clock. Checked on MuJoCo's ground truth (team.json):
+the object's pose during the carry, the internal forces (the welds' wrenches
+decomposed by the virtual linkage) against the desired ones, each base's
+travel; against the centralized baseline run in one process
+(baseline.json); and, read from /proc during the carry, that no controller
+process maps or opens anything of another vehicle (no sockets at all: on
+the simulated buses tandem-rt has none, and it links no LCM).
+
+Usage: team_test.py SOURCE_DIR BUILD_DIR CASE, CASE = basket | basket3 |
+refusals (a team task that does not fit is refused before anything moves:
+each program exits with its configuration or usage code and names the
+problem).
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+SRC, BUILD, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
+# Issue 15's bounds; base travel: the object moves 3 m (basket) and 1.6 m
+# (basket3), beyond what the arms reach, so the bases must carry it.
+MIN_BASE_TRAVEL_M = {"basket": 2.5, "basket3": 1.2, "refusals": 0.0}[CASE]
+failures = []
+
+
+def check(what, ok, detail):
+    print(f"  {'ok  ' if ok else 'FAIL'} {what}: {detail}")
+    if not ok:
+        failures.append(what)
+
+
+def refused(what, cmd, code, needles):
+    r = subprocess.run(cmd, cwd=SRC, capture_output=True, text=True, timeout=60)
+    text = r.stdout + r.stderr
+    check(what, r.returncode == code and all(n in text for n in needles),
+          f"exit {r.returncode} (expected {code}); {text.strip().splitlines()[-1] if text.strip() else ''}")
+
+
+def refusals():
+    rt = os.path.join(BUILD, "apps/tandem-rt/tandem-rt")
+    sim = os.path.join(BUILD, "apps/tandem-sim/tandem-sim")
+    basket = os.path.join(SRC, "config/teams/basket.toml")
+    name = ["--name", f"refused_{os.getpid()}"]
+    refused("a team on the real-time clock", [rt, "--vehicle", "config/vehicles/romeo.toml", "--team", basket,
+                                              *name], 2, ["--team needs --clock plant"])
+    refused("a vehicle that holds no grasp", [rt, "--vehicle", "config/vehicles/benvolio.toml", "--team", basket,
+                                              "--clock", "plant", "--rights", "best_effort", *name], 3,
+            ['no grasp is held by vehicle "benvolio"'])
+    text = open(basket).read()
+    bad = tempfile.mkdtemp(prefix="tandem-team-bad-")
+    cases = {"coincident": ('point_m = [0.35, 0.0, 0.0]', 'point_m = [-0.35, 0.0, 0.0]', "coincident"),
+             "unknown": ('vehicle = "juliet"', 'vehicle = "tybalt"', "tybalt")}
+    for label, (old, new, needle) in cases.items():
+        path = os.path.join(bad, f"{label}.toml")
+        assert old in text, old
+        open(path, "w").write(text.replace(old, new))
+        refused(f"tandem-sim refuses a team file with {label} grasps", [sim, "--team", path], 3, [path, needle])
+        if label == "coincident":  # a vehicle knows itself only: the other members are tandem-sim's (or the sender's) to check
+            refused(f"tandem-rt refuses a team file with {label} grasps",
+                    [rt, "--vehicle", "config/vehicles/romeo.toml", "--team", path, "--clock", "plant", *name], 3,
+                    [path, needle])
+    print(f"team {CASE}: {len(failures)} failure(s)")
+    return 1 if failures else 0
+
+
+def main():
+    if CASE == "refusals":
+        return refusals()
+    out = tempfile.mkdtemp(prefix=f"tandem-team-{CASE}-")
+    suffix = f"_t{os.getpid() % 100000}"
+    team_file = os.path.join(SRC, "config/teams", f"{CASE}.toml")
+    r = subprocess.run([os.path.join(SRC, "scripts/run-team"), "--team", team_file, "--build", BUILD, "--out", out,
+                        "--suffix", suffix], cwd=SRC, capture_output=True, text=True)
+    print(r.stdout[-5000:])
+    print(r.stderr[-3000:], file=sys.stderr)
+    check("every vehicle finished", r.returncode == 0, f"run-team exit {r.returncode}")
+    if r.returncode != 0:
+        return 1
+    truth = json.load(open(os.path.join(out, "team.json")))
+    base = json.load(open(os.path.join(out, "baseline.json")))
+    exchange = json.load(open(os.path.join(out, "exchange.json")))
+    check("carry window measured", truth["samples"] > 1000, f"{truth['samples']} samples")
+    check("object position RMS <= 5 mm", truth["rms_pos_m"] <= 5e-3, f"{truth['rms_pos_m'] * 1e3:.3f} mm")
+    check("object orientation RMS <= 1 deg", truth["rms_ang_deg"] <= 1.0, f"{truth['rms_ang_deg']:.4f} deg")
+    check("worst tension error RMS <= 2 N", truth["rms_tension_err_N"] <= 2.0, f"{truth['rms_tension_err_N']:.3f} N")
+    for i in truth["internal"]:
+        check(f"internal {i['name']} RMS error <= 2", i["rms_err"] <= 2.0, f"{i['rms_err']:.3f}")
+    # Decentralized within 2x the centralized errors (issue 15), with the
+    # floors the in-process test uses (tests/sim/team_carry_test.cpp): 0.5 mm
+    # and 0.5 N where the centralized figure is tiny (its tension error is
+    # exact to the solver: ~0.002 N).
+    check("position within 2x the centralized baseline", truth["rms_pos_m"] <= max(2 * base["rms_pos_m"], 0.5e-3),
+          f"{truth['rms_pos_m'] * 1e3:.3f} mm vs {base['rms_pos_m'] * 1e3:.3f} mm")
+    check("tension within 2x the centralized baseline",
+          truth["rms_tension_err_N"] <= max(2 * base["rms_tension_err_N"], 0.5),
+          f"{truth['rms_tension_err_N']:.3f} N vs {base['rms_tension_err_N']:.3f} N")
+    check("the baseline meets the bounds too", base["rms_pos_m"] <= 5e-3 and base["rms_tension_err_N"] <= 2.0,
+          f"{base['rms_pos_m'] * 1e3:.3f} mm, {base['rms_tension_err_N']:.3f} N")
+    for v, m in truth["members"].items():
+        check(f"{v}'s base carried the object", m["base_travel_m"] >= MIN_BASE_TRAVEL_M,
+              f"{m['base_travel_m']:.2f} m (>= {MIN_BASE_TRAVEL_M})")
+    check("the object ended where its motion ends", truth["end_pos_err_m"] <= 5e-3,
+          f"{truth['end_pos_err_m'] * 1e3:.2f} mm")
+    # No real-time exchange: each controller can read only its own vehicle.
+    check("every controller was sampled during the carry", set(exchange) == set(truth["members"]),
+          f"{sorted(exchange)}")
+    for v, view in exchange.items():
+        own = v + suffix
+        foreign = [n for n in view["shm"] if not (n.startswith(f"tandem-{own}-") or
+                                                   n.startswith(f"tandem-canbus-{own}_"))]
+        check(f"{v} maps only its own shared memory and buses", not foreign and view["shm"],
+              f"{len(view['shm'])} objects, foreign: {foreign}")
+        check(f"{v} has no socket", view["sockets"] == 0, f"{view['sockets']} sockets")
+    print(f"team {CASE}: {len(failures)} failure(s)")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
