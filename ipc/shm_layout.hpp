@@ -13,7 +13,8 @@
 //                                TelemetrySample::gains_version and
 //                                RtStatus::gains_version). Version 1 is the
 //                                vehicle file's gains, written by tandem-rt
-//                                before it publishes the region.
+//                                before it publishes the region. And a stop
+//                                request (side writes, RT reads every cycle).
 //
 // Any change to these structs must bump the layout version: attaching with
 // another version or size is refused with both layouts named. docs/rt.md.
@@ -50,6 +51,7 @@ enum FaultBit : std::uint32_t {
   kFaultLimits = 1U << 7,        ///< a hard joint position or velocity limit was crossed
   kFaultTorque = 1U << 8,        ///< a commanded torque was not finite (never sent: brakes instead)
   kFaultTeam = 1U << 9,          ///< the team task cannot be followed (drives up after the common start)
+  kFaultTeamStop = 1U << 10,     ///< stopped from outside the loop: a team member faulted (tandem-side)
   kFaultSafeStop = 1U << 31,     ///< the robot is in (or driving to) its safe state
 };
 
@@ -77,6 +79,8 @@ enum FaultBit : std::uint32_t {
       return "torque-not-finite";
     case kFaultTeam:
       return "team";
+    case kFaultTeamStop:
+      return "team-stop";
     case kFaultSafeStop:
       return "safe-stop";
     default:
@@ -145,13 +149,23 @@ struct GainsMessage {
 };
 static_assert(std::is_trivially_copyable_v<GainsMessage>);
 
+/// Why tandem-side asks the loop to stop (GainsRegion::stop_request).
+enum StopRequest : std::uint32_t {
+  kStopNone = 0,
+  kStopTeamFault = 1,  ///< a vehicle of this one's team raised a fault (its TANDEM_<V>_FAULT)
+};
+
 struct GainsRegion {
   rt::SeqlockMailbox<GainsMessage> mailbox;
+  /// Side -> RT: a StopRequest, read once per cycle by the RT thread
+  /// (kFaultTeamStop, the safe state). Written once; never cleared.
+  std::atomic<std::uint32_t> stop_request{kStopNone};
 };
 
 // 3: gains_applied; 4: any joint count (n_joints, kMaxJoints arrays)
 inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 4, sizeof(TelemetryRegion)};
-inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 2, sizeof(GainsRegion)};  // 2: coop_kf removed
+// 2: coop_kf removed; 3: stop_request
+inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 3, sizeof(GainsRegion)};
 
 [[nodiscard]] inline std::string telemetry_shm_name(const std::string& vehicle) {
   return std::string("/tandem-").append(vehicle).append("-telemetry");

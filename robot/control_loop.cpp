@@ -134,6 +134,9 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
   const std::int64_t t1 = rt::monotonic_ns();
 
   if (clock_.overrun_fault()) faults_ |= shm::kFaultOverrun;
+  // A stop from outside (a team member faulted): one relaxed load per cycle.
+  if (gains_box_.stop_request.load(std::memory_order_relaxed) != shm::kStopNone)
+    faults_ |= shm::kFaultTeamStop;
   if (rx == IoStatus::kFault) faults_ |= state.fault_bits;
   if (!safe_ &&
       (faults_ != 0 || stop_.load(std::memory_order_acquire) || (stop_when_done_ && controller_.done()))) {

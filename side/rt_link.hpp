@@ -39,6 +39,14 @@ class RtLink {
 
   /// False once tandem-rt has gone (its heartbeat stopped or its pid died).
   [[nodiscard]] virtual bool rt_alive() = 0;
+
+  /// The fault bits tandem-rt has latched now (not the latest sample read),
+  /// so a fault is reported without waiting for the telemetry backlog.
+  [[nodiscard]] virtual std::uint32_t current_faults() = 0;
+
+  /// Asks the RT thread to stop (shm::StopRequest): it goes to the safe
+  /// state in its next cycle, fault bit team-stop.
+  virtual void request_stop(std::uint32_t reason) = 0;
 };
 
 }  // namespace tandem::side

@@ -139,4 +139,12 @@ std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const gains::GainV
   }
 }
 
+std::uint32_t ShmRtLink::current_faults() {
+  return tele_->status.fault_bits.load(std::memory_order_relaxed);
+}
+
+void ShmRtLink::request_stop(std::uint32_t reason) {
+  gains_->stop_request.store(reason, std::memory_order_release);
+}
+
 }  // namespace tandem::side

@@ -26,6 +26,8 @@ class ShmRtLink final : public RtLink {
   std::int64_t write_gains(const gains::GainValues& gains) override;
   std::int64_t current_cycle() override;
   bool rt_alive() override;
+  std::uint32_t current_faults() override;
+  void request_stop(std::uint32_t reason) override;
 
  private:
   rt::ShmRegion tele_shm_;

@@ -1,6 +1,9 @@
 #include "side/side_core.hpp"
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 #include "gains/lcm_codec.hpp"
@@ -24,6 +27,10 @@ SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGat
 }
 
 void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
+  // A fault is published from tandem-rt's latched bits first, not when the
+  // sample that carries it is drained: a team peer must not wait for this
+  // side's telemetry backlog to stop.
+  publish_faults(rt_.current_faults(), rt_.current_cycle(), now_us);
   tandem::lcmt_state& s = sample_;
   for (int n = 0; n < config_.max_per_step && rt_.pop_state(s); ++n) {
     last_cycle_ = s.cycle;
@@ -39,7 +46,7 @@ void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
       send_ack(p.ack, now_us);
       pending_.pop_front();
     }
-    publish_faults(s, now_us);
+    publish_faults(s.fault_bits, s.cycle, now_us);
     if (config_.decimation <= 1 || s.cycle % config_.decimation == 0) {
       publish_state(s);
     }
@@ -126,29 +133,41 @@ void SideCore::publish_state(tandem::lcmt_state& s) {
   }
 }
 
-void SideCore::publish_faults(const tandem::lcmt_state& s, std::int64_t now_us) {
-  const auto raised = static_cast<std::uint64_t>(s.fault_bits & ~last_fault_bits_);
-  last_fault_bits_ = s.fault_bits;
+void SideCore::publish_faults(std::int64_t bits, std::int64_t cycle, std::int64_t now_us) {
+  // Faults latch in tandem-rt: the union of what was seen is what was published.
+  const auto raised = static_cast<std::uint64_t>(bits & ~last_fault_bits_);
+  last_fault_bits_ |= bits;
   for (int bit = 0; bit < 64; ++bit) {
     if ((raised >> bit & 1U) == 0) {
       continue;
     }
     tandem::lcmt_fault f;
     f.stamp_us = now_us;
-    f.cycle = s.cycle;
+    f.cycle = cycle;
     f.code = bit;
-    f.fault_bits = s.fault_bits;
+    f.fault_bits = last_fault_bits_;
     f.vehicle = config_.vehicle;
     const std::string_view name = bit < 32 ? shm::fault_name(1U << bit) : std::string_view();
     f.detail = (name.empty() ? "fault bit " + std::to_string(bit)
                              : std::string(name) + " (bit " + std::to_string(bit) + ")") +
-               " raised in cycle " + std::to_string(s.cycle);
+               " raised by cycle " + std::to_string(cycle);
     if (lcm_.publish(ch_fault_, &f) != 0) {
       ++counters_.lcm_errors;
     } else {
       ++counters_.faults_published;
     }
   }
+}
+
+void SideCore::on_peer_fault(const void* data, std::size_t size) {
+  tandem::lcmt_fault f;
+  if (size > static_cast<std::size_t>(INT32_MAX) || f.decode(data, 0, static_cast<int>(size)) < 0) return;
+  if (std::find(config_.team_peers.begin(), config_.team_peers.end(), f.vehicle) == config_.team_peers.end())
+    return;
+  if (!team_stop_cause_.empty()) return;  // asked once; the loop never resumes
+  team_stop_cause_ = f.vehicle + ": " + f.detail;
+  rt_.request_stop(shm::kStopTeamFault);
+  ++counters_.team_stops;
 }
 
 void SideCore::publish_timing(std::int64_t now_us) {

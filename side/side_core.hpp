@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <vector>
 
 #include "gains/gate.hpp"
 #include "side/rt_link.hpp"
@@ -30,6 +31,10 @@ struct SideConfig {
   /// one burst of thousands of datagrams that overflows subscribers' socket
   /// buffers (measured: most of a 4096-sample burst lost on loopback).
   int max_per_step = 3;
+  /// The other vehicles of this one's team (their instance names): a fault
+  /// any of them publishes on TANDEM_<PEER>_FAULT stops this vehicle too
+  /// (on_peer_fault), so a team never carries on with a member down.
+  std::vector<std::string> team_peers;
 };
 
 struct SideCounters {
@@ -39,6 +44,7 @@ struct SideCounters {
   std::int64_t gains_rejected = 0;
   std::int64_t gains_auth_failed = 0;
   std::int64_t faults_published = 0;
+  std::int64_t team_stops = 0;  ///< stops requested because a team peer faulted
 };
 
 class SideCore {
@@ -51,6 +57,13 @@ class SideCore {
 
   /// One received payload on TANDEM_<VEHICLE>_GAINS.
   void on_gains(const void* data, std::size_t size, std::int64_t now_us, std::int64_t mono_us);
+
+  /// One received payload on a team peer's TANDEM_<PEER>_FAULT: a fault of
+  /// a peer in config.team_peers asks tandem-rt to stop (once). Anything
+  /// else (another vehicle, bytes that are not an lcmt_fault) is ignored.
+  void on_peer_fault(const void* data, std::size_t size);
+  /// The peer whose fault stopped this vehicle, and what it said ("" if none).
+  [[nodiscard]] const std::string& team_stop_cause() const noexcept { return team_stop_cause_; }
 
   /// CPU use of this process over the last timing interval, set by main().
   void set_cpu_percent(float pct) noexcept { cpu_percent_ = pct; }
@@ -65,7 +78,7 @@ class SideCore {
   };
 
   void publish_state(tandem::lcmt_state& s);
-  void publish_faults(const tandem::lcmt_state& s, std::int64_t now_us);
+  void publish_faults(std::int64_t bits, std::int64_t cycle, std::int64_t now_us);
   void publish_timing(std::int64_t now_us);
   void send_ack(tandem::lcmt_gains_ack& ack, std::int64_t now_us);
   void count_verdict(gains::GainsReason r);
@@ -85,6 +98,7 @@ class SideCore {
   std::int64_t next_timing_mono_us_ = 0;
   float cpu_percent_ = 0.0F;
   std::deque<PendingAck> pending_;
+  std::string team_stop_cause_;
   SideCounters counters_;
   // One sample object for every pop: its joint vectors keep their capacity,
   // so draining 1000 samples a second allocates nothing after the first.

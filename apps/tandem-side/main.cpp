@@ -5,7 +5,7 @@
 // any time; tandem-rt never waits for it.
 //   tandem-side --vehicle-file config/vehicles/romeo.toml [--lcm-url URL]
 //               [--decimation N] [--gains-key FILE | --allow-unsigned-gains]
-//               [--seq-file FILE] [--duration-s S] [--exit-with-rt]
+//               [--seq-file FILE] [--duration-s S] [--exit-with-rt] [--team-peer NAME ...]
 // When tandem-rt goes away it waits (--attach-wait-s) for the next one.
 // Exit: 0 on SIGINT/SIGTERM or after --duration-s, 1 on setup errors (or no
 // tandem-rt within the wait), 4 when tandem-rt goes away (with --exit-with-rt).
@@ -21,6 +21,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "gains/auth.hpp"
 #include "schema/config_error.hpp"
@@ -51,6 +52,9 @@ struct GainsHandler {
   void on(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     core->on_gains(rbuf->data, rbuf->data_size, side::realtime_us(), side::monotonic_us());
   }
+  void on_peer_fault(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    core->on_peer_fault(rbuf->data, rbuf->data_size);
+  }
 };
 
 }  // namespace
@@ -67,6 +71,7 @@ int main(int argc, char** argv) {
   bool exit_with_rt = false;
   double duration_s = 0.0;
   double attach_wait_s = 10.0;
+  std::vector<std::string> team_peers;
   app.add_option("--vehicle-file,-c", vehicle_file, "the vehicle file tandem-rt runs (name, [lcm], [gains])")
       ->required();
   app.add_option("--name", name, "the name tandem-rt --name runs the vehicle under");
@@ -82,6 +87,9 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", duration_s, "stop after this many seconds (0: run until signalled)");
   app.add_option("--attach-wait-s", attach_wait_s, "how long to wait for tandem-rt's shared memory")
       ->capture_default_str();
+  app.add_option("--team-peer", team_peers,
+                 "another vehicle of this one's team (its name as it runs): a fault it publishes on "
+                 "TANDEM_<PEER>_FAULT stops this vehicle too (repeat for each)");
   app.add_flag("--exit-with-rt", exit_with_rt,
                "exit (code 4) when tandem-rt goes away instead of waiting for it");
   CLI11_PARSE(app, argc, argv);
@@ -92,6 +100,7 @@ int main(int argc, char** argv) {
     side::SideConfig cfg;
     cfg.vehicle = vehicle.name;
     cfg.decimation = decimation > 0 ? decimation : vehicle.lcm.telemetry_decimation;
+    cfg.team_peers = team_peers;
     if (url.empty()) {
       url = vehicle.lcm.url;
     }
@@ -130,6 +139,10 @@ int main(int argc, char** argv) {
       GainsHandler handler{&core};
       lcm::Subscription* sub =
           lcm.subscribe(side::channel(vehicle.name, "GAINS"), &GainsHandler::on, &handler);
+      std::vector<lcm::Subscription*> peer_subs;
+      for (const std::string& peer : team_peers)
+        peer_subs.push_back(
+            lcm.subscribe(side::channel(peer, "FAULT"), &GainsHandler::on_peer_fault, &handler));
       std::fprintf(stderr, "tandem-side: %s attached, publishing on %s (decimation %d)\n",
                    vehicle.name.c_str(), url.c_str(), cfg.decimation);
 
@@ -159,6 +172,10 @@ int main(int argc, char** argv) {
       }
       core.step(side::realtime_us(), side::monotonic_us());  // what is left in the ring
       lcm.unsubscribe(sub);
+      for (lcm::Subscription* p : peer_subs) lcm.unsubscribe(p);
+      if (!core.team_stop_cause().empty())
+        std::fprintf(stderr, "tandem-side: %s: stopped with the team: %s\n", vehicle.name.c_str(),
+                     core.team_stop_cause().c_str());
       const side::SideCounters& c = core.counters();
       std::fprintf(stderr,
                    "tandem-side: published %lld states, %lld lcm errors, gains %lld accepted / %lld rejected "

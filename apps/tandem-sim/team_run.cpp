@@ -52,6 +52,10 @@ nlohmann::json report_json(const sim::TeamReport& r, const std::vector<std::stri
                    {"max_object_speed_m_s", r.max_object_speed_m_s},
                    {"max_object_rate_rad_s", r.max_object_rate_rad_s},
                    {"end_pos_err_m", r.end_pos_err_m},
+                   {"max_grasp_force_after_stop_N", r.max_grasp_force_after_stop_N},
+                   {"max_object_speed_after_stop_m_s", r.max_object_speed_after_stop_m_s},
+                   {"object_travel_after_stop_m", r.object_travel_after_stop_m},
+                   {"object_speed_at_stop_m_s", r.object_speed_at_stop_m_s},
                    {"end_speed_m_s", r.end_speed_m_s},
                    {"object_start_m", {r.object_start_m.x(), r.object_start_m.y(), r.object_start_m.z()}}};
   nlohmann::json internal = nlohmann::json::array();

@@ -2,6 +2,8 @@
 
 #include "sim/team/team_world.hpp"
 
+#include <cstdio>
+
 #include "schema/config_error.hpp"
 
 namespace tandem::sim {
@@ -38,22 +40,55 @@ TeamSim::TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, 
 TeamSim::~TeamSim() = default;
 
 bool TeamSim::serve(std::int64_t now_ns) {
+  const std::size_t n = sims_.size();
+  if (gone_.size() != n) {
+    gone_.assign(n, false);
+    seen_.assign(n, false);
+    last_round_ns_.assign(n, now_ns);
+  }
   for (auto& s : sims_) s->take_frames(now_ns);
   bool answered = false;
+  std::vector<bool> ready(n, false);
   for (;;) {
-    bool all = true;
-    for (auto& s : sims_) all = s->sync_ready() && all;
-    if (!all) break;
+    bool all = true, any = false, anyone_left = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      ready[k] = sims_[k]->sync_ready();
+      if (gone_[k]) continue;
+      anyone_left = true;
+      all = all && ready[k];
+      any = any || ready[k];
+    }
+    if (!anyone_left) break;
+    if (!all) {
+      bool dropped = false;
+      for (std::size_t k = 0; k < n && any; ++k) {
+        if (gone_[k] || ready[k] || !seen_[k] || now_ns - last_round_ns_[k] < kGone_ns) continue;
+        gone_[k] = true;
+        sims_[k]->drop_out();
+        dropped = true;
+        std::fprintf(stderr,
+                     "tandem-sim team: %s sent no SYNC for %.0f ms while the others did: its drives "
+                     "drop out (brakes), the world goes on\n",
+                     vehicles_[k].vehicle.name.c_str(),
+                     static_cast<double>(now_ns - last_round_ns_[k]) * 1e-6);
+      }
+      if (!dropped) break;
+      continue;
+    }
     answered = true;
     for (auto& s : sims_) s->apply_targets();
     plant_->step(period_s_);
     for (auto& s : sims_) s->stepped_and_answer();
     std::size_t enabled = 0, drives = 0;
     bool all_up = true;
-    for (const auto& s : sims_) {
-      enabled += s->drives_enabled();
-      drives += s->drives();
-      all_up = all_up && s->first_enabled_s() >= 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (ready[k]) {
+        seen_[k] = true;
+        last_round_ns_[k] = now_ns;
+      }
+      enabled += sims_[k]->drives_enabled();
+      drives += sims_[k]->drives();
+      all_up = all_up && sims_[k]->first_enabled_s() >= 0.0;
     }
     truth_->measure(plant_->time_s(), all_up, enabled, drives);
   }

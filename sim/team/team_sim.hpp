@@ -15,7 +15,10 @@
 // Clock: lock-step for the whole world: it steps one control period when
 // the SYNC of the next round has arrived on every bus of every vehicle, so
 // the slowest controller paces the team and every vehicle's cycle c reads
-// the state at plant time c·T. The team clock of the controllers is that
+// the state at plant time c·T. A member that stops sending SYNC for
+// kGone_ns of wall time (its tandem-rt ended, after a fault) while another
+// waits no longer paces the world: its drives drop out and brake, as real
+// drives do when their master goes quiet, and the others go on. The team clock of the controllers is that
 // plant time (tandem-rt --clock plant); the ground truth uses it too.
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -68,6 +71,12 @@ class TeamSim {
   std::vector<std::unique_ptr<SimVehicle>> sims_;
   double period_s_ = 1e-3;
   std::optional<TeamTruth> truth_;
+  /// A member whose SYNC rounds stopped (its controller ended) for this long
+  /// of wall time, while another member waits, no longer paces the world:
+  /// its drives drop out (brakes) and the others go on.
+  static constexpr std::int64_t kGone_ns = 250'000'000;
+  std::vector<bool> gone_, seen_;
+  std::vector<std::int64_t> last_round_ns_;
 };
 
 }  // namespace tandem::sim

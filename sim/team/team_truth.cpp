@@ -45,8 +45,11 @@ void TeamTruth::measure(double sim_time_s, bool all_up, std::size_t enabled, std
     // drives come up; the reference here starts where it is then.
     trajectory_.emplace(team::object_trajectory(team_, control::Pose{T_o.linear(), T_o.translation()}));
   }
-  if (r.first_enabled_s >= 0.0 && r.all_disabled_s < 0.0 && enabled < drives && r.safe_stop_seen_s < 0.0)
+  if (r.first_enabled_s >= 0.0 && r.all_disabled_s < 0.0 && enabled < drives && r.safe_stop_seen_s < 0.0) {
     r.safe_stop_seen_s = r.sim_time_s;
+    r.object_at_stop_m = T_o.translation();
+    r.object_speed_at_stop_m_s = plant_.object_twist().tail<3>().norm();
+  }
   if (r.first_enabled_s >= 0.0 && r.all_disabled_s < 0.0 && enabled == 0) r.all_disabled_s = r.sim_time_s;
 
   const TeamPlant::Vec6 twist = plant_.object_twist();
@@ -57,6 +60,14 @@ void TeamTruth::measure(double sim_time_s, bool all_up, std::size_t enabled, std
   for (int k = 0; k < n; ++k) {
     w.segment<6>(6 * k) = plant_.grasp_wrench_world(k);
     r.max_grasp_force_N = std::max(r.max_grasp_force_N, w.segment<3>(6 * k + 3).norm());
+  }
+  if (r.safe_stop_seen_s >= 0.0) {
+    r.max_object_speed_after_stop_m_s = std::max(r.max_object_speed_after_stop_m_s, twist.tail<3>().norm());
+    r.object_travel_after_stop_m =
+        std::max(r.object_travel_after_stop_m, (T_o.translation() - r.object_at_stop_m).norm());
+    for (int k = 0; k < n; ++k)
+      r.max_grasp_force_after_stop_N =
+          std::max(r.max_grasp_force_after_stop_N, w.segment<3>(6 * k + 3).norm());
   }
   cooperation::Vec6 w_res;
   cooperation::VecInternal w_int;

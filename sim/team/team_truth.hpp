@@ -39,6 +39,13 @@ struct TeamReport {
   double sum_tension_err2_N2 = 0.0, max_tension_err_N = 0.0;
   /// Whole run: the largest grasp force any weld carried and the object's largest speed.
   double max_grasp_force_N = 0.0, max_object_speed_m_s = 0.0, max_object_rate_rad_s = 0.0;
+  /// From the first drive leaving operation-enabled on (a safe stop): the
+  /// largest grasp force, the object's largest speed and how far it moved
+  /// from where it was then ("the object is not thrown").
+  double max_grasp_force_after_stop_N = 0.0, max_object_speed_after_stop_m_s = 0.0;
+  double object_travel_after_stop_m = 0.0;
+  double object_speed_at_stop_m_s = 0.0;
+  Eigen::Vector3d object_at_stop_m = Eigen::Vector3d::Zero();
   /// At the end of the motion (its final hold), before the drives stop: the object against the trajectory's
   /// end, and its speed.
   double end_pos_err_m = 0.0, end_speed_m_s = 0.0;

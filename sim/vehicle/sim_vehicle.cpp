@@ -215,7 +215,7 @@ void SimVehicle::send_heartbeats(std::int64_t now_ns) {
 void SimVehicle::track_enable_state() {
   bool all = true;
   for (auto& d : drives_) {
-    const bool en = d->node.device().torque_enabled();
+    const bool en = !dropped_ && d->node.device().torque_enabled();
     if (d->enabled && !en) {
       // Dropped out: the brake holds where the joint is.
       const Eigen::VectorXd q = plant_->q();

@@ -136,6 +136,10 @@ class SimVehicle {
   /// fast_wire: delivers what the controller sent since the last pass.
   void advance_wire();
   static constexpr std::int64_t kFastWireStep_ns = 10'000'000;
+  /// Every drive of this vehicle drops out and brakes from now on, whatever
+  /// its controller sends: what real drives do when their master goes quiet
+  /// (the team host's verdict on a member whose SYNCs stopped).
+  void drop_out() noexcept { dropped_ = true; }
   /// Drives operation-enabled at the last step, of drives().
   [[nodiscard]] std::size_t drives_enabled() const noexcept;
   [[nodiscard]] std::size_t drives() const noexcept { return drives_.size(); }
@@ -173,6 +177,7 @@ class SimVehicle {
   SimReport report_;
   std::int64_t next_step_ns_ = 0;  ///< real-time clock: the plant's next 1 ms step
   bool all_enabled_ = false;
+  bool dropped_ = false;
   std::optional<control::TaskPlan> plan_;  ///< the scene's task (none for a team member)
   std::optional<control::TaskErrorAccumulator> truth_;
   void init_buses(const drivers::BusLayout& layout, const Eigen::VectorXd& q0);

@@ -11,6 +11,10 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
+
+#include "ipc/shm_layout.hpp"
 
 #include "gains/auth.hpp"
 #include "gains/lcm_codec.hpp"
@@ -41,7 +45,7 @@ class SideCoreTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove(seq_file_); }
 
-  void start(int decimation = 1, bool allow_unsigned = false) {
+  void start(int decimation = 1, bool allow_unsigned = false, std::vector<std::string> peers = {}) {
     gains::GainsGateConfig gc;
     gc.vehicle = "romeo";
     gc.key = key_;
@@ -49,6 +53,7 @@ class SideCoreTest : public ::testing::Test {
     side::SideConfig sc;
     sc.vehicle = "romeo";
     sc.decimation = decimation;
+    sc.team_peers = std::move(peers);
     core_ = std::make_unique<side::SideCore>(sc, rt_, side_lcm_,
                                              gains::GainsGate(gc, gains::SequenceStore(seq_file_)));
     side_lcm_.subscribe(side::channel("romeo", "GAINS"), &SideCoreTest::on_gains, this);
@@ -293,6 +298,51 @@ TEST_F(SideCoreTest, BacklogIsPacedNotBurst) {
   for (std::size_t i = 0; i < in_.states.size(); ++i) {
     EXPECT_EQ(in_.states[i].cycle, static_cast<std::int64_t>(i + 1));
   }
+}
+
+// A team peer's fault stops this vehicle: once, only for the peers named,
+// and never for bytes that are not an lcmt_fault.
+TEST_F(SideCoreTest, APeersFaultStopsThisVehicleOnce) {
+  start(1, false, {"juliet"});
+  cycle(3);
+  const auto fault_of = [](const std::string& vehicle, int code) {
+    tandem::lcmt_fault f;
+    f.vehicle = vehicle;
+    f.code = code;
+    f.fault_bits = 1 << code;
+    f.detail = "drive-silent (bit 2) raised by cycle 8000";
+    return gains::encode_lcm(f);
+  };
+  const std::vector<std::uint8_t> garbage(40, 0xA5);
+  core_->on_peer_fault(garbage.data(), garbage.size());
+  const auto tybalt = fault_of("tybalt", 2);
+  core_->on_peer_fault(tybalt.data(), tybalt.size());
+  EXPECT_EQ(rt_.stop_request, 0u) << "not a peer of this team";
+  EXPECT_EQ(core_->counters().team_stops, 0);
+  const auto juliet = fault_of("juliet", 2);
+  core_->on_peer_fault(juliet.data(), juliet.size());
+  EXPECT_EQ(rt_.stop_request, static_cast<std::uint32_t>(shm::kStopTeamFault));
+  EXPECT_EQ(core_->team_stop_cause(), "juliet: drive-silent (bit 2) raised by cycle 8000");
+  core_->on_peer_fault(juliet.data(), juliet.size());
+  EXPECT_EQ(core_->counters().team_stops, 1) << "asked once";
+}
+
+// A fault is published from tandem-rt's latched bits at once, not when the
+// sample that carries it has been drained from a telemetry backlog.
+TEST_F(SideCoreTest, AFaultIsPublishedBeforeTheBacklogIsDrained) {
+  start();
+  rt_.run_cycles(2000);  // 2 s of samples waiting (3 are published per step)
+  rt_.fault_bits = 1 << 2;
+  rt_.run_cycles(1);
+  mono_us_ += 1000;
+  core_->step(side::realtime_us(), mono_us_);
+  settle();
+  ASSERT_EQ(in_.faults.size(), 1u);
+  EXPECT_EQ(in_.faults[0].code, 2);
+  EXPECT_EQ(in_.faults[0].cycle, 2001) << "tandem-rt's cycle now, not the oldest sample's";
+  cycle(700);  // the backlog drains: the same fault is not published again
+  settle();
+  EXPECT_EQ(in_.faults.size(), 1u);
 }
 
 }  // namespace

@@ -68,12 +68,15 @@ class FakeRt final : public side::RtLink {
   }
   std::int64_t current_cycle() override { return cycle_; }
   bool rt_alive() override { return alive; }
+  std::uint32_t current_faults() override { return static_cast<std::uint32_t>(fault_bits); }
+  void request_stop(std::uint32_t reason) override { stop_request = reason; }
 
   [[nodiscard]] const gains::GainValues& gains() const { return gains_; }
   [[nodiscard]] std::int64_t version() const { return version_; }
   [[nodiscard]] std::int64_t cycle() const { return cycle_; }
 
   bool alive = true;
+  std::uint32_t stop_request = 0;
   std::int64_t fault_bits = 0;
   double dq = 0.0;
   /// false: written gains are never adopted (a stuck RT thread).

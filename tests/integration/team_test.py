@@ -13,7 +13,9 @@ the simulated buses tandem-rt has none, and it links no LCM).
 Usage: team_test.py SOURCE_DIR BUILD_DIR CASE, CASE = basket | basket3 |
 refusals (a team task that does not fit is refused before anything moves:
 each program exits with its configuration or usage code and names the
-problem).
+problem) | juliet_silent (one of juliet's drives goes silent mid-carry,
+with a tandem-side per vehicle: every vehicle reaches its safe state
+within 100 ms of plant time and the object is not thrown).
 """
 import json
 import os
@@ -24,7 +26,7 @@ import tempfile
 SRC, BUILD, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
 # Issue 15's bounds; base travel: the object moves 3 m (basket) and 1.6 m
 # (basket3), beyond what the arms reach, so the bases must carry it.
-MIN_BASE_TRAVEL_M = {"basket": 2.5, "basket3": 1.2, "refusals": 0.0}[CASE]
+MIN_BASE_TRAVEL_M = {"basket": 2.5, "basket3": 1.2}.get(CASE, 0.0)
 failures = []
 
 
@@ -68,9 +70,51 @@ def refusals():
     return 1 if failures else 0
 
 
+def juliet_silent():
+    """j3 of juliet stops answering 8 s into the basket (the carry's first
+    half: the object moves at ~0.15 m/s). juliet's watchdog stops juliet;
+    its tandem-side publishes the fault; romeo's tandem-side, told juliet is
+    its peer, stops romeo. "Not thrown": once the first drive stops, the
+    object never moves faster than it did then (+0.05 m/s), travels at most
+    5 cm, and no grasp carries more than 100 N (2.5x the basket's weight;
+    the carry's own peak is ~30 N)."""
+    out = tempfile.mkdtemp(prefix="tandem-team-silent-")
+    suffix = f"_s{os.getpid() % 100000}"
+    r = subprocess.run([os.path.join(SRC, "scripts/run-team"), "--team", os.path.join(SRC, "config/teams/basket.toml"),
+                        "--build", BUILD, "--out", out, "--suffix", suffix, "--side", "--silence", "juliet/j3@8",
+                        "--baseline", "none"], cwd=SRC, capture_output=True, text=True)
+    print(r.stdout[-4000:])
+    print(r.stderr[-2000:], file=sys.stderr)
+    check("run-team reports the fault", r.returncode == 7, f"exit {r.returncode} (7: stopped on a fault)")
+    logs = {n: open(os.path.join(out, n)).read() if os.path.exists(os.path.join(out, n)) else ""
+            for n in ("juliet.log", "romeo.log", "romeo-side.log")}
+    check("juliet stopped on its watchdog", "drive-silent" in logs["juliet.log"] and "node j3" in logs["juliet.log"],
+          "drive-silent, node j3")
+    check("romeo stopped with the team", "team-stop" in logs["romeo.log"], "team-stop in romeo's summary")
+    check("romeo's tandem-side names the cause", f"stopped with the team: juliet{suffix}" in logs["romeo-side.log"],
+          next((ln for ln in logs["romeo-side.log"].splitlines() if "stopped with the team" in ln), "no line"))
+    truth = json.load(open(os.path.join(out, "team.json")))
+    silenced = truth["members"]["juliet"]["silenced_at_s"]
+    done = truth["all_disabled_s"]
+    check("j3 went silent mid-carry", 7.9 < silenced < 8.1, f"at {silenced:.3f} s")
+    check("every drive of every vehicle disabled within 100 ms", done >= 0 and done - silenced <= 0.1,
+          f"{(done - silenced) * 1e3:.0f} ms after the silence (plant time)")
+    v0 = truth["object_speed_at_stop_m_s"]
+    check("the object is not sped up by the stop", truth["max_object_speed_after_stop_m_s"] <= v0 + 0.05,
+          f"{truth['max_object_speed_after_stop_m_s']:.3f} m/s after, {v0:.3f} m/s at the stop")
+    check("the object travels <= 5 cm after the stop", truth["object_travel_after_stop_m"] <= 0.05,
+          f"{truth['object_travel_after_stop_m'] * 1e3:.1f} mm")
+    check("no grasp carries more than 100 N", truth["max_grasp_force_after_stop_N"] <= 100.0,
+          f"{truth['max_grasp_force_after_stop_N']:.1f} N after the stop (whole run {truth['max_grasp_force_N']:.1f} N)")
+    print(f"team {CASE}: {len(failures)} failure(s)")
+    return 1 if failures else 0
+
+
 def main():
     if CASE == "refusals":
         return refusals()
+    if CASE == "juliet_silent":
+        return juliet_silent()
     out = tempfile.mkdtemp(prefix=f"tandem-team-{CASE}-")
     suffix = f"_t{os.getpid() % 100000}"
     team_file = os.path.join(SRC, "config/teams", f"{CASE}.toml")
