@@ -78,6 +78,12 @@ int main(int argc, char** argv) {
                  "with --team: run the whole team in this process instead, no buses (decentralized: each "
                  "vehicle's own controller and grasp law; centralized: the baseline of THEORY.md 7.5)")
       ->check(CLI::IsMember({"decentralized", "centralized"}));
+  app.add_option(
+         "--object-mass-scale", team.object_mass_scale,
+         "with --team: the plant's object is this much heavier (mass and inertia) than the team file's "
+         "model, which the controllers keep (robustness)")
+      ->check(CLI::Range(0.1, 10.0))
+      ->capture_default_str();
   std::string wire = "fast";
   app.add_option(
          "--wire", wire,

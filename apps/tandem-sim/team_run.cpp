@@ -31,7 +31,7 @@ nlohmann::json member_json(const sim::SimReport& r) {
 }
 
 nlohmann::json report_json(const sim::TeamReport& r, const std::vector<std::string>& names,
-                           const team::TeamFile& team) {
+                           const team::TeamFile& team, double mass_scale) {
   nlohmann::json j{{"steps", r.steps},
                    {"sim_time_s", r.sim_time_s},
                    {"first_enabled_s", r.first_enabled_s},
@@ -65,6 +65,7 @@ nlohmann::json report_json(const sim::TeamReport& r, const std::vector<std::stri
   j["internal"] = internal;
   j["internal_desired"] = std::vector<double>(team.w_int_d.data(), team.w_int_d.data() + team.w_int_d.size());
   j["team"] = team.name;
+  j["object_mass_scale"] = mass_scale;
   j["start_delay_s"] = team.start_delay_s;
   nlohmann::json members = nlohmann::json::object();
   for (std::size_t k = 0; k < r.members.size(); ++k) members[names[k]] = member_json(r.members[k]);
@@ -167,14 +168,14 @@ int run_team(const TeamRunOptions& opt, const volatile bool& stop) {
       std::printf("tandem-sim team %s: %zu vehicles in one process, %s law\n", team.name.c_str(),
                   configs.size(), opt.in_process.c_str());
       std::fflush(stdout);
-      const sim::InProcessReport ip = sim::run_in_process(team, configs, law);
+      const sim::InProcessReport ip = sim::run_in_process(team, configs, law, opt.object_mass_scale);
       std::printf("tandem-sim team %s: %llu steps (%.3f s simulated) in %.2f s (%.2fx real time)%s\n",
                   team.name.c_str(), static_cast<unsigned long long>(ip.truth.steps), ip.truth.sim_time_s,
                   ip.wall_s, ip.wall_s > 0 ? ip.truth.sim_time_s / ip.wall_s : 0.0,
                   ip.faulted ? "; stopped on a controller fault" : "");
       print_truth(ip.truth, names);
       if (!opt.report_json.empty()) {
-        nlohmann::json j = report_json(ip.truth, names, team);
+        nlohmann::json j = report_json(ip.truth, names, team, opt.object_mass_scale);
         j["law"] = opt.in_process;
         j["in_process"] = true;
         j["wall_s"] = ip.wall_s;
@@ -183,7 +184,7 @@ int run_team(const TeamRunOptions& opt, const volatile bool& stop) {
       }
       return ip.faulted ? 1 : 0;
     }
-    sim::TeamSim sim(team, std::move(vehicles), opt.fast_wire);
+    sim::TeamSim sim(team, std::move(vehicles), opt.fast_wire, opt.object_mass_scale);
     std::printf("tandem-sim team %s: %zu vehicles in one world, lock-step clock, %s wire\n",
                 team.name.c_str(), sim.members(), opt.fast_wire ? "fast" : "wall-time");
     std::fflush(stdout);
@@ -201,7 +202,7 @@ int run_team(const TeamRunOptions& opt, const volatile bool& stop) {
           "tandem-sim team: a drive left operation-enabled at %.3f s; every drive disabled at %.3f s\n",
           r.safe_stop_seen_s, r.all_disabled_s);
     if (!opt.report_json.empty())
-      std::ofstream(opt.report_json) << report_json(r, names, team).dump(1) << "\n";
+      std::ofstream(opt.report_json) << report_json(r, names, team, opt.object_mass_scale).dump(1) << "\n";
     return 0;
   } catch (const schema::ConfigError& e) {
     std::cerr << e.what() << "\n";

@@ -40,10 +40,11 @@ bool finish(const vehicle::VehicleConfig& v, robot::Command& c) {
 }  // namespace
 
 InProcessReport run_in_process(const team::TeamFile& team,
-                               const std::vector<const vehicle::VehicleConfig*>& vehicles, TeamLaw law) {
+                               const std::vector<const vehicle::VehicleConfig*>& vehicles, TeamLaw law,
+                               double object_mass_scale) {
   const auto t_wall = std::chrono::steady_clock::now();
   Eigen::Isometry3d T_W_O;
-  std::unique_ptr<TeamPlant> plant = make_team_world(team, vehicles, T_W_O);
+  std::unique_ptr<TeamPlant> plant = make_team_world(team, vehicles, T_W_O, object_mass_scale);
   TeamTruth truth(team, *plant, T_W_O.translation());
   const std::size_t n = vehicles.size();
   std::vector<std::unique_ptr<robot::WbcController>> ctl;

@@ -28,6 +28,6 @@ struct InProcessReport {
 /// @throws as make_team_world and robot::WbcController.
 [[nodiscard]] InProcessReport run_in_process(const team::TeamFile& team,
                                              const std::vector<const vehicle::VehicleConfig*>& vehicles,
-                                             TeamLaw law);
+                                             TeamLaw law, double object_mass_scale = 1.0);
 
 }  // namespace tandem::sim

@@ -8,7 +8,8 @@
 
 namespace tandem::sim {
 
-TeamSim::TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, bool fast_wire)
+TeamSim::TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, bool fast_wire,
+                 double object_mass_scale)
     : team_(team), vehicles_(std::move(vehicles)) {
   if (vehicles_.empty() || vehicles_.size() != team.grasps.size())
     throw schema::ConfigError(team.file + ": grasps: " + std::to_string(team.grasps.size()) + " grasps, " +
@@ -24,7 +25,7 @@ TeamSim::TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, 
   std::vector<const vehicle::VehicleConfig*> configs;
   for (const TeamVehicle& v : vehicles_) configs.push_back(&v.vehicle);
   Eigen::Isometry3d T_W_O;
-  plant_ = make_team_world(team, configs, T_W_O);
+  plant_ = make_team_world(team, configs, T_W_O, object_mass_scale);
   truth_.emplace(team_, *plant_, T_W_O.translation());
 
   for (std::size_t k = 0; k < vehicles_.size(); ++k) {

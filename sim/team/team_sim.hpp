@@ -50,7 +50,8 @@ class TeamSim {
   /// not fit (a grasp frame the vehicle cannot reach at its nominal
   /// posture, a URDF MuJoCo refuses, a bus that is not simulated).
   /// fast_wire: SimOptions::fast_wire for every member's buses.
-  TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, bool fast_wire);
+  TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, bool fast_wire,
+          double object_mass_scale = 1.0);
   ~TeamSim();
   TeamSim(const TeamSim&) = delete;
   TeamSim& operator=(const TeamSim&) = delete;

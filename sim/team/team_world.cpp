@@ -20,7 +20,7 @@ Eigen::Matrix3d yaw(double a) {
 }
 
 TeamSceneSpec team_spec(const team::TeamFile& team,
-                        const std::vector<const vehicle::VehicleConfig*>& vehicles) {
+                        const std::vector<const vehicle::VehicleConfig*>& vehicles, double mass_scale) {
   TeamSceneSpec s;
   s.name = team.name;
   for (const vehicle::VehicleConfig* v : vehicles) {
@@ -30,9 +30,9 @@ TeamSceneSpec team_spec(const team::TeamFile& team,
     m.armature.assign(v->robot.armature_kg_m2.begin(), v->robot.armature_kg_m2.end());
     s.members.push_back(std::move(m));
   }
-  s.object.mass_kg = team.object->mass();
+  s.object.mass_kg = team.object->mass() * mass_scale;
   s.object.com_m = team.object->com();
-  s.object.inertia_com_kg_m2 = team.object->inertia_com();
+  s.object.inertia_com_kg_m2 = team.object->inertia_com() * mass_scale;
   return s;
 }
 
@@ -40,11 +40,14 @@ TeamSceneSpec team_spec(const team::TeamFile& team,
 
 std::unique_ptr<TeamPlant> make_team_world(const team::TeamFile& team,
                                            const std::vector<const vehicle::VehicleConfig*>& vehicles,
-                                           Eigen::Isometry3d& T_W_O) {
+                                           Eigen::Isometry3d& T_W_O, double object_mass_scale) {
+  if (!(object_mass_scale > 0.0 && object_mass_scale <= 10.0))
+    throw schema::ConfigError("object mass scale " + std::to_string(object_mass_scale) +
+                              " (allowed: (0, 10])");
   if (vehicles.empty() || vehicles.size() != team.grasps.size())
     throw schema::ConfigError(team.file + ": grasps: " + std::to_string(team.grasps.size()) + " grasps, " +
                               std::to_string(vehicles.size()) + " vehicles given");
-  auto plant = std::make_unique<TeamPlant>(team_spec(team, vehicles));
+  auto plant = std::make_unique<TeamPlant>(team_spec(team, vehicles, object_mass_scale));
 
   // The tool of each vehicle at its nominal posture, base at the origin.
   std::vector<Eigen::Isometry3d> T_tool0;

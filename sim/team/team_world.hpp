@@ -16,9 +16,12 @@
 namespace tandem::sim {
 
 /// `vehicles` in the team file's grasp order; T_W_O: where the object starts.
+/// `object_mass_scale`: the plant's object is this much heavier (mass and
+/// inertia) than the team file's model, which the controllers keep (the
+/// robustness case of a wrong object model).
 /// @throws schema::ConfigError naming the grasp that does not fit, SceneError for a URDF MuJoCo refuses.
 [[nodiscard]] std::unique_ptr<TeamPlant> make_team_world(
     const team::TeamFile& team, const std::vector<const vehicle::VehicleConfig*>& vehicles,
-    Eigen::Isometry3d& T_W_O);
+    Eigen::Isometry3d& T_W_O, double object_mass_scale = 1.0);
 
 }  // namespace tandem::sim

@@ -61,7 +61,7 @@ endif()
 # --- issue 15: a team carries one object, one tandem-rt per vehicle over its
 # own simulated buses, on the plant clock (deterministic: no host-noise skip).
 if(TARGET tandem-rt AND TARGET tandem-sim)
-  foreach(case basket basket3 refusals juliet_silent)
+  foreach(case basket basket3 heavier refusals juliet_silent)
     add_test(NAME team.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/team_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
     set_tests_properties(team.${case} PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE)

@@ -13,7 +13,8 @@ the simulated buses tandem-rt has none, and it links no LCM).
 Usage: team_test.py SOURCE_DIR BUILD_DIR CASE, CASE = basket | basket3 |
 refusals (a team task that does not fit is refused before anything moves:
 each program exits with its configuration or usage code and names the
-problem) | juliet_silent (one of juliet's drives goes silent mid-carry,
+problem) | heavier (the basket, its object 20 % heavier than its model) |
+juliet_silent (one of juliet's drives goes silent mid-carry,
 with a tandem-side per vehicle: every vehicle reaches its safe state
 within 100 ms of plant time and the object is not thrown).
 """
@@ -26,7 +27,13 @@ import tempfile
 SRC, BUILD, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
 # Issue 15's bounds; base travel: the object moves 3 m (basket) and 1.6 m
 # (basket3), beyond what the arms reach, so the bases must carry it.
-MIN_BASE_TRAVEL_M = {"basket": 2.5, "basket3": 1.2}.get(CASE, 0.0)
+MIN_BASE_TRAVEL_M = {"basket": 2.5, "basket3": 1.2, "heavier": 2.5}.get(CASE, 0.0)
+# heavier: the basket with the plant's object 20 % heavier (mass and
+# inertia) than the model every controller keeps. The 0.8 kg it lacks is
+# carried by the motion loops, and the proportional force loop (K_f = 0.1)
+# rejects only part of what that puts into the squeeze: the tension bound
+# is 3 N there, as in the in-process test (tests/sim/team_carry_test.cpp).
+TENSION_BOUND_N = 3.0 if CASE == "heavier" else 2.0
 failures = []
 
 
@@ -117,9 +124,10 @@ def main():
         return juliet_silent()
     out = tempfile.mkdtemp(prefix=f"tandem-team-{CASE}-")
     suffix = f"_t{os.getpid() % 100000}"
-    team_file = os.path.join(SRC, "config/teams", f"{CASE}.toml")
+    team_file = os.path.join(SRC, "config/teams", "basket.toml" if CASE == "heavier" else f"{CASE}.toml")
+    extra = ["--object-mass-scale", "1.2"] if CASE == "heavier" else []
     r = subprocess.run([os.path.join(SRC, "scripts/run-team"), "--team", team_file, "--build", BUILD, "--out", out,
-                        "--suffix", suffix], cwd=SRC, capture_output=True, text=True)
+                        "--suffix", suffix, *extra], cwd=SRC, capture_output=True, text=True)
     print(r.stdout[-5000:])
     print(r.stderr[-3000:], file=sys.stderr)
     check("every vehicle finished", r.returncode == 0, f"run-team exit {r.returncode}")
@@ -131,9 +139,14 @@ def main():
     check("carry window measured", truth["samples"] > 1000, f"{truth['samples']} samples")
     check("object position RMS <= 5 mm", truth["rms_pos_m"] <= 5e-3, f"{truth['rms_pos_m'] * 1e3:.3f} mm")
     check("object orientation RMS <= 1 deg", truth["rms_ang_deg"] <= 1.0, f"{truth['rms_ang_deg']:.4f} deg")
-    check("worst tension error RMS <= 2 N", truth["rms_tension_err_N"] <= 2.0, f"{truth['rms_tension_err_N']:.3f} N")
+    check(f"worst tension error RMS <= {TENSION_BOUND_N:.0f} N", truth["rms_tension_err_N"] <= TENSION_BOUND_N,
+          f"{truth['rms_tension_err_N']:.3f} N")
+    if CASE == "heavier":
+        check("the plant's object was heavier", abs(truth["object_mass_scale"] - 1.2) < 1e-9,
+              f"scale {truth['object_mass_scale']}")
     for i in truth["internal"]:
-        check(f"internal {i['name']} RMS error <= 2", i["rms_err"] <= 2.0, f"{i['rms_err']:.3f}")
+        bound = TENSION_BOUND_N if i["name"].startswith("t_") else 2.0
+        check(f"internal {i['name']} RMS error <= {bound:.0f}", i["rms_err"] <= bound, f"{i['rms_err']:.3f}")
     # Decentralized within 2x the centralized errors (issue 15), with the
     # floors the in-process test uses (tests/sim/team_carry_test.cpp): 0.5 mm
     # and 0.5 N where the centralized figure is tiny (its tension error is
@@ -143,7 +156,8 @@ def main():
     check("tension within 2x the centralized baseline",
           truth["rms_tension_err_N"] <= max(2 * base["rms_tension_err_N"], 0.5),
           f"{truth['rms_tension_err_N']:.3f} N vs {base['rms_tension_err_N']:.3f} N")
-    check("the baseline meets the bounds too", base["rms_pos_m"] <= 5e-3 and base["rms_tension_err_N"] <= 2.0,
+    check("the baseline meets the bounds too",
+          base["rms_pos_m"] <= 5e-3 and base["rms_tension_err_N"] <= TENSION_BOUND_N,
           f"{base['rms_pos_m'] * 1e3:.3f} mm, {base['rms_tension_err_N']:.3f} N")
     for v, m in truth["members"].items():
         check(f"{v}'s base carried the object", m["base_travel_m"] >= MIN_BASE_TRAVEL_M,
