@@ -23,20 +23,41 @@ void init_sodium() {
   }
 }
 
-// Built in a std::string: GCC 12 mis-reports vector<uint8_t> insert() and
-// indexing here (-Wstringop-overflow, -Wnull-dereference).
-void put_u64(std::string& out, std::uint64_t v) {
+}  // namespace
+
+CanonicalWriter::CanonicalWriter(std::string_view tag) : out_(tag) {
+  out_.push_back('\0');
+}
+
+void CanonicalWriter::u64(std::uint64_t v) {
   for (int i = 0; i < 8; ++i) {
-    out.push_back(static_cast<char>(v >> (8 * i)));
+    out_.push_back(static_cast<char>(v >> (8 * i)));
   }
 }
 
-void put_str(std::string& out, const std::string& s) {
-  put_u64(out, s.size());
-  out.append(s);
+void CanonicalWriter::f64(double v) {
+  u64(std::bit_cast<std::uint64_t>(v));
 }
 
-}  // namespace
+void CanonicalWriter::str(const std::string& s) {
+  u64(s.size());
+  out_.append(s);
+}
+
+std::vector<std::uint8_t> compute_mac(const std::vector<std::uint8_t>& bytes, const GainsKey& key) {
+  init_sodium();
+  std::vector<std::uint8_t> mac(kGainsMacBytes, 0);
+  crypto_auth(mac.data(), bytes.data(), bytes.size(), key.data());
+  return mac;
+}
+
+bool check_mac(const std::vector<std::uint8_t>& bytes, const std::vector<std::uint8_t>& mac,
+               const GainsKey& key) noexcept {
+  if (mac.size() != kGainsMacBytes || sodium_init() < 0) {
+    return false;
+  }
+  return crypto_auth_verify(mac.data(), bytes.data(), bytes.size(), key.data()) == 0;
+}
 
 GainsKey generate_gains_key() {
   init_sodium();
@@ -87,35 +108,27 @@ GainsKey read_gains_key(const std::filesystem::path& path) {
 }
 
 std::vector<std::uint8_t> canonical_bytes(const GainsRequest& req) {
-  std::string out("tandem-gains-v1",
-                  sizeof "tandem-gains-v1");  // with its NUL: the tag cannot run into a field
-  put_u64(out, static_cast<std::uint64_t>(req.stamp_us));
-  put_u64(out, static_cast<std::uint64_t>(req.seq));
-  put_str(out, req.vehicle);
-  out.push_back(static_cast<char>(req.op));
-  put_u64(out, req.names.size());
+  CanonicalWriter w("tandem-gains-v1");
+  w.u64(static_cast<std::uint64_t>(req.stamp_us));
+  w.u64(static_cast<std::uint64_t>(req.seq));
+  w.str(req.vehicle);
+  w.byte(static_cast<std::uint8_t>(req.op));
+  w.u64(req.names.size());
   for (std::size_t i = 0; i < req.names.size(); ++i) {
-    put_str(out, req.names[i]);
-    put_u64(out, i < req.values.size() ? std::bit_cast<std::uint64_t>(req.values[i]) : 0);
+    w.str(req.names[i]);
+    w.u64(i < req.values.size() ? std::bit_cast<std::uint64_t>(req.values[i]) : 0);
   }
-  put_u64(out, req.values.size());
-  return {out.begin(), out.end()};
+  w.u64(req.values.size());
+  return w.bytes();
 }
 
 void sign_request(GainsRequest& req, const GainsKey& key) {
-  init_sodium();
-  const std::vector<std::uint8_t> bytes = canonical_bytes(req);
-  req.mac.assign(kGainsMacBytes, 0);
-  crypto_auth(req.mac.data(), bytes.data(), bytes.size(), key.data());
+  req.mac = compute_mac(canonical_bytes(req), key);
 }
 
 bool verify_request(const GainsRequest& req, const GainsKey& key) noexcept {
-  if (req.mac.size() != kGainsMacBytes || sodium_init() < 0) {
-    return false;
-  }
   try {
-    const std::vector<std::uint8_t> bytes = canonical_bytes(req);
-    return crypto_auth_verify(req.mac.data(), bytes.data(), bytes.size(), key.data()) == 0;
+    return check_mac(canonical_bytes(req), req.mac, key);
   } catch (...) {  // allocation failure: refuse rather than accept
     return false;
   }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gains/request.hpp"
@@ -30,6 +31,29 @@ void write_gains_key(const std::filesystem::path& path, const GainsKey& key);
 /// group or others, and anything but exactly 64 hex digits.
 /// @throws ConfigError naming the path and the problem.
 [[nodiscard]] GainsKey read_gains_key(const std::filesystem::path& path);
+
+/// Deterministic bytes for a MAC: a domain tag (with its NUL, so it cannot
+/// run into a field), then fields, strings length-prefixed, integers and
+/// IEEE 754 bits little endian. One per message kind (gains, team task).
+class CanonicalWriter {
+ public:
+  explicit CanonicalWriter(std::string_view tag);
+  void u64(std::uint64_t v);
+  void f64(double v);
+  void str(const std::string& s);
+  void byte(std::uint8_t b) { out_.push_back(static_cast<char>(b)); }
+  [[nodiscard]] std::vector<std::uint8_t> bytes() const { return {out_.begin(), out_.end()}; }
+
+ private:
+  std::string out_;  // GCC 12 mis-reports vector<uint8_t> insert() here (-Wstringop-overflow)
+};
+
+/// crypto_auth of `bytes` with `key` (kGainsMacBytes).
+[[nodiscard]] std::vector<std::uint8_t> compute_mac(const std::vector<std::uint8_t>& bytes,
+                                                    const GainsKey& key);
+/// True if `mac` has the right length and matches `bytes` (constant time).
+[[nodiscard]] bool check_mac(const std::vector<std::uint8_t>& bytes, const std::vector<std::uint8_t>& mac,
+                             const GainsKey& key) noexcept;
 
 /// Deterministic bytes the MAC covers: a domain tag, stamp, seq, vehicle, op
 /// and every name=value (IEEE 754 bits, little endian), all length-prefixed.

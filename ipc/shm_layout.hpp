@@ -149,10 +149,27 @@ struct GainsMessage {
 };
 static_assert(std::is_trivially_copyable_v<GainsMessage>);
 
+/// A team file's text in one message (tandem-side -> tandem-rt's main thread).
+inline constexpr std::size_t kTeamTomlCapacity = 16384;
+
+/// A team task tandem-side validated (issue 15): the team file's text, which
+/// tandem-rt's main thread parses again and hands to the RT thread between
+/// cycles. op: 1 run, 2 stop. Not read by the RT thread itself.
+struct TeamMessage {
+  std::uint64_t request_seq = 0;
+  std::int32_t op = 0;
+  std::int32_t grasp = -1;
+  double start_clock_s = 0.0;  ///< the common start on the team clock, s
+  std::uint32_t toml_len = 0;
+  std::array<char, kTeamTomlCapacity> toml{};
+};
+static_assert(std::is_trivially_copyable_v<TeamMessage>);
+
 /// Why tandem-side asks the loop to stop (GainsRegion::stop_request).
 enum StopRequest : std::uint32_t {
   kStopNone = 0,
-  kStopTeamFault = 1,  ///< a vehicle of this one's team raised a fault (its TANDEM_<V>_FAULT)
+  kStopTeamFault = 1,    ///< a vehicle of this one's team raised a fault (its TANDEM_<V>_FAULT)
+  kStopTeamCommand = 2,  ///< tandem-team stop
 };
 
 struct GainsRegion {
@@ -160,12 +177,14 @@ struct GainsRegion {
   /// Side -> RT: a StopRequest, read once per cycle by the RT thread
   /// (kFaultTeamStop, the safe state). Written once; never cleared.
   std::atomic<std::uint32_t> stop_request{kStopNone};
+  /// Side -> tandem-rt's main thread (never the RT thread): a team task.
+  rt::SeqlockMailbox<TeamMessage> team;
 };
 
 // 3: gains_applied; 4: any joint count (n_joints, kMaxJoints arrays)
 inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 4, sizeof(TelemetryRegion)};
-// 2: coop_kf removed; 3: stop_request
-inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 3, sizeof(GainsRegion)};
+// 2: coop_kf removed; 3: stop_request; 4: team
+inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 4, sizeof(GainsRegion)};
 
 [[nodiscard]] inline std::string telemetry_shm_name(const std::string& vehicle) {
   return std::string("/tandem-").append(vehicle).append("-telemetry");

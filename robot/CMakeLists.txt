@@ -8,7 +8,7 @@
 #                      counters, so it links tandem::rt_guard, which only
 #                      tandem-rt and the loop's own test may link
 tandem_library(robot
-  SOURCES can_robot_bus.cpp wbc_controller.cpp team_task.cpp task_report.cpp
+  SOURCES can_robot_bus.cpp wbc_controller.cpp team_task.cpp team_inbox.cpp task_report.cpp
   DEPS tandem::ipc tandem::vehicle tandem::scene tandem::team tandem::cooperation tandem::drivers tandem::rt
        tandem::control
        tandem::dynamics_urdf nlohmann_json::nlohmann_json)

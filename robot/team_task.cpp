@@ -9,7 +9,7 @@
 namespace tandem::robot {
 
 TeamTask::TeamTask(const team::TeamFile& team, const std::string& vehicle)
-    : team_(team), grasp_(team.grasp_of(vehicle)) {
+    : team_(team), grasp_(team.grasp_of(vehicle)), start_s_(team.start_delay_s) {
   if (grasp_ < 0) {
     std::string names;
     for (const team::TeamGrasp& g : team.grasps) names += (names.empty() ? "" : ", ") + g.vehicle;
@@ -35,7 +35,7 @@ bool TeamTask::start(const cooperation::Mat3& R_W_G, const cooperation::Vec3& p_
 }
 
 void TeamTask::target(double clock_s, cooperation::TeamTarget& out) const noexcept {
-  team::team_target(trajectory_, team_, std::max(0.0, clock_s - team_.start_delay_s), out);
+  team::team_target(trajectory_, team_, std::max(0.0, clock_s - start_s_), out);
 }
 
 }  // namespace tandem::robot

@@ -34,9 +34,21 @@ class TeamTask {
   /// The team target at `clock_s` on the team clock: the start pose at rest
   /// until start_delay_s, then the object's motion. RT-safe.
   void target(double clock_s, cooperation::TeamTarget& out) const noexcept;
+  /// The common start on the team clock (default: the file's start_delay_s,
+  /// counted from the plant clock's zero; tandem-team sends one). Before the RT thread adopts it.
+  void set_start_s(double start_s) noexcept { start_s_ = start_s; }
+  /// Every vehicle switches from the task it had (the hold) to the grasp
+  /// law, and takes the object's start pose from its grasp, in the same
+  /// cycle: this long before the common start on the team clock (at once if
+  /// that is past), so their start poses agree and the squeeze settles at
+  /// rest before the motion.
+  static constexpr double kSwitchLead_s = 1.0;
+  [[nodiscard]] double switch_s() const noexcept {
+    return start_s_ > kSwitchLead_s ? start_s_ - kSwitchLead_s : 0.0;
+  }
   /// Team clock time at which the object's motion starts, and ends.
-  [[nodiscard]] double start_s() const noexcept { return team_.start_delay_s; }
-  [[nodiscard]] double end_s() const noexcept { return team_.start_delay_s + trajectory_.duration_s(); }
+  [[nodiscard]] double start_s() const noexcept { return start_s_; }
+  [[nodiscard]] double end_s() const noexcept { return start_s_ + trajectory_.duration_s(); }
 
  private:
   team::TeamFile team_;
@@ -44,6 +56,7 @@ class TeamTask {
   std::optional<cooperation::GraspLaw> law_;
   control::Trajectory trajectory_{control::Pose{}};
   bool started_ = false;
+  double start_s_ = 0.0;
 };
 
 }  // namespace tandem::robot

@@ -114,7 +114,8 @@ WbcController::WbcController(const vehicle::VehicleConfig& vehicle,
 WbcController::WbcController(const vehicle::VehicleConfig& vehicle, const team::TeamFile& team,
                              const std::string& member)
     : WbcController(vehicle, std::nullopt) {
-  team_.emplace(team, member);
+  team_ = &file_team_.emplace(team, member);
+  awaits_team_ = true;  // the hold before the switch is never "done" itself
   // The grasp's force loop needs the wrist sensor all along.
   if (vehicle.robot.sensor_frame.empty())
     throw schema::ConfigError(vehicle.file +
@@ -163,12 +164,32 @@ std::uint32_t WbcController::prepare(const RobotState& s) noexcept {
   return 0;
 }
 
+bool WbcController::offer_team(TeamTask* task) noexcept {
+  if (team_ != nullptr) return false;
+  TeamTask* none = nullptr;
+  return offered_.compare_exchange_strong(none, task, std::memory_order_acq_rel);
+}
+
 Command WbcController::update(const RobotState& s, double dt_s) noexcept {
   Command cmd;
+  // A team task handed over between cycles: from this cycle on the law is
+  // the grasp law (the hold task or scene before it ends here).
+  if (team_ == nullptr) {
+    if (TeamTask* t = offered_.exchange(nullptr, std::memory_order_acq_rel); t != nullptr) {
+      team_ = t;
+      team_started_ = false;
+      team_target_.w_int_d = t->team().w_int_d;
+      if (force_on_) {
+        wbc_->clear_force_task();
+        force_on_ = false;
+      }
+    }
+  }
   const bool prepared = prepared_;
   prepared_ = false;
   if (!s.ready) return cmd;  // drives not up (or fault): no torque, the task clock stands still
-  if (team_) return update_team(s, prepared);
+  // The team's grasp law from its switch time on, the same cycle in every vehicle.
+  if (team_ != nullptr && (team_started_ || s.clock_s >= team_->switch_s())) return update_team(s, prepared);
   const Eigen::Map<const Eigen::VectorXd> q(s.q_rad.data(), static_cast<Eigen::Index>(model_.n));
   if (!started_) {
     dynamics::Workspace& ws = *ws_start_;
@@ -217,7 +238,7 @@ std::uint32_t WbcController::team_sense(const RobotState& s, bool prepared,
                                         cooperation::GraspInput& in) noexcept {
   const auto n = static_cast<Eigen::Index>(model_.n);
   const Eigen::Map<const Eigen::VectorXd> q(s.q_rad.data(), n);
-  if (!started_) {
+  if (!team_started_) {
     // Joining after the common start would mean a different object motion
     // from the others': refused (this vehicle goes to its safe state).
     if (s.clock_s > team_->start_s()) return shm::kFaultTeam;
@@ -226,6 +247,7 @@ std::uint32_t WbcController::team_sense(const RobotState& s, bool prepared,
       return shm::kFaultDynamics;
     const dynamics::Transform T = dynamics::frame_pose(ws, config_.ee);
     if (!team_->start(T.R, T.p)) return shm::kFaultTeam;
+    team_started_ = true;
     started_ = true;
     base_x_ = q(0);
     base_y_ = q(1);
@@ -325,7 +347,7 @@ void WbcController::measure(const control::TaskStep& step, const control::RobotS
   TaskMetrics& m = metrics_;
   ++m.cycles;
   m.task_time_s = t_s_;
-  m.done = step.phase == control::TaskPhase::kDone;
+  m.done = !awaits_team_ && step.phase == control::TaskPhase::kDone;
   if (m.done) done_.store(true, std::memory_order_release);
   m.final_pos_err_m = out.pose_error.tail<3>().norm();
   m.final_speed_m_s = out.xdot.tail<3>().norm();

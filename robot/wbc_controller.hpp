@@ -79,7 +79,15 @@ class WbcController final : public Controller {
   [[nodiscard]] bool task_done() const noexcept { return done_.load(std::memory_order_acquire); }
   [[nodiscard]] bool done() const noexcept override { return metrics_.done; }
   [[nodiscard]] const control::TaskPlan* plan() const noexcept { return plan_ ? &*plan_ : nullptr; }
-  [[nodiscard]] const TeamTask* team() const noexcept { return team_ ? &*team_ : nullptr; }
+  [[nodiscard]] const TeamTask* team() const noexcept { return team_; }
+  /// Any thread (tandem-rt's main thread, from a team task tandem-side
+  /// validated): the RT thread adopts `task` at the start of its next cycle
+  /// if no team task runs yet, and anchors it at its grasp in the next ready
+  /// cycle. `task` must outlive the controller. False: one is already offered or running.
+  bool offer_team(TeamTask* task) noexcept;
+  /// Before the thread starts: the hold task only waits for a team task, so
+  /// it is never "done" itself (tandem-rt --clock plant without --scene/--team).
+  void await_team() noexcept { awaits_team_ = true; }
 
   // A team cycle in two halves, for the centralized baseline (THEORY.md
   // 7.5), where one controller that sees every vehicle computes all the
@@ -111,7 +119,11 @@ class WbcController final : public Controller {
   control::ControllerConfig config_;
   std::optional<control::WholeBodyController> wbc_;
   std::optional<control::TaskPlan> plan_;
-  std::optional<TeamTask> team_;
+  std::optional<TeamTask> file_team_;  ///< --team: the team file read at start
+  TeamTask* team_ = nullptr;           ///< the team task running (file_team_ or one offered)
+  std::atomic<TeamTask*> offered_{nullptr};
+  bool team_started_ = false;  ///< the team task's motion is anchored at this vehicle's grasp
+  bool awaits_team_ = false;
   cooperation::TeamTarget team_target_;
   cooperation::GraspInput grasp_in_;
   cooperation::GraspCommand grasp_cmd_;

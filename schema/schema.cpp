@@ -342,6 +342,16 @@ std::shared_ptr<toml::table> parse_file(const Context& ctx) {
   }
 }
 
+std::shared_ptr<toml::table> parse_text(const Context& ctx, std::string_view text) {
+  try {
+    return std::make_shared<toml::table>(toml::parse(text, ctx.file));
+  } catch (const toml::parse_error& e) {
+    ctx.issues->add(ctx.file, static_cast<std::size_t>(e.source().begin.line), "",
+                    std::string("syntax error: ").append(e.description()));
+    return nullptr;
+  }
+}
+
 std::string markdown_table(std::string_view prefix, std::span<const FieldSpec> fields) {
   std::string s =
       "| field | type | unit | default | allowed | live | description |\n|---|---|---|---|---|---|---|\n";

@@ -133,6 +133,9 @@ void check_table(const toml::table* table, std::string_view prefix, std::span<co
 /// Parses a TOML file (its nodes' source path is `ctx.file`). A syntax error
 /// becomes one issue with its line and returns null; a missing/unreadable
 /// file likewise. Mutable, so that a loader can merge documents.
+/// The same for text held in memory (a file received over the network):
+/// `ctx.file` names it in the messages.
+[[nodiscard]] std::shared_ptr<toml::table> parse_text(const Context& ctx, std::string_view text);
 [[nodiscard]] std::shared_ptr<toml::table> parse_file(const Context& ctx);
 
 /// Markdown table of `fields` (key, type, unit, default, allowed, live, description),

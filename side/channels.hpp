@@ -12,8 +12,6 @@ inline constexpr std::string_view kDefaultLcmUrl = "udpm://239.255.76.67:7667?tt
 /// channel("romeo", "STATE") == "TANDEM_ROMEO_STATE".
 [[nodiscard]] std::string channel(std::string_view vehicle, std::string_view suffix);
 
-inline constexpr std::string_view kTeamTaskChannel = "TANDEM_TEAM_TASK";
-
 /// Where tandem-gains keygen puts a vehicle's key and where tandem-gains and
 /// tandem-side look for it without --key / --gains-key:
 /// $HOME/.config/tandem/keys/<vehicle>.key.

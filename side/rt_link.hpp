@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "gains/table.hpp"
+#include "ipc/shm_layout.hpp"
 #include "tandem/lcmt_state.hpp"
 #include "tandem/lcmt_timing.hpp"
 
@@ -47,6 +48,10 @@ class RtLink {
   /// Asks the RT thread to stop (shm::StopRequest): it goes to the safe
   /// state in its next cycle, fault bit team-stop.
   virtual void request_stop(std::uint32_t reason) = 0;
+
+  /// Hands a validated team task to tandem-rt (its main thread parses it
+  /// again and gives it to the RT thread between cycles); returns its version.
+  [[nodiscard]] virtual std::int64_t write_team(const shm::TeamMessage& message) = 0;
 };
 
 }  // namespace tandem::side

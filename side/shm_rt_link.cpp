@@ -143,6 +143,11 @@ std::uint32_t ShmRtLink::current_faults() {
   return tele_->status.fault_bits.load(std::memory_order_relaxed);
 }
 
+std::int64_t ShmRtLink::write_team(const shm::TeamMessage& message) {
+  gains_->team.write(message);
+  return static_cast<std::int64_t>(gains_->team.version());
+}
+
 void ShmRtLink::request_stop(std::uint32_t reason) {
   gains_->stop_request.store(reason, std::memory_order_release);
 }

@@ -28,6 +28,7 @@ class ShmRtLink final : public RtLink {
   bool rt_alive() override;
   std::uint32_t current_faults() override;
   void request_stop(std::uint32_t reason) override;
+  std::int64_t write_team(const shm::TeamMessage& message) override;
 
  private:
   rt::ShmRegion tele_shm_;

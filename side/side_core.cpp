@@ -10,10 +10,12 @@
 #include "ipc/shm_layout.hpp"
 #include "side/channels.hpp"
 #include "tandem/lcmt_fault.hpp"
+#include "tandem/lcmt_team_ack.hpp"
 
 namespace tandem::side {
 
-SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGate gate)
+SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGate gate,
+                   std::optional<TeamGate> team)
     : config_(std::move(config)),
       rt_(rt),
       lcm_(lcm),
@@ -21,7 +23,9 @@ SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGat
       ch_state_(channel(config_.vehicle, "STATE")),
       ch_timing_(channel(config_.vehicle, "TIMING")),
       ch_fault_(channel(config_.vehicle, "FAULT")),
-      ch_ack_(channel(config_.vehicle, "GAINS_ACK")) {
+      ch_ack_(channel(config_.vehicle, "GAINS_ACK")),
+      team_gate_(std::move(team)),
+      ch_team_ack_(channel(config_.vehicle, "TEAM_ACK")) {
   running_ = rt_.running_gains(running_version_);
   seen_version_ = running_version_;
 }
@@ -102,6 +106,51 @@ void SideCore::on_gains(const void* data, std::size_t size, std::int64_t now_us,
   running_version_ = rt_.write_gains(running_);
   ack.gains_version = running_version_;
   pending_.push_back(PendingAck{std::move(ack), running_version_, mono_us + config_.ack_timeout_us});
+}
+
+void SideCore::on_team(const void* data, std::size_t size, std::int64_t now_us) {
+  tandem::lcmt_team_ack ack{};
+  ack.vehicle = config_.vehicle;
+  ack.cycle_received = rt_.current_cycle();
+  ack.grasp = -1;
+  if (!team_gate_) {
+    ack.reason = "no_team";
+    ack.detail = "this tandem-side takes no team tasks (no key)";
+  } else {
+    const TeamVerdict v = team_gate_->check(data, size, now_us);
+    ack.seq = v.seq;
+    ack.reason = v.reason;
+    ack.detail = v.detail;
+    ack.grasp = v.grasp;
+    if (v.ok() && v.op == TeamOp::kStop) {
+      rt_.request_stop(shm::kStopTeamCommand);
+      ack.accepted = true;
+      ack.detail = "stop requested";
+    } else if (v.ok() && !rt_.rt_alive()) {
+      ack.reason = "no_rt";
+      ack.detail = "tandem-rt is not running; nothing handed over";
+    } else if (v.ok()) {
+      shm::TeamMessage m;
+      m.request_seq = static_cast<std::uint64_t>(v.seq);
+      m.op = static_cast<std::int32_t>(TeamOp::kRun);
+      m.grasp = v.grasp;
+      m.start_clock_s = v.start_clock_s;
+      m.toml_len = static_cast<std::uint32_t>(v.toml.size());
+      std::copy(v.toml.begin(), v.toml.end(), m.toml.begin());
+      (void)rt_.write_team(m);
+      ack.accepted = true;
+      ack.detail = "team " + v.team->name + " validated (grasp " + std::to_string(v.grasp) +
+                   ") and handed to tandem-rt; start at " + std::to_string(v.start_clock_s) +
+                   " s on the team clock";
+    }
+  }
+  if (ack.accepted) {
+    ++counters_.team_accepted;
+  } else {
+    ++counters_.team_rejected;
+  }
+  ack.stamp_us = now_us;
+  if (lcm_.publish(ch_team_ack_, &ack) != 0) ++counters_.lcm_errors;
 }
 
 void SideCore::count_verdict(gains::GainsReason r) {

@@ -9,11 +9,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gains/gate.hpp"
 #include "side/rt_link.hpp"
+#include "side/team_gate.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
 #include "tandem/lcmt_state.hpp"
 #include "tandem/lcmt_timing.hpp"
@@ -45,11 +47,15 @@ struct SideCounters {
   std::int64_t gains_auth_failed = 0;
   std::int64_t faults_published = 0;
   std::int64_t team_stops = 0;  ///< stops requested because a team peer faulted
+  std::int64_t team_accepted = 0;
+  std::int64_t team_rejected = 0;
 };
 
 class SideCore {
  public:
-  SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGate gate);
+  /// `team`: the gate for team task requests (none: every request is refused as no_team).
+  SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGate gate,
+           std::optional<TeamGate> team = std::nullopt);
 
   /// Drains every waiting sample, publishes, resolves pending acks and sends
   /// TIMING when due. `now_us` is CLOCK_REALTIME, `mono_us` CLOCK_MONOTONIC.
@@ -62,6 +68,11 @@ class SideCore {
   /// a peer in config.team_peers asks tandem-rt to stop (once). Anything
   /// else (another vehicle, bytes that are not an lcmt_fault) is ignored.
   void on_peer_fault(const void* data, std::size_t size);
+
+  /// One received payload on TANDEM_<VEHICLE>_TEAM (tandem-team): checked by
+  /// the team gate; a valid run is handed to tandem-rt, a valid stop stops
+  /// it; every request is answered on TANDEM_<VEHICLE>_TEAM_ACK.
+  void on_team(const void* data, std::size_t size, std::int64_t now_us);
   /// The peer whose fault stopped this vehicle, and what it said ("" if none).
   [[nodiscard]] const std::string& team_stop_cause() const noexcept { return team_stop_cause_; }
 
@@ -99,6 +110,8 @@ class SideCore {
   float cpu_percent_ = 0.0F;
   std::deque<PendingAck> pending_;
   std::string team_stop_cause_;
+  std::optional<TeamGate> team_gate_;
+  std::string ch_team_ack_;
   SideCounters counters_;
   // One sample object for every pop: its joint vectors keep their capacity,
   // so draining 1000 samples a second allocates nothing after the first.

@@ -213,10 +213,13 @@ int TeamFile::grasp_of(const std::string& vehicle) const noexcept {
   return -1;
 }
 
-TeamFile load_team(const std::string& path, std::span<const std::string> known_vehicles) {
+namespace {
+TeamFile load_team_from(const std::string& path, const std::string_view* text,
+                        std::span<const std::string> known_vehicles) {
   schema::ConfigIssues issues;
   const schema::Context ctx{path, &issues};
-  std::shared_ptr<const toml::table> doc = schema::parse_file(ctx);
+  std::shared_ptr<const toml::table> doc =
+      text != nullptr ? schema::parse_text(ctx, *text) : schema::parse_file(ctx);
   issues.throw_if_any();
   const toml::table& root = *doc;
 
@@ -350,6 +353,17 @@ TeamFile load_team(const std::string& path, std::span<const std::string> known_v
     t.segments.push_back(s);
   }
   return t;
+}
+
+}  // namespace
+
+TeamFile load_team(const std::string& path, std::span<const std::string> known_vehicles) {
+  return load_team_from(path, nullptr, known_vehicles);
+}
+
+TeamFile load_team_text(const std::string& name, std::string_view text,
+                        std::span<const std::string> known_vehicles) {
+  return load_team_from(name, &text, known_vehicles);
 }
 
 namespace team_schema {

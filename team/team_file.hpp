@@ -15,6 +15,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cooperation/grasp_law.hpp"
@@ -65,6 +66,10 @@ struct TeamFile {
 /// team may use (empty: any name is accepted here; the vehicles' own
 /// acceptance decides). @throws schema::ConfigError listing every problem.
 [[nodiscard]] TeamFile load_team(const std::string& path, std::span<const std::string> known_vehicles = {});
+/// The same for a team file's text received whole (tandem-team's message):
+/// `name` stands for the file in every message.
+[[nodiscard]] TeamFile load_team_text(const std::string& name, std::string_view text,
+                                      std::span<const std::string> known_vehicles = {});
 
 namespace team_schema {
 /// The field tables as Markdown (docs/teams.md).

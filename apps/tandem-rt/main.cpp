@@ -19,6 +19,7 @@
 #include "robot/control_loop.hpp"
 #include "robot/robot_io.hpp"
 #include "robot/task_report.hpp"
+#include "robot/team_inbox.hpp"
 #include "robot/wbc_controller.hpp"
 #include "rt/guard.hpp"
 #include "rt/periodic_clock.hpp"
@@ -63,14 +64,20 @@ rt::RtSetup rt_setup(const vehicle::RtSettings& s) {
 }
 
 /// Waits for SIGINT/SIGTERM (blocked in every thread), the duration, or the
-/// loop ending on its own; returns the signal number or 0.
-int wait_for_end(const robot::ControlLoop& loop, double seconds, const robot::WbcController* done_when) {
+/// loop ending on its own; returns the signal number or 0. Meanwhile hands
+/// any team task tandem-side validated to the controller (`inbox`).
+int wait_for_end(const robot::ControlLoop& loop, double seconds, const robot::WbcController* done_when,
+                 robot::TeamInbox* inbox, robot::WbcController* wbc) {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
   const std::int64_t end_ns = seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
   while (!loop.finished()) {
+    if (inbox != nullptr && wbc != nullptr) {
+      const std::string line = inbox->poll(*wbc);
+      if (!line.empty()) std::cout << "tandem-rt: " << line << "\n" << std::flush;
+    }
     if (end_ns != 0 && rt::monotonic_ns() >= end_ns) return 0;
     if (done_when != nullptr && done_when->task_done()) return 0;
     const timespec poll{0, 50'000'000};
@@ -173,6 +180,7 @@ int run(const Options& opt) {
       auto w = team ? std::make_unique<robot::WbcController>(vehicle, *team, member)
                     : std::make_unique<robot::WbcController>(vehicle, scene);
       wbc = w.get();
+      if (!team && !scene && opt.clock == "plant") wbc->await_team();  // holds until tandem-team's task
       controller = std::move(w);
       auto c = std::make_unique<robot::CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
       can = c.get();
@@ -224,7 +232,12 @@ int run(const Options& opt) {
     return rt_exit::kRights;
   }
   std::cout << "tandem-rt " << vehicle.name << ": " << facts.rights.summary() << "\n" << std::flush;
-  const int sig = wait_for_end(loop, seconds, opt.exit_when_done ? wbc : nullptr);
+  // A team task over LCM (tandem-team -> tandem-side -> here) when none was
+  // given, on the plant clock (the team clock in simulation).
+  std::optional<robot::TeamInbox> inbox;
+  if (wbc != nullptr && !team && !scene && opt.clock == "plant") inbox.emplace(*gains, member);
+  const int sig =
+      wait_for_end(loop, seconds, opt.exit_when_done ? wbc : nullptr, inbox ? &*inbox : nullptr, wbc);
   if (sig != 0) std::cout << "tandem-rt: " << ::strsignal(sig) << ": driving to the safe state\n";
   loop.request_stop();
   thread.join();

@@ -55,6 +55,9 @@ struct GainsHandler {
   void on_peer_fault(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     core->on_peer_fault(rbuf->data, rbuf->data_size);
   }
+  void on_team(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    core->on_team(rbuf->data, rbuf->data_size, side::realtime_us());
+  }
 };
 
 }  // namespace
@@ -96,6 +99,7 @@ int main(int argc, char** argv) {
 
   try {
     vehicle::VehicleConfig vehicle = vehicle::load_vehicle(vehicle_file);
+    const std::string member = vehicle.name;  // the name a team file knows it by
     if (!name.empty()) vehicle::set_instance_name(vehicle, name);
     side::SideConfig cfg;
     cfg.vehicle = vehicle.name;
@@ -135,10 +139,20 @@ int main(int argc, char** argv) {
     // One pass per tandem-rt lifetime: when it goes away, wait for the next.
     while (!g_stop.load() && !out_of_time(side::monotonic_us())) {
       std::unique_ptr<side::RtLink> rt = side::attach_rt(vehicle.name, vehicle.gains, attach_wait_s);
-      side::SideCore core(cfg, *rt, lcm, gains::GainsGate(gc, gains::SequenceStore(seq_file)));
+      // Team tasks (tandem-team) are authenticated with the same key, their
+      // sequence numbers kept apart.
+      side::TeamGateConfig tc;
+      tc.vehicle = vehicle.name;
+      tc.member = member;
+      tc.key = gc.key;
+      tc.allow_unsigned = allow_unsigned;
+      side::SideCore core(cfg, *rt, lcm, gains::GainsGate(gc, gains::SequenceStore(seq_file)),
+                          side::TeamGate(tc, gains::SequenceStore(seq_file + ".team")));
       GainsHandler handler{&core};
       lcm::Subscription* sub =
           lcm.subscribe(side::channel(vehicle.name, "GAINS"), &GainsHandler::on, &handler);
+      lcm::Subscription* team_sub =
+          lcm.subscribe(side::channel(vehicle.name, "TEAM"), &GainsHandler::on_team, &handler);
       std::vector<lcm::Subscription*> peer_subs;
       for (const std::string& peer : team_peers)
         peer_subs.push_back(
@@ -172,6 +186,7 @@ int main(int argc, char** argv) {
       }
       core.step(side::realtime_us(), side::monotonic_us());  // what is left in the ring
       lcm.unsubscribe(sub);
+      lcm.unsubscribe(team_sub);
       for (lcm::Subscription* p : peer_subs) lcm.unsubscribe(p);
       if (!core.team_stop_cause().empty())
         std::fprintf(stderr, "tandem-side: %s: stopped with the team: %s\n", vehicle.name.c_str(),

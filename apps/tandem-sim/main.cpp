@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
          "model, which the controllers keep (robustness)")
       ->check(CLI::Range(0.1, 10.0))
       ->capture_default_str();
+  app.add_option("--team-start-file", team.start_file,
+                 "with --team, when tandem-team sends the task: read its common start (s on the team clock) "
+                 "from this file once it appears, for the ground truth's reference");
   std::string wire = "fast";
   app.add_option(
          "--wire", wire,

@@ -52,6 +52,7 @@ nlohmann::json report_json(const sim::TeamReport& r, const std::vector<std::stri
                    {"max_object_speed_m_s", r.max_object_speed_m_s},
                    {"max_object_rate_rad_s", r.max_object_rate_rad_s},
                    {"end_pos_err_m", r.end_pos_err_m},
+                   {"start_clock_s", r.start_clock_s},
                    {"max_grasp_force_after_stop_N", r.max_grasp_force_after_stop_N},
                    {"max_object_speed_after_stop_m_s", r.max_object_speed_after_stop_m_s},
                    {"object_travel_after_stop_m", r.object_travel_after_stop_m},
@@ -185,6 +186,7 @@ int run_team(const TeamRunOptions& opt, const volatile bool& stop) {
       return ip.faulted ? 1 : 0;
     }
     sim::TeamSim sim(team, std::move(vehicles), opt.fast_wire, opt.object_mass_scale);
+    if (!opt.start_file.empty()) sim.watch_start_file(opt.start_file);
     std::printf("tandem-sim team %s: %zu vehicles in one world, lock-step clock, %s wire\n",
                 team.name.c_str(), sim.members(), opt.fast_wire ? "fast" : "wall-time");
     std::fflush(stdout);

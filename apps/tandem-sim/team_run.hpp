@@ -18,7 +18,9 @@ struct TeamRunOptions {
   /// "": the vehicles behind their buses (one tandem-rt each); "decentralized"
   /// or "centralized": the whole team in this process (sim::run_in_process).
   std::string in_process;
-  double object_mass_scale = 1.0;  ///< the plant's object against the team file's model
+  double object_mass_scale = 1.0;
+  std::string start_file;  ///< the common start, when tandem-team sends the task  ///< the plant's object
+                           ///< against the team file's model
 };
 
 /// Runs until SIGINT/SIGTERM or idle; returns the exit code (0 ok, 2 usage, 3 configuration).

@@ -2,7 +2,9 @@
 
 #include "sim/team/team_world.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 
 #include "schema/config_error.hpp"
 
@@ -99,7 +101,21 @@ bool TeamSim::serve(std::int64_t now_ns) {
 
 TeamReport TeamSim::run(const volatile bool& stop, double idle_timeout_s) {
   serve_until(
-      stop, idle_timeout_s, truth_->report().gaps, [this](std::int64_t now) { return serve(now); },
+      stop, idle_timeout_s, truth_->report().gaps,
+      [this](std::int64_t now) {
+        if (!start_file_.empty() && now >= next_start_check_ns_) {
+          next_start_check_ns_ = now + 50'000'000;  // 20 Hz: the start is seconds ahead
+          std::ifstream f(start_file_);
+          double start = 0.0;
+          if (f >> start && std::isfinite(start) && start >= 0.0) {
+            truth_->set_start(start);
+            std::fprintf(stderr, "tandem-sim team: the common start is %.3f s (from %s)\n", start,
+                         start_file_.c_str());
+            start_file_.clear();
+          }
+        }
+        return serve(now);
+      },
       [this] { return truth_->report().sim_time_s; });
   return report();
 }

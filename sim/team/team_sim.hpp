@@ -61,6 +61,11 @@ class TeamSim {
   /// Serves until `stop` or idle_timeout_s without a SYNC round (once one was seen).
   TeamReport run(const volatile bool& stop, double idle_timeout_s);
   [[nodiscard]] TeamReport report() const;
+  /// The team task is sent over LCM (tandem-team), so this process does not
+  /// know its common start: run() reads it from `path` once the file appears
+  /// (one number, seconds on the team clock; scripts/run-team writes it
+  /// from tandem-team's answer) and starts the ground truth's reference there.
+  void watch_start_file(std::string path) { start_file_ = std::move(path); }
   [[nodiscard]] TeamPlant& plant() noexcept { return *plant_; }
   [[nodiscard]] std::size_t members() const noexcept { return vehicles_.size(); }
 
@@ -72,6 +77,8 @@ class TeamSim {
   std::vector<std::unique_ptr<SimVehicle>> sims_;
   double period_s_ = 1e-3;
   std::optional<TeamTruth> truth_;
+  std::string start_file_;
+  std::int64_t next_start_check_ns_ = 0;
   /// A member whose SYNC rounds stopped (its controller ended) for this long
   /// of wall time, while another member waits, no longer paces the world:
   /// its drives drop out (brakes) and the others go on.

@@ -25,7 +25,7 @@ double TeamReport::rms_int_err(std::size_t k) const noexcept {
 }
 
 TeamTruth::TeamTruth(const team::TeamFile& team, TeamPlant& plant, const Eigen::Vector3d& object_start_m)
-    : team_(team), plant_(plant) {
+    : team_(team), plant_(plant), start_s_(team.start_delay_s) {
   report_.object_start_m = object_start_m;
   for (int k = 0; k < team.linkage->internal_size(); ++k)
     report_.internal_names.emplace_back(team.linkage->internal_name(k));
@@ -34,15 +34,22 @@ TeamTruth::TeamTruth(const team::TeamFile& team, TeamPlant& plant, const Eigen::
   report_.bases.resize(static_cast<std::size_t>(plant.members()));
 }
 
+void TeamTruth::set_start(double start_clock_s) noexcept {
+  start_s_ = start_clock_s;
+  trajectory_.reset();
+}
+
 void TeamTruth::measure(double sim_time_s, bool all_up, std::size_t enabled, std::size_t drives) {
   TeamReport& r = report_;
   ++r.steps;
   r.sim_time_s = sim_time_s;
   const Eigen::Isometry3d T_o = plant_.T_world_object();
-  if (all_up && r.first_enabled_s < 0.0) {
-    r.first_enabled_s = r.sim_time_s;
-    // The controllers take the object's start from their grasps when their
-    // drives come up; the reference here starts where it is then.
+  if (all_up && r.first_enabled_s < 0.0) r.first_enabled_s = r.sim_time_s;
+  // The vehicles take the object's start pose from their grasps when they
+  // switch to the grasp law (robot::TeamTask::switch_s) and hold it until
+  // the start: the reference is anchored where the object is at the start.
+  const bool anchor_now = r.first_enabled_s >= 0.0 && r.sim_time_s >= start_s_;
+  if (anchor_now && !trajectory_) {
     trajectory_.emplace(team::object_trajectory(team_, control::Pose{T_o.linear(), T_o.translation()}));
   }
   if (r.first_enabled_s >= 0.0 && r.all_disabled_s < 0.0 && enabled < drives && r.safe_stop_seen_s < 0.0) {
@@ -86,7 +93,8 @@ void TeamTruth::measure(double sim_time_s, bool all_up, std::size_t enabled, std
     r.grasp_path.push_back(std::move(g));
   }
   if (!trajectory_) return;
-  const double tau = r.sim_time_s - team_.start_delay_s;
+  r.start_clock_s = start_s_;
+  const double tau = r.sim_time_s - start_s_;
   const control::TaskReference ref = trajectory_->evaluate(std::max(0.0, tau));
   if (tau < team_.hold_start_s || tau > trajectory_->duration_s()) return;
   // The last sample of the window: the end of the final hold, before the safe stop.

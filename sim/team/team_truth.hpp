@@ -4,9 +4,8 @@
 // decomposed by the virtual linkage into resultant and internal parts
 // against the desired internal forces, the largest grasp force and object
 // speed, the paths for the plots. The motion's reference starts where the
-// object is when every vehicle's drives are up (each controller takes its
-// start from its own grasp then), on the plant's clock: team time =
-// plant time − start_delay_s, as the controllers' (tandem-rt --clock plant).
+// object is at the common start, on the plant's clock: team time = plant
+// time − the start, as the controllers' (tandem-rt --clock plant).
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
@@ -49,6 +48,7 @@ struct TeamReport {
   /// At the end of the motion (its final hold), before the drives stop: the object against the trajectory's
   /// end, and its speed.
   double end_pos_err_m = 0.0, end_speed_m_s = 0.0;
+  double start_clock_s = 0.0;  ///< the common start the reference used
   /// Where the object started and where the bases went.
   Eigen::Vector3d object_start_m = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> object_path_m;       ///< every 10 ms
@@ -69,6 +69,11 @@ class TeamTruth {
   /// After a world step at `sim_time_s`: `drives_up` every vehicle's drives
   /// have been enabled (once), `enabled` of `drives` are enabled now.
   void measure(double sim_time_s, bool drives_up, std::size_t enabled, std::size_t drives);
+  /// The common start the vehicles were sent (tandem-team; default
+  /// start_delay_s). The reference starts there, anchored where the object
+  /// is then: the vehicles took its pose from their grasps at their switch
+  /// to the grasp law and have held it since.
+  void set_start(double start_clock_s) noexcept;
   [[nodiscard]] const TeamReport& report() const noexcept { return report_; }
   [[nodiscard]] TeamReport& report() noexcept { return report_; }
 
@@ -76,7 +81,8 @@ class TeamTruth {
   const team::TeamFile& team_;
   TeamPlant& plant_;
   TeamReport report_;
-  std::optional<control::Trajectory> trajectory_;  ///< anchored when every drive came up
+  std::optional<control::Trajectory> trajectory_;  ///< anchored at the start
+  double start_s_ = 0.0;
 };
 
 }  // namespace tandem::sim

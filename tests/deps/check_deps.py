@@ -34,7 +34,7 @@ ALLOWED = {
     "ipc": {"rt", "gains"},
     "robot": {"ipc", "vehicle", "scene", "team", "gains", "schema", "drivers", "rt", "control", "cooperation",
               "dynamics"},
-    "side": {"ipc", "gains", "schema", "rt", "msgs"},
+    "side": {"ipc", "gains", "schema", "rt", "msgs", "team"},
     "sim": {"drivers", "rt", "dynamics"},
     # The simulated vehicle composes the plant with the vehicle and scene
     # files; the plant itself (sim/) stays drivers + rt + dynamics.

@@ -5,6 +5,7 @@ set(TANDEM_NETNS ${CMAKE_CURRENT_SOURCE_DIR}/side_netns_run.sh)
 # --- issue 6: LCM side process -------------------------------------------
 add_executable(side_core_test side_core_test.cpp)
 target_link_libraries(side_core_test PRIVATE tandem::flags tandem::side GTest::gtest GTest::gtest_main)
+target_compile_definitions(side_core_test PRIVATE TANDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME side.core_over_lcm COMMAND ${TANDEM_NETNS} $<TARGET_FILE:side_core_test>)
 set_tests_properties(side.core_over_lcm PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
 
@@ -61,7 +62,7 @@ endif()
 # --- issue 15: a team carries one object, one tandem-rt per vehicle over its
 # own simulated buses, on the plant clock (deterministic: no host-noise skip).
 if(TARGET tandem-rt AND TARGET tandem-sim)
-  foreach(case basket basket3 heavier refusals juliet_silent)
+  foreach(case basket basket3 heavier refusals juliet_silent via_lcm)
     add_test(NAME team.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/team_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
     set_tests_properties(team.${case} PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE)

@@ -8,13 +8,19 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "ipc/shm_layout.hpp"
+#include "side/clock.hpp"
+#include "side/team_gate.hpp"
+#include "tandem/lcmt_team_ack.hpp"
+#include "tandem/lcmt_team_task.hpp"
 
 #include "gains/auth.hpp"
 #include "gains/lcm_codec.hpp"
@@ -42,10 +48,12 @@ class SideCoreTest : public ::testing::Test {
     client_.subscribe(side::channel("romeo", "STATE"), &Inbox::state, &in_);
     client_.subscribe(side::channel("romeo", "FAULT"), &Inbox::fault, &in_);
     client_.subscribe(side::channel("romeo", "TIMING"), &Inbox::timing, &in_);
+    client_.subscribe(side::channel("romeo", "TEAM_ACK"), &SideCoreTest::on_team_ack, this);
   }
   void TearDown() override { std::filesystem::remove(seq_file_); }
 
-  void start(int decimation = 1, bool allow_unsigned = false, std::vector<std::string> peers = {}) {
+  void start(int decimation = 1, bool allow_unsigned = false, std::vector<std::string> peers = {},
+             bool team = false) {
     gains::GainsGateConfig gc;
     gc.vehicle = "romeo";
     gc.key = key_;
@@ -54,11 +62,45 @@ class SideCoreTest : public ::testing::Test {
     sc.vehicle = "romeo";
     sc.decimation = decimation;
     sc.team_peers = std::move(peers);
-    core_ = std::make_unique<side::SideCore>(sc, rt_, side_lcm_,
-                                             gains::GainsGate(gc, gains::SequenceStore(seq_file_)));
+    std::optional<side::TeamGate> tg;
+    if (team) {
+      side::TeamGateConfig tc;
+      tc.vehicle = "romeo";
+      tc.member = "romeo";
+      tc.key = key_;
+      tg.emplace(tc, gains::SequenceStore());
+    }
+    core_ = std::make_unique<side::SideCore>(
+        sc, rt_, side_lcm_, gains::GainsGate(gc, gains::SequenceStore(seq_file_)), std::move(tg));
     side_lcm_.subscribe(side::channel("romeo", "GAINS"), &SideCoreTest::on_gains, this);
   }
 
+  void on_team_ack(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_team_ack* a) {
+    team_acks_.push_back(*a);
+  }
+  std::vector<tandem::lcmt_team_ack> team_acks_;
+  /// A team request for romeo, signed with its key unless `sign` is false.
+  tandem::lcmt_team_task team_request(std::string toml, std::int8_t op = 1, bool sign = true) {
+    tandem::lcmt_team_task r{};
+    r.stamp_us = side::realtime_us();
+    r.seq = ++seq_;
+    r.vehicle = "romeo";
+    r.member = "romeo";
+    r.op = op;
+    r.team = "basket";
+    r.toml = std::move(toml);
+    r.start_clock_s = 5.0;
+    if (sign) side::sign_team_request(r, key_);
+    return r;
+  }
+  /// Hands `r` to the core as received bytes and returns the ack it published.
+  tandem::lcmt_team_ack team_exchange(const tandem::lcmt_team_task& r) {
+    const std::vector<std::uint8_t> b = gains::encode_lcm(r);
+    const std::size_t before = team_acks_.size();
+    core_->on_team(b.data(), b.size(), side::realtime_us());
+    for (int i = 0; i < 200 && team_acks_.size() == before; ++i) client_.handleTimeout(10);
+    return team_acks_.size() > before ? team_acks_.back() : tandem::lcmt_team_ack{};
+  }
   void on_gains(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     core_->on_gains(rbuf->data, rbuf->data_size, side::realtime_us(), mono_us_);
   }
@@ -306,7 +348,7 @@ TEST_F(SideCoreTest, APeersFaultStopsThisVehicleOnce) {
   start(1, false, {"juliet"});
   cycle(3);
   const auto fault_of = [](const std::string& vehicle, int code) {
-    tandem::lcmt_fault f;
+    tandem::lcmt_fault f{};
     f.vehicle = vehicle;
     f.code = code;
     f.fault_bits = 1 << code;
@@ -343,6 +385,56 @@ TEST_F(SideCoreTest, AFaultIsPublishedBeforeTheBacklogIsDrained) {
   cycle(700);  // the backlog drains: the same fault is not published again
   settle();
   EXPECT_EQ(in_.faults.size(), 1u);
+}
+
+// Team tasks (tandem-team): a signed run with a valid team file is handed to
+// tandem-rt with the grasp and the start; each bad request has its reason.
+TEST_F(SideCoreTest, TeamTasksAreCheckedThenHandedToTandemRt) {
+  start(1, false, {}, true);
+  std::stringstream file;
+  file << std::ifstream(std::string(TANDEM_SOURCE_DIR) + "/config/teams/basket.toml").rdbuf();
+  const std::string toml = file.str();
+  ASSERT_FALSE(toml.empty());
+
+  tandem::lcmt_team_ack a = team_exchange(team_request(toml));
+  EXPECT_TRUE(a.accepted) << a.reason << ": " << a.detail;
+  EXPECT_EQ(a.grasp, 0);
+  EXPECT_EQ(rt_.team_version, 1);
+  EXPECT_EQ(rt_.team.grasp, 0);
+  EXPECT_EQ(rt_.team.start_clock_s, 5.0);
+  EXPECT_EQ(std::string(rt_.team.toml.data(), rt_.team.toml_len), toml);
+
+  tandem::lcmt_team_task replay = team_request(toml);
+  replay.seq = 1;  // below the one accepted
+  side::sign_team_request(replay, key_);
+  EXPECT_EQ(team_exchange(replay).reason, "replayed");
+  tandem::lcmt_team_task forged = team_request(toml);
+  forged.start_clock_s = 0.5;  // changed after signing
+  EXPECT_EQ(team_exchange(forged).reason, "bad_mac");
+  EXPECT_EQ(team_exchange(team_request(toml, 1, false)).reason, "unsigned");
+  tandem::lcmt_team_task other = team_request(toml);
+  other.vehicle = "juliet";
+  side::sign_team_request(other, key_);
+  EXPECT_EQ(team_exchange(other).reason, "wrong_vehicle");
+  a = team_exchange(
+      team_request(std::string(toml).replace(toml.find("mass_kg = 4.0"), 13, "mass_kg = -4.0")));
+  EXPECT_EQ(a.reason, "invalid_team");
+  EXPECT_NE(a.detail.find("basket (sent by tandem-team):"), std::string::npos) << a.detail;
+  EXPECT_NE(a.detail.find("object.mass_kg"), std::string::npos) << a.detail;
+  std::string no_romeo = toml;
+  no_romeo.replace(no_romeo.find("vehicle = \"romeo\""), 17, "vehicle = \"tybalt\"");
+  EXPECT_EQ(team_exchange(team_request(no_romeo)).reason, "no_grasp");
+  const std::vector<std::uint8_t> garbage(64, 0x5A);
+  core_->on_team(garbage.data(), garbage.size(), side::realtime_us());
+  for (int i = 0; i < 100 && team_acks_.back().reason != "garbage"; ++i) client_.handleTimeout(10);
+  EXPECT_EQ(team_acks_.back().reason, "garbage");
+  EXPECT_EQ(rt_.team_version, 1) << "nothing refused reached tandem-rt";
+  EXPECT_EQ(rt_.stop_request, 0u);
+
+  a = team_exchange(team_request("", 2));
+  EXPECT_TRUE(a.accepted) << a.reason;
+  EXPECT_EQ(rt_.stop_request, static_cast<std::uint32_t>(shm::kStopTeamCommand));
+  EXPECT_EQ(core_->counters().team_accepted, 2);
 }
 
 }  // namespace

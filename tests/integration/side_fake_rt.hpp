@@ -70,6 +70,12 @@ class FakeRt final : public side::RtLink {
   bool rt_alive() override { return alive; }
   std::uint32_t current_faults() override { return static_cast<std::uint32_t>(fault_bits); }
   void request_stop(std::uint32_t reason) override { stop_request = reason; }
+  std::int64_t write_team(const shm::TeamMessage& m) override {
+    team = m;
+    return ++team_version;
+  }
+  shm::TeamMessage team{};
+  std::int64_t team_version = 0;
 
   [[nodiscard]] const gains::GainValues& gains() const { return gains_; }
   [[nodiscard]] std::int64_t version() const { return version_; }

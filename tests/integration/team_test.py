@@ -14,6 +14,8 @@ Usage: team_test.py SOURCE_DIR BUILD_DIR CASE, CASE = basket | basket3 |
 refusals (a team task that does not fit is refused before anything moves:
 each program exits with its configuration or usage code and names the
 problem) | heavier (the basket, its object 20 % heavier than its model) |
+via_lcm (the team task sent once over LCM by tandem-team, every tandem-side
+killed once it is accepted: the carry goes on as with the file) |
 juliet_silent (one of juliet's drives goes silent mid-carry,
 with a tandem-side per vehicle: every vehicle reaches its safe state
 within 100 ms of plant time and the object is not thrown).
@@ -117,7 +119,53 @@ def juliet_silent():
     return 1 if failures else 0
 
 
+def via_lcm():
+    """The basket twice: each tandem-rt reading the team file itself, and
+    the team task sent over LCM by tandem-team (signed per vehicle, a common
+    start on the plant clock) with every tandem-side killed as soon as both
+    vehicles accepted it: the team channel silenced after the start. Nothing
+    changes: the same bounds, and the same errors within 0.1 mm and 0.3 N
+    (the two runs differ only in when each vehicle took the task)."""
+    runs = {}
+    for label, extra in (("file", []), ("lcm", ["--via-lcm", "--silence-team-channel"])):
+        out = tempfile.mkdtemp(prefix=f"tandem-team-{label}-")
+        r = subprocess.run([os.path.join(SRC, "scripts/run-team"), "--team",
+                            os.path.join(SRC, "config/teams/basket.toml"), "--build", BUILD, "--out", out,
+                            "--suffix", f"_{label[0]}{os.getpid() % 100000}", "--baseline", "none", *extra],
+                           cwd=SRC, capture_output=True, text=True)
+        open(os.path.join(out, "run-team.out"), "w").write(r.stdout)
+        print(r.stdout[-3000:])
+        print(r.stderr[-2000:], file=sys.stderr)
+        check(f"{label}: every vehicle finished", r.returncode == 0, f"run-team exit {r.returncode}")
+        if r.returncode != 0:
+            return 1
+        runs[label] = (out, json.load(open(os.path.join(out, "team.json"))))
+    out, lcm = runs["lcm"]
+    team_log = open(os.path.join(out, "tandem-team.log")).read()
+    for v in ("romeo", "juliet"):
+        check(f"{v} accepted the team task", any(ln.split()[0].startswith(v) and "accepted" in ln
+                                                 for ln in team_log.splitlines() if ln.startswith("  ")), "tandem-team's table")
+    check("the tandem-sides were killed once the task was accepted",
+          "every tandem-side killed" in open(os.path.join(out, "run-team.out")).read(), "run-team's line")
+    start = float(team_log.split("common start at ")[1].split()[0])
+    check("the common start came from the vehicles' clocks", 3.0 <= start < 5.0, f"{start:.3f} s on the team clock")
+    for label, (o, t) in runs.items():
+        check(f"{label}: object RMS <= 5 mm, <= 1 deg; tension <= 2 N",
+              t["rms_pos_m"] <= 5e-3 and t["rms_ang_deg"] <= 1.0 and t["rms_tension_err_N"] <= 2.0,
+              f"{t['rms_pos_m'] * 1e3:.3f} mm, {t['rms_ang_deg']:.4f} deg, {t['rms_tension_err_N']:.3f} N")
+    f = runs["file"][1]
+    check("nothing changes without the team channel: position", abs(lcm["rms_pos_m"] - f["rms_pos_m"]) <= 1e-4,
+          f"{lcm['rms_pos_m'] * 1e3:.3f} vs {f['rms_pos_m'] * 1e3:.3f} mm")
+    check("nothing changes without the team channel: tension",
+          abs(lcm["rms_tension_err_N"] - f["rms_tension_err_N"]) <= 0.3,
+          f"{lcm['rms_tension_err_N']:.3f} vs {f['rms_tension_err_N']:.3f} N")
+    print(f"team {CASE}: {len(failures)} failure(s)")
+    return 1 if failures else 0
+
+
 def main():
+    if CASE == "via_lcm":
+        return via_lcm()
     if CASE == "refusals":
         return refusals()
     if CASE == "juliet_silent":

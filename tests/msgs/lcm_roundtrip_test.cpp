@@ -127,14 +127,18 @@ TEST(LcmMessages, TimingAndTeamTaskRoundTrip) {
   EXPECT_EQ(tin.max_us, t.max_us);
 
   tandem::lcmt_team_task task{};
-  task.source = "operator";
-  task.p_world_obj_d_m[2] = 0.8;
-  task.hold = true;
+  task.vehicle = "romeo";
+  task.op = 1;
+  task.toml = "name = \"basket\"\n";
+  task.start_clock_s = 3.25;
+  task.mac_len = 2;
+  task.mac = {1, 2};
   const auto tbuf = encode(task);
   tandem::lcmt_team_task tt{};
   ASSERT_EQ(tt.decode(tbuf.data(), 0, static_cast<int>(tbuf.size())), static_cast<int>(tbuf.size()));
-  EXPECT_EQ(tt.p_world_obj_d_m[2], 0.8);
-  EXPECT_TRUE(tt.hold);
+  EXPECT_EQ(tt.toml, task.toml);
+  EXPECT_EQ(tt.start_clock_s, 3.25);
+  EXPECT_EQ(tt.mac, task.mac);
 }
 
 }  // namespace
