@@ -136,10 +136,20 @@ struct RtStatus {
   std::atomic<std::uint32_t> running{0};  ///< 1 while the loop runs
 };
 
+/// tandem-rt's answer to a team task (its main thread, after parsing it again).
+struct TeamResult {
+  std::uint64_t request_seq = 0;
+  std::int32_t accepted = 0;       ///< 1: handed to the RT thread; 0: refused
+  std::array<char, 240> detail{};  ///< NUL-terminated
+};
+static_assert(std::is_trivially_copyable_v<TeamResult>);
+
 struct TelemetryRegion {
   rt::SpscRing<TelemetrySample, kTelemetryCapacity> ring;
   rt::PhaseStats timing;
   RtStatus status;
+  /// tandem-rt's main thread -> tandem-side: the answer to the last team task.
+  rt::SeqlockMailbox<TeamResult> team_result;
 };
 
 /// One complete gain set as tandem-side validated it.
@@ -181,8 +191,8 @@ struct GainsRegion {
   rt::SeqlockMailbox<TeamMessage> team;
 };
 
-// 3: gains_applied; 4: any joint count (n_joints, kMaxJoints arrays)
-inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 4, sizeof(TelemetryRegion)};
+// 3: gains_applied; 4: any joint count (n_joints, kMaxJoints arrays); 5: team_result
+inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 5, sizeof(TelemetryRegion)};
 // 2: coop_kf removed; 3: stop_request; 4: team
 inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 4, sizeof(GainsRegion)};
 

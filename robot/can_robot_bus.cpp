@@ -202,6 +202,12 @@ bool CanRobotBus::feedback_complete() const noexcept {
   return !ft_ || ft_->fresh();
 }
 
+bool CanRobotBus::any_feedback() const noexcept {
+  for (const auto& a : arms_)
+    if (a.drive.node().any_feedback()) return true;
+  return base_->node().any_feedback() || (ft_ && ft_->fresh());
+}
+
 FeedbackWait CanRobotBus::await_feedback(std::int64_t timeout_ns, std::int64_t grace_ns) noexcept {
   const std::int64_t t0 = rt::monotonic_ns();
   if (!feedback_begun_) begin_feedback();
@@ -209,7 +215,10 @@ FeedbackWait CanRobotBus::await_feedback(std::int64_t timeout_ns, std::int64_t g
   std::uint32_t faults = 0;
   for (;;) {
     const std::int64_t now = rt::monotonic_ns();
-    if (drain(now, faults) > 0 && first_ns == 0) first_ns = now;
+    (void)drain(now, faults);
+    // Feedback, not any frame: the drives' heartbeats go on while the plant
+    // does not step, and must not turn "nothing" into "partial".
+    if (first_ns == 0 && any_feedback()) first_ns = now;
     if (feedback_complete()) return FeedbackWait::kComplete;
     if (faults != 0) return FeedbackWait::kPartial;  // read() reports it
     if (first_ns != 0 && now - first_ns >= grace_ns) return FeedbackWait::kPartial;

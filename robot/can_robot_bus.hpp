@@ -84,6 +84,8 @@ class CanRobotBus final : public Bus {
   std::size_t drain(std::int64_t now_ns, std::uint32_t& faults) noexcept;
   /// Every drive's TPDOs (and the F/T sample) of this cycle have arrived.
   [[nodiscard]] bool feedback_complete() const noexcept;
+  /// Some node's feedback of this cycle has arrived (a TPDO or an F/T sample; heartbeats do not count).
+  [[nodiscard]] bool any_feedback() const noexcept;
 
   std::vector<std::unique_ptr<Port>> ports_;
   std::vector<ArmDrive> arms_;

@@ -213,7 +213,8 @@ void ControlLoop::run_plant_clock() noexcept {
                                             : kPlantTimeout_ns;
       // A plant that stopped stepping (a team member's controller ended, or
       // tandem-sim did) is the plant clock's silent drive: no heartbeat
-      // watchdog would fire, the simulated drives still send heartbeats.
+      // watchdog would fire while the simulated drives still send them, and
+      // await_feedback counts feedback only, not heartbeats.
       if (bus_.await_feedback(timeout, kPlantGrace_ns) == FeedbackWait::kNothing && !safe_)
         faults_ |= shm::kFaultDriveSilent;
     }

@@ -1,5 +1,6 @@
 #include "robot/team_inbox.hpp"
 
+#include <algorithm>
 #include <string_view>
 #include <utility>
 
@@ -8,8 +9,19 @@
 
 namespace tandem::robot {
 
-TeamInbox::TeamInbox(const shm::GainsRegion& region, std::string member)
-    : region_(region), member_(std::move(member)) {}
+TeamInbox::TeamInbox(const shm::GainsRegion& region, shm::TelemetryRegion& telemetry, std::string member,
+                     double period_s)
+    : region_(region), telemetry_(telemetry), member_(std::move(member)), period_s_(period_s) {}
+
+std::string TeamInbox::answer(std::uint64_t seq, bool accepted, const std::string& line) {
+  shm::TeamResult r;
+  r.request_seq = seq;
+  r.accepted = accepted ? 1 : 0;
+  const std::size_t n = std::min(line.size(), r.detail.size() - 1);
+  std::copy(line.begin(), line.begin() + static_cast<std::ptrdiff_t>(n), r.detail.begin());
+  telemetry_.team_result.write(r);
+  return line;
+}
 
 std::string TeamInbox::poll(WbcController& controller) {
   // 16 KiB: on the heap, not on the main thread's stack.
@@ -17,22 +29,35 @@ std::string TeamInbox::poll(WbcController& controller) {
   std::uint64_t version = 0;
   if (region_.team.try_read(*message, version, version_) != rt::ReadResult::kOk) return "";
   version_ = version;
-  const std::string seq = "team task (request " + std::to_string(message->request_seq) + ")";
-  if (message->op != 1) return seq + ": op " + std::to_string(message->op) + " ignored";
-  if (message->toml_len > message->toml.size()) return seq + ": refused: a text longer than the mailbox";
+  const std::uint64_t id = message->request_seq;
+  const std::string seq = "team task (request " + std::to_string(id) + ")";
+  if (message->op != 1) return answer(id, false, seq + ": op " + std::to_string(message->op) + " refused");
+  if (message->toml_len > message->toml.size())
+    return answer(id, false, seq + ": refused: a text longer than the mailbox");
   const std::string_view text(message->toml.data(), message->toml_len);
   try {
     const team::TeamFile file = team::load_team_text("team task from tandem-side", text);
     auto task = std::make_unique<TeamTask>(file, member_);
     task->set_start_s(message->start_clock_s);
+    // Every vehicle must switch in the same cycle: a task that arrives after
+    // its switch time would start late here (the sender chose the start from
+    // telemetry that was behind this vehicle's clock).
+    const double now_s =
+        static_cast<double>(telemetry_.status.cycles.load(std::memory_order_relaxed)) * period_s_;
+    if (now_s + 0.1 > task->switch_s())
+      return answer(id, false,
+                    seq + ": refused: too late: the team clock is at " + std::to_string(now_s) +
+                        " s, the switch at " + std::to_string(task->switch_s()) +
+                        " s (send it with a later start)");
     if (!controller.offer_team(task.get()))
-      return seq + ": refused: a team task is already running (one per tandem-rt run)";
+      return answer(id, false, seq + ": refused: this tandem-rt already has its team task (one per run)");
     tasks_.push_back(std::move(task));
-    return seq + ": team " + file.name + " handed to the RT thread (grasp " +
-           std::to_string(file.grasp_of(member_)) + ", start at " + std::to_string(message->start_clock_s) +
-           " s on the team clock)";
+    return answer(id, true,
+                  seq + ": team " + file.name + " handed to the RT thread (grasp " +
+                      std::to_string(file.grasp_of(member_)) + ", start at " +
+                      std::to_string(message->start_clock_s) + " s on the team clock)");
   } catch (const Error& e) {
-    return seq + ": refused: " + e.what();
+    return answer(id, false, seq + ": refused: " + e.what());
   }
 }
 

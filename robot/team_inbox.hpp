@@ -17,16 +17,23 @@ namespace tandem::robot {
 
 class TeamInbox {
  public:
-  /// `member`: the vehicle's name in team files.
-  TeamInbox(const shm::GainsRegion& region, std::string member);
+  /// `member`: the vehicle's name in team files. Answers go to `telemetry`'s
+  /// team_result (tandem-side acks from it).
+  /// `period_s`: the loop's period (on the plant clock the team clock is cycles x period).
+  TeamInbox(const shm::GainsRegion& region, shm::TelemetryRegion& telemetry, std::string member,
+            double period_s);
 
   /// Takes a new message if there is one and offers it to `controller`;
   /// returns one line saying what happened ("" if nothing new).
   [[nodiscard]] std::string poll(WbcController& controller);
 
  private:
+  std::string answer(std::uint64_t seq, bool accepted, const std::string& line);
+
   const shm::GainsRegion& region_;
+  shm::TelemetryRegion& telemetry_;
   std::string member_;
+  double period_s_;
   std::uint64_t version_ = 0;
   std::vector<std::unique_ptr<TeamTask>> tasks_;
 };

@@ -115,6 +115,7 @@ WbcController::WbcController(const vehicle::VehicleConfig& vehicle, const team::
                              const std::string& member)
     : WbcController(vehicle, std::nullopt) {
   team_ = &file_team_.emplace(team, member);
+  team_taken_.store(true, std::memory_order_relaxed);
   awaits_team_ = true;  // the hold before the switch is never "done" itself
   // The grasp's force loop needs the wrist sensor all along.
   if (vehicle.robot.sensor_frame.empty())
@@ -165,9 +166,10 @@ std::uint32_t WbcController::prepare(const RobotState& s) noexcept {
 }
 
 bool WbcController::offer_team(TeamTask* task) noexcept {
-  if (team_ != nullptr) return false;
-  TeamTask* none = nullptr;
-  return offered_.compare_exchange_strong(none, task, std::memory_order_acq_rel);
+  // The main thread never reads team_ (the RT thread's): one flag decides.
+  if (team_taken_.exchange(true, std::memory_order_acq_rel)) return false;
+  offered_.store(task, std::memory_order_release);
+  return true;
 }
 
 Command WbcController::update(const RobotState& s, double dt_s) noexcept {

@@ -83,7 +83,9 @@ class WbcController final : public Controller {
   /// Any thread (tandem-rt's main thread, from a team task tandem-side
   /// validated): the RT thread adopts `task` at the start of its next cycle
   /// if no team task runs yet, and anchors it at its grasp in the next ready
-  /// cycle. `task` must outlive the controller. False: one is already offered or running.
+  /// cycle. `task` must outlive the RT thread's use of it (tandem-rt keeps
+  /// it until the loop has ended). One per controller: false if a team task
+  /// was already offered or given at construction.
   bool offer_team(TeamTask* task) noexcept;
   /// Before the thread starts: the hold task only waits for a team task, so
   /// it is never "done" itself (tandem-rt --clock plant without --scene/--team).
@@ -122,7 +124,8 @@ class WbcController final : public Controller {
   std::optional<TeamTask> file_team_;  ///< --team: the team file read at start
   TeamTask* team_ = nullptr;           ///< the team task running (file_team_ or one offered)
   std::atomic<TeamTask*> offered_{nullptr};
-  bool team_started_ = false;  ///< the team task's motion is anchored at this vehicle's grasp
+  std::atomic<bool> team_taken_{false};  ///< a team task was given (file) or offered: the one of this run
+  bool team_started_ = false;            ///< the team task's motion is anchored at this vehicle's grasp
   bool awaits_team_ = false;
   cooperation::TeamTarget team_target_;
   cooperation::GraspInput grasp_in_;

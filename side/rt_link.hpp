@@ -4,6 +4,7 @@
 // statistics, the running gains and a way to hand it a new gain set.
 // Every call is non-blocking for both sides.
 #include <cstdint>
+#include <string>
 
 #include "gains/table.hpp"
 #include "ipc/shm_layout.hpp"
@@ -52,6 +53,9 @@ class RtLink {
   /// Hands a validated team task to tandem-rt (its main thread parses it
   /// again and gives it to the RT thread between cycles); returns its version.
   [[nodiscard]] virtual std::int64_t write_team(const shm::TeamMessage& message) = 0;
+  /// tandem-rt's answer to the team task `request_seq`, once it has one:
+  /// true, with `accepted` and its line in `detail`.
+  [[nodiscard]] virtual bool team_result(std::uint64_t request_seq, bool& accepted, std::string& detail) = 0;
 };
 
 }  // namespace tandem::side

@@ -148,6 +148,17 @@ std::int64_t ShmRtLink::write_team(const shm::TeamMessage& message) {
   return static_cast<std::int64_t>(gains_->team.version());
 }
 
+bool ShmRtLink::team_result(std::uint64_t request_seq, bool& accepted, std::string& detail) {
+  shm::TeamResult r;
+  std::uint64_t version = 0;
+  if (tele_->team_result.try_read(r, version, 0) != rt::ReadResult::kOk || r.request_seq != request_seq)
+    return false;
+  accepted = r.accepted != 0;
+  r.detail.back() = '\0';
+  detail = r.detail.data();
+  return true;
+}
+
 void ShmRtLink::request_stop(std::uint32_t reason) {
   gains_->stop_request.store(reason, std::memory_order_release);
 }

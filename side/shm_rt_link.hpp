@@ -29,6 +29,7 @@ class ShmRtLink final : public RtLink {
   std::uint32_t current_faults() override;
   void request_stop(std::uint32_t reason) override;
   std::int64_t write_team(const shm::TeamMessage& message) override;
+  bool team_result(std::uint64_t request_seq, bool& accepted, std::string& detail) override;
 
  private:
   rt::ShmRegion tele_shm_;

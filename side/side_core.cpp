@@ -67,6 +67,7 @@ void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
     send_ack(p.ack, now_us);
     pending_.pop_front();
   }
+  resolve_team(now_us, mono_us);
   if (mono_us >= next_timing_mono_us_) {
     next_timing_mono_us_ = mono_us + config_.timing_period_us;
     publish_timing(now_us);
@@ -108,7 +109,7 @@ void SideCore::on_gains(const void* data, std::size_t size, std::int64_t now_us,
   pending_.push_back(PendingAck{std::move(ack), running_version_, mono_us + config_.ack_timeout_us});
 }
 
-void SideCore::on_team(const void* data, std::size_t size, std::int64_t now_us) {
+void SideCore::on_team(const void* data, std::size_t size, std::int64_t now_us, std::int64_t mono_us) {
   tandem::lcmt_team_ack ack{};
   ack.vehicle = config_.vehicle;
   ack.cycle_received = rt_.current_cycle();
@@ -138,12 +139,15 @@ void SideCore::on_team(const void* data, std::size_t size, std::int64_t now_us) 
       m.toml_len = static_cast<std::uint32_t>(v.toml.size());
       std::copy(v.toml.begin(), v.toml.end(), m.toml.begin());
       (void)rt_.write_team(m);
-      ack.accepted = true;
-      ack.detail = "team " + v.team->name + " validated (grasp " + std::to_string(v.grasp) +
-                   ") and handed to tandem-rt; start at " + std::to_string(v.start_clock_s) +
-                   " s on the team clock";
+      // Answered when tandem-rt has parsed it again and taken (or refused) it.
+      pending_team_.push_back(PendingTeam{ack, m.request_seq, mono_us + 5 * config_.ack_timeout_us});
+      return;
     }
   }
+  send_team_ack(ack, now_us);
+}
+
+void SideCore::send_team_ack(tandem::lcmt_team_ack& ack, std::int64_t now_us) {
   if (ack.accepted) {
     ++counters_.team_accepted;
   } else {
@@ -151,6 +155,29 @@ void SideCore::on_team(const void* data, std::size_t size, std::int64_t now_us) 
   }
   ack.stamp_us = now_us;
   if (lcm_.publish(ch_team_ack_, &ack) != 0) ++counters_.lcm_errors;
+}
+
+void SideCore::resolve_team(std::int64_t now_us, std::int64_t mono_us) {
+  while (!pending_team_.empty()) {
+    PendingTeam& p = pending_team_.front();
+    bool accepted = false;
+    std::string detail;
+    if (rt_.team_result(p.seq, accepted, detail)) {
+      p.ack.accepted = accepted;
+      p.ack.reason = accepted ? "ok" : "refused_by_rt";
+      p.ack.detail = detail;
+    } else if (mono_us > p.deadline_mono_us) {
+      p.ack.accepted = false;
+      p.ack.reason = "not_adopted";
+      p.ack.detail = "validated and handed over, but tandem-rt did not take it within " +
+                     std::to_string(5 * config_.ack_timeout_us / 1000) +
+                     " ms (it runs a scene or its own team file, or not on the plant clock)";
+    } else {
+      return;
+    }
+    send_team_ack(p.ack, now_us);
+    pending_team_.pop_front();
+  }
 }
 
 void SideCore::count_verdict(gains::GainsReason r) {
@@ -210,7 +237,11 @@ void SideCore::publish_faults(std::int64_t bits, std::int64_t cycle, std::int64_
 
 void SideCore::on_peer_fault(const void* data, std::size_t size) {
   tandem::lcmt_fault f;
-  if (size > static_cast<std::size_t>(INT32_MAX) || f.decode(data, 0, static_cast<int>(size)) < 0) return;
+  try {  // a bad length field throws in LCM's decoder: ignored like any garbage
+    if (size > static_cast<std::size_t>(INT32_MAX) || f.decode(data, 0, static_cast<int>(size)) < 0) return;
+  } catch (const std::exception&) {
+    return;
+  }
   if (std::find(config_.team_peers.begin(), config_.team_peers.end(), f.vehicle) == config_.team_peers.end())
     return;
   if (!team_stop_cause_.empty()) return;  // asked once; the loop never resumes

@@ -18,6 +18,7 @@
 #include "side/team_gate.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
 #include "tandem/lcmt_state.hpp"
+#include "tandem/lcmt_team_ack.hpp"
 #include "tandem/lcmt_timing.hpp"
 
 namespace tandem::side {
@@ -71,8 +72,10 @@ class SideCore {
 
   /// One received payload on TANDEM_<VEHICLE>_TEAM (tandem-team): checked by
   /// the team gate; a valid run is handed to tandem-rt, a valid stop stops
-  /// it; every request is answered on TANDEM_<VEHICLE>_TEAM_ACK.
-  void on_team(const void* data, std::size_t size, std::int64_t now_us);
+  /// it; every request is answered on TANDEM_<VEHICLE>_TEAM_ACK, a handed
+  /// run once tandem-rt itself took or refused it (step(); not_adopted
+  /// after config.ack_timeout_us x 5 without an answer).
+  void on_team(const void* data, std::size_t size, std::int64_t now_us, std::int64_t mono_us);
   /// The peer whose fault stopped this vehicle, and what it said ("" if none).
   [[nodiscard]] const std::string& team_stop_cause() const noexcept { return team_stop_cause_; }
 
@@ -111,6 +114,15 @@ class SideCore {
   std::deque<PendingAck> pending_;
   std::string team_stop_cause_;
   std::optional<TeamGate> team_gate_;
+  /// A valid team task handed over, waiting for tandem-rt's own answer.
+  struct PendingTeam {
+    tandem::lcmt_team_ack ack;
+    std::uint64_t seq = 0;
+    std::int64_t deadline_mono_us = 0;
+  };
+  std::deque<PendingTeam> pending_team_;
+  void resolve_team(std::int64_t now_us, std::int64_t mono_us);
+  void send_team_ack(tandem::lcmt_team_ack& ack, std::int64_t now_us);
   std::string ch_team_ack_;
   SideCounters counters_;
   // One sample object for every pop: its joint vectors keep their capacity,

@@ -46,8 +46,15 @@ TeamVerdict TeamGate::check(const void* data, std::size_t size, std::int64_t now
   };
   if (size > kMaxTeamToml + 4096) return no("oversize", std::to_string(size) + " bytes");
   tandem::lcmt_team_task r;
-  if (size > static_cast<std::size_t>(INT_MAX) || r.decode(data, 0, static_cast<int>(size)) < 0)
-    return no("garbage", "not an lcmt_team_task");
+  // LCM's decoder throws length_error on a zero or negative length field
+  // (as for lcmt_gains, gains/lcm_codec.cpp): a malformed body, not a crash.
+  int used = -1;
+  try {
+    if (size <= static_cast<std::size_t>(INT_MAX)) used = r.decode(data, 0, static_cast<int>(size));
+  } catch (const std::exception&) {
+    used = -1;
+  }
+  if (used != static_cast<int>(size)) return no("garbage", "not an lcmt_team_task (or a bad length field)");
   v.seq = r.seq;
   if (r.toml.size() > kMaxTeamToml)
     return no("oversize", "team file of " + std::to_string(r.toml.size()) + " bytes (allowed: at most " +
@@ -63,7 +70,11 @@ TeamVerdict TeamGate::check(const void* data, std::size_t size, std::int64_t now
   }
   if (r.seq <= seq_.last())
     return no("replayed", "seq " + std::to_string(r.seq) + " not above " + std::to_string(seq_.last()));
-  seq_.advance(r.seq);  // authenticated: consumed whatever follows
+  try {
+    seq_.advance(r.seq);  // authenticated: consumed whatever follows
+  } catch (const std::exception& e) {
+    return no("internal", std::string("the sequence number could not be kept: ") + e.what());
+  }
   if (now_us - r.stamp_us > config_.max_age_us || r.stamp_us - now_us > config_.max_ahead_us)
     return no("stale", "sent " + std::to_string((now_us - r.stamp_us) / 1000) + " ms ago");
   if (v.op == TeamOp::kStop) return v;

@@ -235,7 +235,8 @@ int run(const Options& opt) {
   // A team task over LCM (tandem-team -> tandem-side -> here) when none was
   // given, on the plant clock (the team clock in simulation).
   std::optional<robot::TeamInbox> inbox;
-  if (wbc != nullptr && !team && !scene && opt.clock == "plant") inbox.emplace(*gains, member);
+  if (wbc != nullptr && !team && !scene && opt.clock == "plant")
+    inbox.emplace(*gains, *telemetry, member, static_cast<double>(vehicle.rt.period_ns) * 1e-9);
   const int sig =
       wait_for_end(loop, seconds, opt.exit_when_done ? wbc : nullptr, inbox ? &*inbox : nullptr, wbc);
   if (sig != 0) std::cout << "tandem-rt: " << ::strsignal(sig) << ": driving to the safe state\n";

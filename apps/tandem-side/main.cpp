@@ -56,7 +56,7 @@ struct GainsHandler {
     core->on_peer_fault(rbuf->data, rbuf->data_size);
   }
   void on_team(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    core->on_team(rbuf->data, rbuf->data_size, side::realtime_us());
+    core->on_team(rbuf->data, rbuf->data_size, side::realtime_us(), side::monotonic_us());
   }
 };
 

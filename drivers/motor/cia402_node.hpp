@@ -32,6 +32,8 @@ class Cia402Node {
   void begin_cycle() noexcept { fresh_mask_ = 0; }
   /// Every TPDO arrived since begin_cycle(). RT-safe.
   [[nodiscard]] bool feedback_complete() const noexcept;
+  /// Some TPDO arrived since begin_cycle() (heartbeats and EMCY do not count). RT-safe.
+  [[nodiscard]] bool any_feedback() const noexcept { return fresh_mask_ != 0; }
   /// No heartbeat for longer than the consumer time (or none yet after it). RT-safe.
   [[nodiscard]] bool heartbeat_expired(std::int64_t now_ns) const noexcept;
   /// Fills the controlword from the state machine and encodes the RPDO. RT-safe.

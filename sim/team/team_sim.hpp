@@ -16,10 +16,10 @@
 // the SYNC of the next round has arrived on every bus of every vehicle, so
 // the slowest controller paces the team and every vehicle's cycle c reads
 // the state at plant time c·T. A member that stops sending SYNC for
-// kGone_ns of wall time (its tandem-rt ended, after a fault) while another
-// waits no longer paces the world: its drives drop out and brake, as real
-// drives do when their master goes quiet, and the others go on. The team clock of the controllers is that
-// plant time (tandem-rt --clock plant); the ground truth uses it too.
+// kGone_ns (1 s) of wall time (its tandem-rt ended, after a fault) while
+// another waits no longer paces the world: its drives drop out and brake,
+// as real drives do when their master goes quiet, and the others go on. The team clock of the controllers is
+// that plant time (tandem-rt --clock plant); the ground truth uses it too.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
@@ -81,8 +81,13 @@ class TeamSim {
   std::int64_t next_start_check_ns_ = 0;
   /// A member whose SYNC rounds stopped (its controller ended) for this long
   /// of wall time, while another member waits, no longer paces the world:
-  /// its drives drop out (brakes) and the others go on.
-  static constexpr std::int64_t kGone_ns = 250'000'000;
+  /// its drives drop out (brakes) and the others go on. Longer than the
+  /// plant clock's 0.5 s without feedback (robot::ControlLoop), so a member
+  /// that is still running never sees a world without that member: it faults
+  /// on the frozen world first (drive-silent), unless its tandem-side has
+  /// stopped it already (team-stop). And a VM stall of a healthy member is
+  /// not taken for its end.
+  static constexpr std::int64_t kGone_ns = 1'000'000'000;
   std::vector<bool> gone_, seen_;
   std::vector<std::int64_t> last_round_ns_;
 };

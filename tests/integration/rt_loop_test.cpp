@@ -354,7 +354,8 @@ TEST(ControlLoop, PlantClockCyclesOnFeedbackAndStopsWhenThePlantDoes) {
   for (std::size_t c = 0; c < controller.count(); ++c)
     ASSERT_DOUBLE_EQ(controller.clocks[c], static_cast<double>(c) * 1e-3) << "cycle " << c;
   EXPECT_EQ(h.loop.clock().overruns(), 0u) << "no deadlines on the plant clock";
-  // 321 cycles with waits that return at once: far faster than 0.32 s of real time.
+  // The waits return at once (no deadline to sleep to): a generous bound
+  // only, as every wall-time check on this shared host (0.32 s of real time).
   EXPECT_LT(wall_s, 30.0);
 }
 

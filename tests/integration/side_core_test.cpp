@@ -97,8 +97,12 @@ class SideCoreTest : public ::testing::Test {
   tandem::lcmt_team_ack team_exchange(const tandem::lcmt_team_task& r) {
     const std::vector<std::uint8_t> b = gains::encode_lcm(r);
     const std::size_t before = team_acks_.size();
-    core_->on_team(b.data(), b.size(), side::realtime_us());
-    for (int i = 0; i < 200 && team_acks_.size() == before; ++i) client_.handleTimeout(10);
+    core_->on_team(b.data(), b.size(), side::realtime_us(), mono_us_);
+    for (int i = 0; i < 2000 && team_acks_.size() == before; ++i) {
+      mono_us_ += 1000;
+      core_->step(side::realtime_us(), mono_us_);  // a handed task is acked with tandem-rt's answer
+      client_.handleTimeout(1);
+    }
     return team_acks_.size() > before ? team_acks_.back() : tandem::lcmt_team_ack{};
   }
   void on_gains(const lcm::ReceiveBuffer* rbuf, const std::string&) {
@@ -398,6 +402,7 @@ TEST_F(SideCoreTest, TeamTasksAreCheckedThenHandedToTandemRt) {
 
   tandem::lcmt_team_ack a = team_exchange(team_request(toml));
   EXPECT_TRUE(a.accepted) << a.reason << ": " << a.detail;
+  EXPECT_EQ(a.detail, "handed to the RT thread") << "the ack carries tandem-rt's own answer";
   EXPECT_EQ(a.grasp, 0);
   EXPECT_EQ(rt_.team_version, 1);
   EXPECT_EQ(rt_.team.grasp, 0);
@@ -425,11 +430,35 @@ TEST_F(SideCoreTest, TeamTasksAreCheckedThenHandedToTandemRt) {
   no_romeo.replace(no_romeo.find("vehicle = \"romeo\""), 17, "vehicle = \"tybalt\"");
   EXPECT_EQ(team_exchange(team_request(no_romeo)).reason, "no_grasp");
   const std::vector<std::uint8_t> garbage(64, 0x5A);
-  core_->on_team(garbage.data(), garbage.size(), side::realtime_us());
-  for (int i = 0; i < 100 && team_acks_.back().reason != "garbage"; ++i) client_.handleTimeout(10);
+  const std::size_t before_garbage = team_acks_.size();
+  core_->on_team(garbage.data(), garbage.size(), side::realtime_us(), mono_us_);
+  for (int i = 0; i < 200 && team_acks_.size() == before_garbage; ++i) client_.handleTimeout(10);
+  ASSERT_GT(team_acks_.size(), before_garbage);
   EXPECT_EQ(team_acks_.back().reason, "garbage");
-  EXPECT_EQ(rt_.team_version, 1) << "nothing refused reached tandem-rt";
+  EXPECT_EQ(rt_.team_version, 1) << "nothing the gate refused reached tandem-rt";
   EXPECT_EQ(rt_.stop_request, 0u);
+
+  // A malformed length field (LCM's decoder throws on it): refused, not a crash.
+  std::vector<std::uint8_t> bad = gains::encode_lcm(team_request(toml));
+  std::fill(bad.begin() + 8, bad.begin() + 40, 0xFF);
+  const std::size_t before_bad = team_acks_.size();
+  core_->on_team(bad.data(), bad.size(), side::realtime_us(), mono_us_);
+  for (int i = 0; i < 200 && team_acks_.size() == before_bad; ++i) client_.handleTimeout(10);
+  ASSERT_GT(team_acks_.size(), before_bad);
+  EXPECT_EQ(team_acks_.back().reason, "garbage");
+  core_->on_peer_fault(bad.data(), bad.size());  // ignored, not a crash
+
+  // tandem-rt refuses (a team task already running): the ack says so.
+  rt_.team_accepts = false;
+  a = team_exchange(team_request(toml));
+  EXPECT_FALSE(a.accepted);
+  EXPECT_EQ(a.reason, "refused_by_rt");
+  // tandem-rt never answers (it runs a scene): not_adopted after the timeout.
+  rt_.team_answers = false;
+  a = team_exchange(team_request(toml));
+  EXPECT_FALSE(a.accepted);
+  EXPECT_EQ(a.reason, "not_adopted") << a.detail;
+  rt_.team_answers = true;
 
   a = team_exchange(team_request("", 2));
   EXPECT_TRUE(a.accepted) << a.reason;

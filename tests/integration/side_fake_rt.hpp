@@ -4,6 +4,7 @@
 // RT thread polling its mailbox once per cycle.
 #include <cstdint>
 #include <deque>
+#include <string>
 
 #include "side/rt_link.hpp"
 
@@ -74,6 +75,15 @@ class FakeRt final : public side::RtLink {
     team = m;
     return ++team_version;
   }
+  /// Like tandem-rt's main thread: answers the last team task with `team_accepts`.
+  bool team_result(std::uint64_t seq, bool& accepted, std::string& detail) override {
+    if (team_version == 0 || team.request_seq != seq || !team_answers) return false;
+    accepted = team_accepts;
+    detail = team_accepts ? "handed to the RT thread" : "refused: a team task is already running";
+    return true;
+  }
+  bool team_answers = true;
+  bool team_accepts = true;
   shm::TeamMessage team{};
   std::int64_t team_version = 0;
 
