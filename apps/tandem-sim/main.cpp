@@ -204,11 +204,8 @@ int main(int argc, char** argv) {
                         r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0},
                        {"max_contact_N", r.max_contact_N},
                        {"base_travel_m", r.base_travel_m},
-                       {"max_joint_speed_rad_s", r.max_joint_speed},
-                       {"max_loop_gap_ms", r.gaps.max_loop_gap_ms},
-                       {"max_loop_gap_cpu_ms", r.gaps.max_loop_gap_cpu_ms},
-                       {"max_loop_gap_end_s", r.gaps.max_loop_gap_end_s},
-                       {"loop_gaps_over_10ms", r.gaps.loop_gaps_over_10ms}};
+                       {"max_joint_speed_rad_s", r.max_joint_speed}};
+      tandem::apps::put_loop_gaps(r.gaps, j);
       j["truth"] = {{"samples", t.samples}};
       tandem::scene::put_task_errors(t, j["truth"]);
       std::ofstream(report_json) << j.dump(2) << "\n";

@@ -37,10 +37,6 @@ nlohmann::json report_json(const sim::TeamReport& r, const std::vector<std::stri
                    {"first_enabled_s", r.first_enabled_s},
                    {"safe_stop_seen_s", r.safe_stop_seen_s},
                    {"all_disabled_s", r.all_disabled_s},
-                   {"max_loop_gap_ms", r.gaps.max_loop_gap_ms},
-                   {"max_loop_gap_cpu_ms", r.gaps.max_loop_gap_cpu_ms},
-                   {"max_loop_gap_end_s", r.gaps.max_loop_gap_end_s},
-                   {"loop_gaps_over_10ms", r.gaps.loop_gaps_over_10ms},
                    {"samples", r.samples},
                    {"rms_pos_m", r.rms_pos_m()},
                    {"max_pos_m", r.max_pos_m},
@@ -59,6 +55,7 @@ nlohmann::json report_json(const sim::TeamReport& r, const std::vector<std::stri
                    {"object_speed_at_stop_m_s", r.object_speed_at_stop_m_s},
                    {"end_speed_m_s", r.end_speed_m_s},
                    {"object_start_m", {r.object_start_m.x(), r.object_start_m.y(), r.object_start_m.z()}}};
+  put_loop_gaps(r.gaps, j);
   nlohmann::json internal = nlohmann::json::array();
   for (std::size_t k = 0; k < r.internal_names.size(); ++k)
     internal.push_back(
@@ -105,6 +102,13 @@ void print_truth(const sim::TeamReport& r, const std::vector<std::string>& names
 }
 
 }  // namespace
+
+void put_loop_gaps(const sim::LoopGaps& g, nlohmann::json& j) {
+  j["max_loop_gap_ms"] = g.max_loop_gap_ms;
+  j["max_loop_gap_cpu_ms"] = g.max_loop_gap_cpu_ms;
+  j["max_loop_gap_end_s"] = g.max_loop_gap_end_s;
+  j["loop_gaps_over_10ms"] = g.loop_gaps_over_10ms;
+}
 
 int run_team(const TeamRunOptions& opt, const volatile bool& stop) {
   try {

@@ -1,7 +1,10 @@
 #pragma once
 // tandem-sim --team: the team's world behind every member's buses, its
 // summary and its JSON report (sim::TeamSim does the work).
+#include <nlohmann/json.hpp>
 #include <string>
+
+#include "sim/vehicle/sim_vehicle.hpp"
 
 namespace tandem::apps {
 
@@ -22,6 +25,9 @@ struct TeamRunOptions {
   std::string start_file;  ///< the common start, when tandem-team sends the task  ///< the plant's object
                            ///< against the team file's model
 };
+
+/// The plant loop's gaps into a report (one vehicle's or a team's).
+void put_loop_gaps(const sim::LoopGaps& g, nlohmann::json& j);
 
 /// Runs until SIGINT/SIGTERM or idle; returns the exit code (0 ok, 2 usage, 3 configuration).
 int run_team(const TeamRunOptions& options, const volatile bool& stop);

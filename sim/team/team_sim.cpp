@@ -48,10 +48,11 @@ bool TeamSim::serve(std::int64_t now_ns) {
     gone_.assign(n, false);
     seen_.assign(n, false);
     last_round_ns_.assign(n, now_ns);
+    ready_.assign(n, false);
   }
   for (auto& s : sims_) s->take_frames(now_ns);
   bool answered = false;
-  std::vector<bool> ready(n, false);
+  std::vector<bool>& ready = ready_;
   for (;;) {
     bool all = true, any = false, anyone_left = false;
     for (std::size_t k = 0; k < n; ++k) {

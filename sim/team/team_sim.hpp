@@ -88,7 +88,7 @@ class TeamSim {
   /// stopped it already (team-stop). And a VM stall of a healthy member is
   /// not taken for its end.
   static constexpr std::int64_t kGone_ns = 1'000'000'000;
-  std::vector<bool> gone_, seen_;
+  std::vector<bool> gone_, seen_, ready_;  ///< ready_: this pass's SYNC rounds (kept, not reallocated)
   std::vector<std::int64_t> last_round_ns_;
 };
 
