@@ -17,6 +17,15 @@ option(TANDEM_TSAN "Build with ThreadSanitizer (for the lock-free code)" OFF)
 option(TANDEM_PURE_ONLY "Build only the pure libraries (dynamics, control, rt, drivers), e.g. for a cross build" OFF)
 option(TANDEM_BUILD_TESTS "Build the tests" ON)
 option(TANDEM_BUILD_BENCH "Build the benchmarks" ON)
+# The largest joint count with its own fixed-size operational-space
+# instantiation (dynamics/detail/task_fixed.hpp); larger n take the
+# fixed-maximum-size path, with the same results, slower. 16 (= kMaxDof) for
+# every build that runs a robot; the debug (ASan + UBSan) and aarch64 presets take 10
+# (every shipped vehicle) because each added count costs a minute of compile.
+set(TANDEM_FIXED_DOF_MAX 16 CACHE STRING "Largest joint count with a fixed-size operational-space path (8..16)")
+if(NOT TANDEM_FIXED_DOF_MAX MATCHES "^[0-9]+$" OR TANDEM_FIXED_DOF_MAX LESS 8 OR TANDEM_FIXED_DOF_MAX GREATER 16)
+  message(FATAL_ERROR "TANDEM_FIXED_DOF_MAX=${TANDEM_FIXED_DOF_MAX}: allowed 8..16 (kMaxDof)")
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchain)
 include(TandemFlags)

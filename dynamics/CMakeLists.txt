@@ -1,12 +1,16 @@
 # dynamics/: spatial algebra, Model/Workspace, RNEA, CRBA, Jacobians,
 # operational-space quantities. Depends on Eigen only.
+# One joint count per file (detail/task_fixed_decl.hpp), up to
+# TANDEM_FIXED_DOF_MAX (top-level CMakeLists.txt).
+set(_fixed op_space_fixed_3_8.cpp)
+foreach(n RANGE 9 ${TANDEM_FIXED_DOF_MAX})
+  list(APPEND _fixed op_space_fixed_${n}.cpp)
+endforeach()
 tandem_library(dynamics
   SOURCES spatial/skew.cpp model.cpp workspace.cpp kinematics.cpp rnea.cpp crba.cpp jacobian.cpp
-          op_space.cpp sigma.cpp lambda_inv_recursive.cpp
-          # one joint count per file: detail/task_fixed_decl.hpp
-          op_space_fixed_3_8.cpp op_space_fixed_9.cpp op_space_fixed_10.cpp op_space_fixed_11.cpp
-          op_space_fixed_12.cpp op_space_fixed_13.cpp op_space_fixed_14.cpp op_space_fixed_15.cpp op_space_fixed_16.cpp
+          op_space.cpp sigma.cpp lambda_inv_recursive.cpp ${_fixed}
   DEPS tandem::error Eigen3::Eigen)
+set_property(SOURCE op_space.cpp APPEND PROPERTY COMPILE_DEFINITIONS TANDEM_FIXED_DOF_MAX=${TANDEM_FIXED_DOF_MAX})
 
 # dynamics/urdf/: Model from a URDF (urdfdom). Configuration time only; not part
 # of the pure build (urdfdom has no arm64 package here).

@@ -6,8 +6,14 @@
 
 namespace tandem::dynamics {
 
-static_assert(kMaxDof == 16,
-              "op_space_fixed_*.cpp instantiate every n up to 16: one file per added joint count");
+// The build instantiates every n up to TANDEM_FIXED_DOF_MAX
+// (op_space_fixed_*.cpp, one file per joint count; CMakeLists.txt).
+#ifndef TANDEM_FIXED_DOF_MAX
+#error "TANDEM_FIXED_DOF_MAX comes from dynamics/CMakeLists.txt"
+#endif
+constexpr int kFixedDofMax = TANDEM_FIXED_DOF_MAX;
+static_assert(kFixedDofMax >= 8 && kFixedDofMax <= kMaxDof && kMaxDof == 16,
+              "op_space_fixed_*.cpp exist for n up to 16: one file per added joint count");
 
 namespace {
 
@@ -73,17 +79,18 @@ void null_space_projector(TaskSpace& t) noexcept {
 namespace {
 
 /// A fixed-size instantiation for every joint count from the task dimension
-/// to kMaxDof; the fixed-maximum-size path only below the task dimension.
+/// to kFixedDofMax; the fixed-maximum-size path below the task dimension and
+/// above kFixedDofMax.
 Status dispatch_task_quantities(const Model& model, Workspace& ws) noexcept {
   TaskSpace& t = ws.task;
   const double l = model.length_scale_m, cap = model.effective_mass_cap_kg;
   const int n = model.n;
   Status s = Status::kOk;
-  if (t.m == 6 && detail::with_fixed_n<6, kMaxDof>(n, [&](auto N) {
+  if (t.m == 6 && detail::with_fixed_n<6, kFixedDofMax>(n, [&](auto N) {
         s = detail::task_quantities_fixed<decltype(N)::value, 6>(ws.A, ws.b, ws.g, l, cap, t);
       }))
     return s;
-  if (t.m == 3 && detail::with_fixed_n<3, kMaxDof>(n, [&](auto N) {
+  if (t.m == 3 && detail::with_fixed_n<3, kFixedDofMax>(n, [&](auto N) {
         s = detail::task_quantities_fixed<decltype(N)::value, 3>(ws.A, ws.b, ws.g, l, cap, t);
       }))
     return s;

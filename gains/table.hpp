@@ -87,6 +87,20 @@ struct Gains {
 /// Every field at its default.
 [[nodiscard]] GainValues default_gains() noexcept;
 
+/// The table's ranges on a whole set (tandem-rt checks them again on what
+/// the shared mailbox holds: any process of its uid can write there): every
+/// value in [min, max], NaN and ±inf never. Returns the index of the first
+/// gain outside, or kNumGains. max_step is a rule on requests, relative to
+/// what tandem-side last accepted, which may not have reached the RT thread
+/// yet (the mailbox holds one set), so it stays tandem-side's. RT-safe.
+[[nodiscard]] constexpr std::size_t first_out_of_range(const GainValues& next) noexcept {
+  for (std::size_t i = 0; i < kNumGains; ++i) {
+    const GainField& f = kGainFields[i];
+    if (!(next[i] >= f.min && next[i] <= f.max)) return i;
+  }
+  return kNumGains;
+}
+
 /// Index of `name` in kGainFields, or nullopt for an unknown name.
 [[nodiscard]] std::optional<std::size_t> find_gain(std::string_view name) noexcept;
 

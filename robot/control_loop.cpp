@@ -15,9 +15,7 @@ static_assert(shm::kMaxJoints == vehicle::kMaxJoints,
 namespace {
 
 std::int64_t realtime_us() noexcept {
-  timespec t{};
-  ::clock_gettime(CLOCK_REALTIME, &t);  // vDSO: no system call
-  return rt::to_ns(t) / 1000;
+  return rt::realtime_ns() / 1000;
 }
 
 std::int32_t clamp_ns(std::int64_t ns) noexcept {
@@ -69,7 +67,14 @@ void ControlLoop::poll_gains() noexcept {
   shm::GainsMessage msg;
   std::uint64_t version = 0;
   // One attempt: a write in progress (kBusy) is picked up next cycle.
-  if (gains_box_.mailbox.try_read(msg, version, gains_version_) == rt::ReadResult::kOk) {
+  if (gains_box_.mailbox.try_read(msg, version, gains_seen_version_) == rt::ReadResult::kOk) {
+    gains_seen_version_ = version;
+    // tandem-side validated it; this process checks again what shared
+    // memory holds (every version: a write may come before the first cycle).
+    if (gains::first_out_of_range(msg.values) != gains::kNumGains) {
+      gains_refused_.store(gains_refused_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      return;
+    }
     gains_ = msg.values;
     gains_version_ = version;
     controller_.set_gains(gains::to_gains(gains_));  // once per version, not per cycle
@@ -114,6 +119,15 @@ void ControlLoop::begin() noexcept {
                        monitor_->attach_to_this_thread(rt::SyscallMonitor::rt_allowlist(), monitor_error_);
   usage_start_ = rt::thread_usage();  // a syscall: only at the section boundaries
   syscalls_start_ = counting_syscalls_ ? monitor_->total() : 0;
+  // Bracketed by two monotonic reads: a preemption between the reads would
+  // shift the team clock (and the cycle grid) by its length.
+  for (int tries = 0; tries < 5; ++tries) {
+    const std::int64_t m0 = rt::monotonic_ns();
+    const std::int64_t r = rt::realtime_ns();
+    const std::int64_t m1 = rt::monotonic_ns();
+    epoch_offset_ns_ = r - (m0 + (m1 - m0) / 2);
+    if (m1 - m0 < 20'000) break;
+  }
   base_ = rt::thread_guard_counts();  // everything after this line is the RT section
 }
 
@@ -127,9 +141,12 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
   ph[static_cast<std::size_t>(rt::Phase::kWakeup)] = clamp_ns(tick.latency_ns);
 
   if (first_deadline_ns_ < 0) first_deadline_ns_ = tick.deadline_ns;
-  state.clock_s = clock_source_ == ClockSource::kPlant
-                      ? static_cast<double>(tick.cycle) * dt_s_
-                      : static_cast<double>(tick.deadline_ns - first_deadline_ns_) * 1e-9;
+  if (clock_source_ == ClockSource::kPlant)
+    state.clock_s = static_cast<double>(tick.cycle) * dt_s_;
+  else if (epoch_clock_)
+    state.clock_s = static_cast<double>(tick.deadline_ns + epoch_offset_ns_) * 1e-9;
+  else
+    state.clock_s = static_cast<double>(tick.deadline_ns - first_deadline_ns_) * 1e-9;
   const IoStatus rx = bus_.read(state);
   const std::int64_t t1 = rt::monotonic_ns();
 
@@ -231,7 +248,12 @@ void ControlLoop::run() noexcept {
   if (clock_source_ == ClockSource::kPlant) {
     run_plant_clock();
   } else {
-    clock_.start();
+    // The team clock: cycles on the CLOCK_REALTIME period grid, in phase
+    // with every other vehicle's (the same team-clock instants each cycle).
+    if (epoch_clock_)
+      clock_.start_aligned(epoch_offset_ns_);
+    else
+      clock_.start();
     while (cycle(clock_.wait())) {
     }
   }

@@ -53,6 +53,11 @@ class ControlLoop {
   }
   /// Fault bits latched so far (shm::FaultBit).
   [[nodiscard]] std::uint32_t faults() const noexcept { return faults_; }
+  /// Mailbox gain versions the RT thread refused (gains::first_out_of_range);
+  /// the running gains stay. Any thread.
+  [[nodiscard]] std::uint64_t gains_refused() const noexcept {
+    return gains_refused_.load(std::memory_order_relaxed);
+  }
 
   /// Any thread (signal handling in main). The loop drives to the safe state and ends.
   void request_stop() noexcept { stop_.store(true, std::memory_order_release); }
@@ -75,6 +80,16 @@ class ControlLoop {
   /// cycle, not when a main thread polling at 20 Hz notices. Before the thread starts.
   void set_stop_when_done(bool on) noexcept { stop_when_done_ = on; }
   [[nodiscard]] ClockSource clock_source() const noexcept { return clock_source_; }
+  /// Real-time clock only: RobotState::clock_s is CLOCK_REALTIME (s since
+  /// the epoch) at each cycle's deadline instead of the time since the first
+  /// cycle: the team clock, common to vehicles whose clocks are synchronized
+  /// (PTP, chrony), on which a team task's start is given. The offset to
+  /// CLOCK_MONOTONIC is read once in begin(): a clock step during the run
+  /// does not move the trajectory, slewing moves both clocks alike. The
+  /// deadlines are then on that clock's period grid
+  /// (PeriodicClock::start_aligned), so a team's cycles are in phase.
+  /// Before the thread starts.
+  void set_epoch_clock(bool on) noexcept { epoch_clock_ = on; }
 
   /// Plant clock: the first feedback may wait for the other vehicles of a
   /// team to come up; later ones for a plant step; a partial feedback for
@@ -109,7 +124,9 @@ class ControlLoop {
   rt::PeriodicClock clock_;
   double dt_s_;  ///< the period, s
   gains::GainValues gains_;
-  std::uint64_t gains_version_ = 0;
+  std::uint64_t gains_version_ = 0;       ///< adopted
+  std::uint64_t gains_seen_version_ = 0;  ///< adopted or refused
+  std::atomic<std::uint64_t> gains_refused_{0};
   std::uint32_t faults_ = 0;
   rt::GuardCounts base_{};
   rt::GuardCounts counts_{};
@@ -124,6 +141,8 @@ class ControlLoop {
   int safe_left_ = kSafeCycles;
   ClockSource clock_source_ = ClockSource::kRealTime;
   bool stop_when_done_ = false;
+  bool epoch_clock_ = false;
+  std::int64_t epoch_offset_ns_ = 0;  ///< CLOCK_REALTIME − CLOCK_MONOTONIC at begin()
   std::int64_t first_deadline_ns_ = -1;
   bool safe_ = false;
   LoopEnd why_ = LoopEnd::kStopped;

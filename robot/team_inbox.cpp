@@ -10,8 +10,11 @@
 namespace tandem::robot {
 
 TeamInbox::TeamInbox(const shm::GainsRegion& region, shm::TelemetryRegion& telemetry, std::string member,
-                     double period_s)
-    : region_(region), telemetry_(telemetry), member_(std::move(member)), period_s_(period_s) {}
+                     std::function<double()> team_clock_s)
+    : region_(region),
+      telemetry_(telemetry),
+      member_(std::move(member)),
+      team_clock_s_(std::move(team_clock_s)) {}
 
 std::string TeamInbox::answer(std::uint64_t seq, bool accepted, const std::string& line) {
   shm::TeamResult r;
@@ -42,8 +45,15 @@ std::string TeamInbox::poll(WbcController& controller) {
     // Every vehicle must switch in the same cycle: a task that arrives after
     // its switch time would start late here (the sender chose the start from
     // telemetry that was behind this vehicle's clock).
-    const double now_s =
-        static_cast<double>(telemetry_.status.cycles.load(std::memory_order_relaxed)) * period_s_;
+    const double now_s = team_clock_s_();
+    // A start far ahead is a sender on another clock (tandem-team --clock
+    // realtime to a plant-clock tandem-rt): the vehicle would hold for ever.
+    if (task->start_s() > now_s + kMaxLead_s)
+      return answer(id, false,
+                    seq + ": refused: the start " + std::to_string(task->start_s()) + " s is " +
+                        std::to_string(task->start_s() - now_s) + " s ahead of this vehicle's team clock (" +
+                        std::to_string(now_s) + " s; allowed: at most " + std::to_string(kMaxLead_s) +
+                        " s ahead: is the sender on the same clock? tandem-team --clock)");
     if (now_s + 0.1 > task->switch_s())
       return answer(id, false,
                     seq + ": refused: too late: the team clock is at " + std::to_string(now_s) +

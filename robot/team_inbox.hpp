@@ -5,6 +5,7 @@
 // tandem-side's verdict), built into a TeamTask for this vehicle, and
 // offered to the controller, which the RT thread adopts between cycles.
 // One team task per tandem-rt run; the built tasks live as long as this.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,13 +20,16 @@ class TeamInbox {
  public:
   /// `member`: the vehicle's name in team files. Answers go to `telemetry`'s
   /// team_result (tandem-side acks from it).
-  /// `period_s`: the loop's period (on the plant clock the team clock is cycles x period).
+  /// `team_clock_s`: where the team clock is now (on the plant clock
+  /// cycles × period, on the real-time clock CLOCK_REALTIME: tandem-rt).
   TeamInbox(const shm::GainsRegion& region, shm::TelemetryRegion& telemetry, std::string member,
-            double period_s);
+            std::function<double()> team_clock_s);
 
   /// Takes a new message if there is one and offers it to `controller`;
   /// returns one line saying what happened ("" if nothing new).
   [[nodiscard]] std::string poll(WbcController& controller);
+  /// The farthest ahead a start may be, s.
+  static constexpr double kMaxLead_s = 600.0;
 
  private:
   std::string answer(std::uint64_t seq, bool accepted, const std::string& line);
@@ -33,7 +37,7 @@ class TeamInbox {
   const shm::GainsRegion& region_;
   shm::TelemetryRegion& telemetry_;
   std::string member_;
-  double period_s_;
+  std::function<double()> team_clock_s_;
   std::uint64_t version_ = 0;
   std::vector<std::unique_ptr<TeamTask>> tasks_;
 };

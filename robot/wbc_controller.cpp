@@ -331,7 +331,8 @@ void WbcController::measure_team(const control::RobotState& s, double clock_s) n
   const control::ControllerOutput& out = wbc_->output();
   TaskMetrics& m = metrics_;
   ++m.cycles;
-  m.task_time_s = clock_s;
+  m.task_time_s =
+      clock_s - team_->switch_s();  // from the switch to the grasp law (the team clock may be epoch s)
   m.done = clock_s >= team_->end_s();
   phase_ = m.done ? control::TaskPhase::kDone : control::TaskPhase::kFree;
   if (m.done) done_.store(true, std::memory_order_release);

@@ -90,6 +90,11 @@ class WbcController final : public Controller {
   /// Before the thread starts: the hold task only waits for a team task, so
   /// it is never "done" itself (tandem-rt --clock plant without --scene/--team).
   void await_team() noexcept { awaits_team_ = true; }
+  /// --team with --team-start: the common start on the team clock, for the
+  /// team file read at start. Before the thread starts.
+  void set_team_start_s(double start_s) noexcept {
+    if (file_team_) file_team_->set_start_s(start_s);
+  }
 
   // A team cycle in two halves, for the centralized baseline (THEORY.md
   // 7.5), where one controller that sees every vehicle computes all the

@@ -1,7 +1,7 @@
 # rt/: the real-time executive. Depends on libc/pthread only (DESIGN.md).
 tandem_library(rt
   SOURCES timespec.cpp periodic_clock.cpp histogram.cpp phase_stats.cpp shm_region.cpp rt_thread.cpp
-          thread_usage.cpp syscall_monitor.cpp
+          thread_usage.cpp syscall_monitor.cpp instance_lock.cpp
   DEPS tandem::error Threads::Threads)
 
 # Allocation/lock interposition: replaces malloc & co. in every executable that

@@ -17,9 +17,12 @@ class Histogram {
   void init(std::uint32_t bin_width_ns) noexcept { bin_width_ns_ = bin_width_ns == 0 ? 1 : bin_width_ns; }
 
   /// Records one value (negative values count as 0). Single writer. RT-safe.
+  /// The width is read once: in shared memory another process may have
+  /// written it, and 0 must not divide (it counts in the last bin).
   void record(std::int64_t ns) noexcept {
     const std::uint64_t v = ns < 0 ? 0 : static_cast<std::uint64_t>(ns);
-    std::size_t bin = static_cast<std::size_t>(v / bin_width_ns_);
+    const std::uint32_t width = *static_cast<const volatile std::uint32_t*>(&bin_width_ns_);
+    std::size_t bin = width == 0 ? kHistogramBins - 1 : static_cast<std::size_t>(v / width);
     if (bin >= kHistogramBins) bin = kHistogramBins - 1;
     bump(bins_[bin], 1);
     bump(count_, 1);

@@ -21,8 +21,25 @@ std::int64_t monotonic_ns() noexcept {
   return to_ns(t);
 }
 
+std::int64_t realtime_ns() noexcept {
+  timespec t{};
+  ::clock_gettime(CLOCK_REALTIME, &t);
+  return to_ns(t);
+}
+
 void PeriodicClock::start() noexcept {
   deadline_ns_ = monotonic_ns();  // wait() adds the first period
+  origin_ns_ = deadline_ns_;
+  cycle_ = 0;
+}
+
+void PeriodicClock::start_aligned(std::int64_t grid_offset_ns) noexcept {
+  const std::int64_t now = monotonic_ns();
+  std::int64_t phase = (now + grid_offset_ns) % period_ns_;
+  if (phase < 0) phase += period_ns_;
+  deadline_ns_ = now - phase;  // a grid point at or before now: wait() adds the first period
+  // A first deadline a few µs away would count as an overrun before cycle 0.
+  if (period_ns_ - phase < 50'000) deadline_ns_ += period_ns_;
   origin_ns_ = deadline_ns_;
   cycle_ = 0;
 }

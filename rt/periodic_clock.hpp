@@ -60,6 +60,8 @@ struct Tick {
 
 /// CLOCK_MONOTONIC now in ns. RT-safe (vDSO).
 [[nodiscard]] std::int64_t monotonic_ns() noexcept;
+/// CLOCK_REALTIME now in ns since the epoch (the team clock). RT-safe (vDSO).
+[[nodiscard]] std::int64_t realtime_ns() noexcept;
 
 class PeriodicClock {
  public:
@@ -68,6 +70,12 @@ class PeriodicClock {
 
   /// First deadline one period from now. RT-safe.
   void start() noexcept;
+  /// The grid where deadline + `grid_offset_ns` is a multiple of the
+  /// period; the first deadline is its next point after now. With the
+  /// offset CLOCK_REALTIME − CLOCK_MONOTONIC, every process (and every
+  /// vehicle whose clock is synchronized) wakes on the same instants, so the
+  /// cycles of a team's controllers are in phase. RT-safe.
+  void start_aligned(std::int64_t grid_offset_ns) noexcept;
   /// Sleeps until the next deadline (see the policy above). RT-safe.
   [[nodiscard]] Tick wait() noexcept;
 

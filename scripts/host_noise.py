@@ -10,6 +10,8 @@ scenario tests (tests/integration/scenario_test.py), so the demo and the
 tests call the same runs the host's doing.
 
   judge(out_dir, vehicle_file, rc, text)  the reason as a sentence, or None
+  judge_team(out_dir, vehicles_dir, rc)   the same for a scripts/run-team
+                                          run on the real-time clock
 
 out_dir is a run-scene output directory (sim.json, rt-timing.json), rc
 tandem-rt's exit code, text what tandem-rt and tandem-sim printed.
@@ -17,6 +19,7 @@ tandem-rt's exit code, text what tandem-rt and tandem-sim printed.
 import json
 import os
 import re
+import subprocess
 
 import vehicle_toml
 
@@ -92,3 +95,43 @@ def stopped_by_host(rc, sim, text, vehicle_file):
 def judge(out_dir, vehicle_file, rc, text):
     """stopped_by_host() on a run-scene output directory."""
     return stopped_by_host(rc, run_figures(out_dir), text, vehicle_file)
+
+
+def judge_team(out_dir, vehicles_dir, rc):
+    """stopped_by_host() per vehicle of a scripts/run-team output directory
+    (team.json: the world's loop gaps and safe stop; <vehicle>-timing.json
+    and <vehicle>.log: its tandem-rt): the reasons joined, or None."""
+    truth = _load(out_dir, "team.json")
+    try:
+        with open(os.path.join(out_dir, "tandem-sim.log")) as f:
+            sim_log = f.read()
+    except OSError:
+        sim_log = ""
+    reasons = []
+    for v in truth.get("members", {}):
+        figs = dict(truth)
+        phases = _load(out_dir, f"{v}-timing.json").get("phases", {})
+        figs["rt_wakeup_max_ms"] = phases.get("wakeup", {}).get("max_us", 0.0) / 1e3
+        figs["rt_cycle_p50_ms"] = phases.get("cycle", {}).get("p50_us", 1e9) / 1e3
+        try:
+            with open(os.path.join(out_dir, f"{v}.log")) as f:
+                log = f.read()
+        except OSError:
+            log = ""
+        own_rc = truth.get("rt_exit_codes", {}).get(v, rc)  # this vehicle's tandem-rt, when run-team recorded it
+        why = stopped_by_host(own_rc, figs, log + sim_log, os.path.join(vehicles_dir, v + ".toml"))
+        if why:
+            reasons.append(f"{v}: {why}")
+    return "; ".join(reasons) or None
+
+
+def host_policy(build, what, fallback, tool):
+    """One figure of this host's policy (scripts/host-check, cached per build
+    directory for 4 h): "strict" or the shared-host value, as a string.
+    `tool` names the caller in the line that says which was taken."""
+    root = os.path.dirname(os.path.abspath(__file__))
+    r = subprocess.run([os.path.join(root, "host-check"), "--cache", os.path.join(build, "host-check.json"),
+                        "--max-age-s", "14400", "--print", what], capture_output=True, text=True)
+    value = r.stdout.strip() or fallback
+    print(f"{tool}: {what} of this host (scripts/host-check): {value}", flush=True)
+    return value

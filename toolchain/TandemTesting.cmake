@@ -2,8 +2,10 @@
 # the tsan preset runs). Benchmarks are never ctest tests.
 include(GoogleTest)
 
-# The tsan preset builds only the executables of tests labelled tsan.
+# The tsan preset builds only the executables of tests labelled tsan, the
+# debug (sanitizer) step of scripts/test only those labelled unit.
 add_custom_target(tsan_tests)
+add_custom_target(unit_tests)
 
 # tandem_gtest(NAME SOURCES ... LIBS ... LABELS ... [TIMEOUT s])
 function(tandem_gtest name)
@@ -31,5 +33,8 @@ function(tandem_gtest name)
     DISCOVERY_TIMEOUT 60)
   if("tsan" IN_LIST ARG_LABELS)
     add_dependencies(tsan_tests ${name})
+  endif()
+  if("unit" IN_LIST ARG_LABELS)
+    add_dependencies(unit_tests ${name})
   endif()
 endfunction()

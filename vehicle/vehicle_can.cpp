@@ -80,6 +80,15 @@ std::vector<schema::FieldSpec> drive_fields(bool arm) {
        .min = 0,
        .max = 65535,
        .description = "heartbeat consumer time: no heartbeat for this long = node fault; 0 = not watched"},
+      {.key = "sync_timeout_ms",
+       .type = Type::kInt,
+       .unit = "ms",
+       .def = std::int64_t{200},
+       .min = 0,
+       .max = 65535,
+       .description = "drive side: enabled and no SYNC for this long = the drive's abort-connection reaction "
+                      "(0x6007 = fault: torque off, brakes), so a controller that dies leaves no torque; "
+                      "0 = off (simulated drives; a real drive is configured with its own tool)"},
   };
   if (arm) {
     f.push_back({.key = "joint",
@@ -322,6 +331,7 @@ struct Parser {
     n.pdo = arm ? drivers::default_cst_drive_config(n.node_id, false)
                 : drivers::default_base_drive_config(n.node_id);
     n.pdo.heartbeat_timeout_ns = v.integer(p + ".heartbeat_timeout_ms") * 1'000'000;
+    n.pdo.sync_timeout_ns = v.integer(p + ".sync_timeout_ms") * 1'000'000;
     if (arm) {
       const auto joint = v.integer(p + ".joint");
       n.joint = static_cast<int>(joint != 0 ? joint : static_cast<std::int64_t>(n.node_id));

@@ -5,6 +5,7 @@
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -20,8 +21,10 @@
 #include "robot/robot_io.hpp"
 #include "robot/task_report.hpp"
 #include "robot/team_inbox.hpp"
+#include "robot/team_task.hpp"
 #include "robot/wbc_controller.hpp"
 #include "rt/guard.hpp"
+#include "rt/instance_lock.hpp"
 #include "rt/periodic_clock.hpp"
 #include "rt/rt_thread.hpp"
 #include "rt/shm_region.hpp"
@@ -47,11 +50,17 @@ struct Options {
   std::string io = "can";
   std::string scene;
   std::string team;
+  std::optional<double> team_start_s;
   std::string clock = "realtime";
   std::string task_json;
   bool exit_when_done = false;
   bool print_schema = false;
 };
+
+/// CLOCK_REALTIME, s since the epoch: the team clock on the real-time clock.
+double realtime_s() {
+  return static_cast<double>(rt::realtime_ns()) * 1e-9;
+}
 
 rt::RtSetup rt_setup(const vehicle::RtSettings& s) {
   rt::RtSetup r;
@@ -63,7 +72,7 @@ rt::RtSetup rt_setup(const vehicle::RtSettings& s) {
   return r;
 }
 
-/// Waits for SIGINT/SIGTERM (blocked in every thread), the duration, or the
+/// Waits for SIGINT, SIGTERM, SIGHUP or SIGQUIT (blocked in every thread), the duration, or the
 /// loop ending on its own; returns the signal number or 0. Meanwhile hands
 /// any team task tandem-side validated to the controller (`inbox`).
 int wait_for_end(const robot::ControlLoop& loop, double seconds, const robot::WbcController* done_when,
@@ -72,6 +81,8 @@ int wait_for_end(const robot::ControlLoop& loop, double seconds, const robot::Wb
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  sigaddset(&set, SIGQUIT);
   const std::int64_t end_ns = seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
   while (!loop.finished()) {
     if (inbox != nullptr && wbc != nullptr) {
@@ -126,11 +137,34 @@ int run(const Options& opt) {
     std::cerr << "tandem-rt: --scene and --team: one task at a time\n";
     return rt_exit::kUsage;
   }
-  // The team clock must be the same for every vehicle: the plant's, until a
-  // team task carries a common start time on synchronized clocks.
-  if (team && opt.clock != "plant") {
-    std::cerr << "tandem-rt: --team needs --clock plant (the plant's time is the team's clock in simulation; "
-                 "a common start on real clocks is not implemented yet)\n";
+  // The team clock is the same for every vehicle: the plant's time in a
+  // lock-step simulation, CLOCK_REALTIME on the real-time clock (vehicles
+  // synchronized by PTP or chrony), where the common start must be given.
+  if (team && opt.clock == "realtime") {
+    if (!opt.team_start_s) {
+      std::cerr << "tandem-rt: --team on the real-time clock needs --team-start S: the common start, "
+                   "CLOCK_REALTIME seconds since the epoch, the same for every vehicle of the team "
+                   "(e.g. $(( $(date +%s) + 10 ))), or send the task with tandem-team\n";
+      return rt_exit::kUsage;
+    }
+    const double now_s = realtime_s();
+    const double lead_s = robot::TeamTask::kSwitchLead_s + 0.5;
+    if (!(*opt.team_start_s >= now_s + lead_s)) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "tandem-rt: --team-start %.3f: %.3f s from now (allowed: at least %.1f s ahead: every "
+                    "vehicle switches to the grasp law %.1f s before the start)\n",
+                    *opt.team_start_s, *opt.team_start_s - now_s, lead_s, robot::TeamTask::kSwitchLead_s);
+      std::cerr << line;
+      return rt_exit::kUsage;
+    }
+  }
+  if (opt.team_start_s && !(std::isfinite(*opt.team_start_s) && *opt.team_start_s >= 0.0)) {
+    std::cerr << "tandem-rt: --team-start " << *opt.team_start_s << ": allowed: finite, >= 0 s\n";
+    return rt_exit::kUsage;
+  }
+  if (opt.team_start_s && !team) {
+    std::cerr << "tandem-rt: --team-start needs --team\n";
     return rt_exit::kUsage;
   }
   if (opt.rights)
@@ -140,10 +174,13 @@ int run(const Options& opt) {
   if (opt.priority) vehicle.rt.priority = *opt.priority;
   if (opt.overrun_limit) vehicle.rt.overrun_limit = *opt.overrun_limit;
 
-  // Everything the loop touches exists before the thread starts.
+  // Everything the loop touches exists before the thread starts. First the
+  // per-vehicle lock: one owner of the vehicle's regions and buses.
+  std::optional<rt::InstanceLock> instance;
   std::optional<rt::ShmRegion> tele_shm;
   std::optional<rt::ShmRegion> gains_shm;
   try {
+    instance.emplace(vehicle.name);
     tele_shm.emplace(rt::ShmRegion::create(shm::telemetry_shm_name(vehicle.name), shm::kTelemetryLayout));
     gains_shm.emplace(rt::ShmRegion::create(shm::gains_shm_name(vehicle.name), shm::kGainsLayout));
   } catch (const Error& e) {
@@ -180,7 +217,8 @@ int run(const Options& opt) {
       auto w = team ? std::make_unique<robot::WbcController>(vehicle, *team, member)
                     : std::make_unique<robot::WbcController>(vehicle, scene);
       wbc = w.get();
-      if (!team && !scene && opt.clock == "plant") wbc->await_team();  // holds until tandem-team's task
+      if (!team && !scene) wbc->await_team();  // holds until tandem-team's task
+      if (team && opt.team_start_s) wbc->set_team_start_s(*opt.team_start_s);
       controller = std::move(w);
       auto c = std::make_unique<robot::CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
       can = c.get();
@@ -192,6 +230,9 @@ int run(const Options& opt) {
   }
   robot::ControlLoop loop(vehicle, *bus, *controller, *telemetry, *gains, *tele_shm);
   if (opt.clock == "plant") loop.set_clock_source(robot::ClockSource::kPlant);
+  // On the real-time clock the team clock is CLOCK_REALTIME (a team task
+  // may come over LCM whenever no scene runs).
+  if (opt.clock == "realtime" && !scene) loop.set_epoch_clock(true);
   loop.set_stop_when_done(opt.exit_when_done);
 
   // Signals are handled by sigtimedwait in this thread only; the RT thread
@@ -200,6 +241,8 @@ int run(const Options& opt) {
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  sigaddset(&set, SIGQUIT);
   ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
 
   // --check-rt also counts the RT section's system calls; the supervisor is
@@ -233,10 +276,17 @@ int run(const Options& opt) {
   }
   std::cout << "tandem-rt " << vehicle.name << ": " << facts.rights.summary() << "\n" << std::flush;
   // A team task over LCM (tandem-team -> tandem-side -> here) when none was
-  // given, on the plant clock (the team clock in simulation).
+  // given, on the team clock: the plant's time (cycles × period) or CLOCK_REALTIME.
   std::optional<robot::TeamInbox> inbox;
-  if (wbc != nullptr && !team && !scene && opt.clock == "plant")
-    inbox.emplace(*gains, *telemetry, member, static_cast<double>(vehicle.rt.period_ns) * 1e-9);
+  if (wbc != nullptr && !team && !scene) {
+    const double period_s = static_cast<double>(vehicle.rt.period_ns) * 1e-9;
+    const bool plant = opt.clock == "plant";
+    inbox.emplace(*gains, *telemetry, member, [telemetry, period_s, plant] {
+      if (plant)
+        return static_cast<double>(telemetry->status.cycles.load(std::memory_order_relaxed)) * period_s;
+      return realtime_s();
+    });
+  }
   const int sig =
       wait_for_end(loop, seconds, opt.exit_when_done ? wbc : nullptr, inbox ? &*inbox : nullptr, wbc);
   if (sig != 0) std::cout << "tandem-rt: " << ::strsignal(sig) << ": driving to the safe state\n";
@@ -245,6 +295,10 @@ int run(const Options& opt) {
   facts.seconds = static_cast<double>(rt::monotonic_ns() - t0) * 1e-9;
 
   std::cout << timing_summary(facts, *telemetry, loop) << std::flush;
+  if (loop.gains_refused() != 0)
+    std::cout << "tandem-rt: " << loop.gains_refused()
+              << " gain set(s) in the mailbox refused by the RT thread (a value outside the gains table's "
+                 "range, NaN or inf); the running gains were kept\n";
   if (!opt.timing_json.empty()) std::ofstream(opt.timing_json) << timing_json(facts, *telemetry, loop);
 
   if (wbc != nullptr) {
@@ -315,7 +369,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--scene", opt.scene, "task to run (config/scenes/*.toml); default: hold the start pose");
   app.add_option("--team", opt.team,
-                 "this vehicle's part of a team task (config/teams/*.toml; needs --clock plant)");
+                 "this vehicle's part of a team task (config/teams/*.toml); without it, a team task may come "
+                 "from tandem-team over LCM");
+  app.add_option("--team-start", opt.team_start_s,
+                 "with --team: the common start on the team clock, s (real-time clock: CLOCK_REALTIME since "
+                 "the epoch, required, the same for every vehicle; plant clock: default the file's "
+                 "start_delay_s)");
   app.add_option("--clock", opt.clock,
                  "realtime: the periodic 1 kHz clock; plant: simulation only, each cycle starts when the "
                  "lock-step plant's feedback has arrived (deterministic, as fast as the plant allows)")

@@ -31,6 +31,29 @@ void on_signal(int) {
 
 }  // namespace
 
+namespace {
+
+/// The plant loop is the main thread: the same process and thread setup as
+/// tandem-rt's control thread, best effort (a simulator without the rights
+/// still runs, and says what it lacks). Nothing when neither is asked for.
+void setup_plant_loop(int core, int rt_priority, tandem::rt::ProcessRt& process_rt) {
+  if (core < 0 && rt_priority <= 0) return;
+  tandem::rt::RtSetup rt_setup;
+  rt_setup.core = core;
+  rt_setup.priority = rt_priority;
+  rt_setup.lock_memory = rt_priority > 0;  // with SCHED_FIFO a page fault would stall the drives
+  tandem::rt::RtReport rt_report;
+  process_rt.apply(rt_setup, rt_report);
+  tandem::rt::configure_current_thread(rt_setup, rt_report);
+  std::printf("tandem-sim: plant loop: %s\n", rt_report.summary().c_str());
+  if (!rt_report.complete())
+    std::fprintf(stderr,
+                 "tandem-sim: WARNING: real-time setup incomplete: the simulated drives may answer late "
+                 "under load and trip tandem-rt's feedback watchdog\n");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace tandem;
   std::string vehicle_path = "config/vehicles/romeo.toml";
@@ -87,6 +110,12 @@ int main(int argc, char** argv) {
   app.add_option("--team-start-file", team.start_file,
                  "with --team, when tandem-team sends the task: read its common start (s on the team clock) "
                  "from this file once it appears, for the ground truth's reference");
+  std::string team_clock = "plant";
+  app.add_option("--team-clock", team_clock,
+                 "with --team: the controllers' team clock, for the ground truth: plant (tandem-rt --clock "
+                 "plant) or realtime (tandem-rt on its real-time clock: CLOCK_REALTIME; use --wire wall)")
+      ->check(CLI::IsMember({"plant", "realtime"}))
+      ->capture_default_str();
   std::string wire = "fast";
   app.add_option(
          "--wire", wire,
@@ -110,6 +139,7 @@ int main(int argc, char** argv) {
     }
     team.silence = silence;
     team.fast_wire = wire == "fast";
+    team.realtime_team_clock = team_clock == "realtime";
     team.report_json = report_json;
     team.ready_file = ready_file;
     team.idle_s = idle_s;
@@ -117,6 +147,8 @@ int main(int argc, char** argv) {
     sa.sa_handler = on_signal;
     ::sigaction(SIGINT, &sa, nullptr);
     ::sigaction(SIGTERM, &sa, nullptr);
+    tandem::rt::ProcessRt process_rt;  // kept for the whole run
+    setup_plant_loop(core, rt_priority, process_rt);
     return tandem::apps::run_team(team, g_stop);
   }
   sim::SimOptions opt;
@@ -143,24 +175,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     sim::SimVehicle sim(vehicle, layout, scene, opt);
-    // The plant loop is this (main) thread: the same process and thread setup
-    // as tandem-rt's control thread, best effort (a simulator without the
-    // rights still runs, and says what it lacks).
-    tandem::rt::RtSetup rt_setup;
-    rt_setup.core = core;
-    rt_setup.priority = rt_priority;
-    rt_setup.lock_memory = rt_priority > 0;  // with SCHED_FIFO a page fault would stall the drives
-    tandem::rt::ProcessRt process_rt;        // kept for the whole run
-    if (core >= 0 || rt_priority > 0) {
-      tandem::rt::RtReport rt_report;
-      process_rt.apply(rt_setup, rt_report);
-      tandem::rt::configure_current_thread(rt_setup, rt_report);
-      std::printf("tandem-sim: plant loop: %s\n", rt_report.summary().c_str());
-      if (!rt_report.complete())
-        std::fprintf(stderr,
-                     "tandem-sim: WARNING: real-time setup incomplete: the simulated drives may answer late "
-                     "under load and trip tandem-rt's feedback watchdog\n");
-    }
+    tandem::rt::ProcessRt process_rt;  // kept for the whole run
+    setup_plant_loop(core, rt_priority, process_rt);
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     ::sigaction(SIGINT, &sa, nullptr);
@@ -199,6 +215,11 @@ int main(int argc, char** argv) {
                        {"first_enabled_s", r.first_enabled_s},
                        {"silenced_at_s", r.silenced_at_s},
                        {"safe_stop_seen_s", r.safe_stop_seen_s},
+                       {"all_disabled_s", r.all_disabled_s},
+                       {"last_sync_s", r.last_sync_s},
+                       {"sync_watchdog_s", r.sync_watchdog_s},
+                       {"sync_watchdog_node", r.sync_watchdog_node},
+                       {"max_joint_travel_after_stop", r.max_joint_travel_after_stop},
                        {"contact_samples", r.contact_samples},
                        {"mean_contact_N",
                         r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0},

@@ -191,8 +191,12 @@ int run_team(const TeamRunOptions& opt, const volatile bool& stop) {
     }
     sim::TeamSim sim(team, std::move(vehicles), opt.fast_wire, opt.object_mass_scale);
     if (!opt.start_file.empty()) sim.watch_start_file(opt.start_file);
-    std::printf("tandem-sim team %s: %zu vehicles in one world, lock-step clock, %s wire\n",
-                team.name.c_str(), sim.members(), opt.fast_wire ? "fast" : "wall-time");
+    sim.set_realtime_team_clock(opt.realtime_team_clock);
+    std::printf("tandem-sim team %s: %zu vehicles in one world, %s, %s wire\n", team.name.c_str(),
+                sim.members(),
+                opt.realtime_team_clock ? "its own 1 kHz wall clock (team clock CLOCK_REALTIME)"
+                                        : "lock-step clock (team clock: the plant's time)",
+                opt.fast_wire ? "fast" : "wall-time");
     std::fflush(stdout);
     if (!opt.ready_file.empty()) std::ofstream(opt.ready_file) << "ready\n";
     const sim::TeamReport r = sim.run(stop, opt.idle_s);

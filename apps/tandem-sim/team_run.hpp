@@ -21,9 +21,11 @@ struct TeamRunOptions {
   /// "": the vehicles behind their buses (one tandem-rt each); "decentralized"
   /// or "centralized": the whole team in this process (sim::run_in_process).
   std::string in_process;
-  double object_mass_scale = 1.0;
-  std::string start_file;  ///< the common start, when tandem-team sends the task  ///< the plant's object
-                           ///< against the team file's model
+  double object_mass_scale = 1.0;  ///< the plant's object against the team file's model
+  std::string start_file;          ///< the common start, when tandem-team sends the task
+  /// The controllers' team clock is CLOCK_REALTIME (tandem-rt on its
+  /// real-time clock), not the plant's time.
+  bool realtime_team_clock = false;
 };
 
 /// The plant loop's gaps into a report (one vehicle's or a team's).

@@ -3,8 +3,10 @@
 //   tandem-team send --team config/teams/basket.toml [--keys-dir DIR] [--suffix S]
 //   tandem-team stop --team config/teams/basket.toml [--keys-dir DIR] [--suffix S]
 // send: checks the file here first (file:line: field: reason), reads each
-// vehicle's team clock from its telemetry (plant clock: cycle x period),
-// picks the common start start_delay_s after the latest of them, sends each
+// vehicle's team clock from its telemetry (--clock plant: cycle x period;
+// --clock realtime, the default: CLOCK_REALTIME, which must agree with this
+// machine's within kMaxSkew_s), picks the common start start_delay_s after
+// the latest of them, sends each
 // vehicle its request signed with its own key, and waits for every ack. If
 // any vehicle refuses, the others are sent a stop: a team moves whole or
 // not at all. Exit: 0 every vehicle accepted; 2 a vehicle refused (printed);
@@ -14,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -37,6 +40,10 @@ namespace {
 using namespace tandem;
 constexpr int kExitRefused = 2;
 constexpr int kExitTimeout = 3;
+/// Real-time clock: a vehicle whose telemetry stamps differ from this
+/// machine's clock by more than this is not synchronized (or its telemetry
+/// is that late): the team would not start together.
+constexpr double kMaxSkew_s = 0.25;
 
 struct Member {
   std::string name;      ///< in the team file
@@ -44,6 +51,7 @@ struct Member {
   double period_s = 1e-3;
   gains::GainsKey key{};
   std::optional<std::int64_t> cycle;  ///< latest telemetry cycle
+  double skew_s = 0.0;                ///< its stamp_us − this machine's CLOCK_REALTIME on arrival
   std::optional<tandem::lcmt_team_ack> ack;
   std::int64_t seq = 0;
 };
@@ -52,7 +60,10 @@ struct Inbox {
   std::vector<Member>* members = nullptr;
   void state(const lcm::ReceiveBuffer*, const std::string& ch, const tandem::lcmt_state* s) {
     for (Member& m : *members)
-      if (ch == side::channel(m.instance, "STATE")) m.cycle = std::max(m.cycle.value_or(0), s->cycle);
+      if (ch == side::channel(m.instance, "STATE")) {
+        m.cycle = std::max(m.cycle.value_or(0), s->cycle);
+        m.skew_s = static_cast<double>(s->stamp_us - side::realtime_us()) * 1e-6;
+      }
   }
   void ack(const lcm::ReceiveBuffer*, const std::string& ch, const tandem::lcmt_team_ack* a) {
     for (Member& m : *members)
@@ -96,6 +107,7 @@ int main(int argc, char** argv) {
   std::string team_path, keys_dir, suffix, vehicles_dir = "config/vehicles",
                                            url = std::string(side::kDefaultLcmUrl);
   int timeout_ms = 3000;
+  std::string clock = "realtime";
   for (CLI::App* sub : {app.add_subcommand("send", "send the team task; print each vehicle's acceptance"),
                         app.add_subcommand("stop", "stop every vehicle of the team")}) {
     sub->add_option("--team", team_path, "team file (config/teams/*.toml)")->required();
@@ -105,6 +117,11 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     sub->add_option("--lcm-url", url, "LCM URL")->capture_default_str();
     sub->add_option("--timeout-ms", timeout_ms, "wait this long for telemetry and acks")
+        ->capture_default_str();
+    sub->add_option("--clock", clock,
+                    "the vehicles' team clock: realtime (CLOCK_REALTIME, synchronized vehicles) or plant "
+                    "(tandem-rt --clock plant in simulation)")
+        ->check(CLI::IsMember({"realtime", "plant"}))
         ->capture_default_str();
   }
   CLI11_PARSE(app, argc, argv);
@@ -145,7 +162,21 @@ int main(int argc, char** argv) {
                          m.instance.c_str());
         return kExitTimeout;
       }
-      for (const Member& m : members) start = std::max(start, static_cast<double>(*m.cycle) * m.period_s);
+      if (clock == "plant") {
+        for (const Member& m : members) start = std::max(start, static_cast<double>(*m.cycle) * m.period_s);
+      } else {
+        bool skewed = false;
+        for (const Member& m : members) {
+          if (std::abs(m.skew_s) <= kMaxSkew_s) continue;
+          std::fprintf(stderr,
+                       "tandem-team: %s: its clock is %+.3f s from this machine's (allowed: %.2f s): "
+                       "synchronize the vehicles' clocks (chrony, PTP) before a team task\n",
+                       m.instance.c_str(), m.skew_s, kMaxSkew_s);
+          skewed = true;
+        }
+        if (skewed) return kExitRefused;
+        start = static_cast<double>(side::realtime_us()) * 1e-6;
+      }
       start += team.start_delay_s;
     }
     send(lcm, members, team, text.str(), stop ? side::TeamOp::kStop : side::TeamOp::kRun, start);

@@ -20,6 +20,9 @@ struct Cia402NodeConfig {
   std::array<PdoMapping, kMaxTpdos> tpdo;  ///< statusword + feedback
   std::uint8_t tpdo_count = 0;
   std::int64_t heartbeat_timeout_ns = 100'000'000;  ///< consumer time (0x1016); 0 = not monitored
+  /// Drive side: operation enabled and no SYNC for this long = the drive's
+  /// abort-connection reaction (0x6007 = 1: fault, torque off); 0 = off.
+  std::int64_t sync_timeout_ns = 200'000'000;
 };
 
 class Cia402Node {

@@ -8,6 +8,26 @@ SimulatedCia402Node::SimulatedCia402Node(const Cia402NodeConfig& config) noexcep
   (void)add_object({0x6060, 0, 1, true, 0});            // modes of operation
   (void)add_object({0x6061, 0, 1, false, 0});           // modes of operation display
   (void)add_object({0x6076, 0, 4, true, 1000});         // motor rated torque, mN m
+  (void)add_object({0x6007, 0, 2, true, 1});            // abort connection option: 1 = fault
+}
+
+bool SimulatedCia402Node::sync_watchdog(std::int64_t now_ns, CanFrame& emcy) noexcept {
+  if (sync_pending_) {
+    sync_pending_ = false;
+    last_sync_ns_ = now_ns;
+  }
+  if (config_.sync_timeout_ns <= 0 || !device_.torque_enabled()) {
+    last_sync_ns_ = -1;  // re-armed by the next SYNC once enabled
+    return false;
+  }
+  if (last_sync_ns_ < 0) {
+    last_sync_ns_ = now_ns;
+    return false;
+  }
+  if (now_ns - last_sync_ns_ <= config_.sync_timeout_ns) return false;
+  last_sync_ns_ = -1;
+  emcy = raise_fault(kEmcySyncLost);
+  return true;
 }
 
 bool SimulatedCia402Node::add_object(const OdEntry& e) noexcept {
@@ -58,6 +78,7 @@ std::size_t SimulatedCia402Node::on_frame(const CanFrame& f, std::span<CanFrame>
     return n;
   }
   if (!f.error && f.id == kSyncCobId && f.len == 0) {
+    sync_pending_ = true;
     if (nmt_ != NmtState::kOperational) return 0;
     device_.complete_fault_reaction();
     feedback_[PdoObject::kStatusword] = device_.statusword();

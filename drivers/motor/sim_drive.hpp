@@ -32,6 +32,15 @@ class SimulatedCia402Node {
   [[nodiscard]] CanFrame heartbeat() const noexcept { return encode_heartbeat(config_.node_id, nmt_); }
   /// Drive fault: EMCY frame to send; state goes to fault reaction. RT-safe.
   [[nodiscard]] CanFrame raise_fault(std::uint16_t error_code) noexcept;
+  /// The drive's own SYNC-loss watchdog, on the plant's time (`now_ns`,
+  /// called after each step): torque enabled and no SYNC for
+  /// config.sync_timeout_ns since the last one (or since this watchdog first
+  /// saw it enabled) = the abort-connection reaction of 0x6007 (1: fault):
+  /// the fault reaction, torque off, and true with the EMCY (0x8100,
+  /// communication) in `emcy`. A controller that dies without a word
+  /// (SIGKILL, a crash) leaves no torque applied. RT-safe.
+  [[nodiscard]] bool sync_watchdog(std::int64_t now_ns, CanFrame& emcy) noexcept;
+  static constexpr std::uint16_t kEmcySyncLost = 0x8100;
 
   [[nodiscard]] Cia402Device& device() noexcept { return device_; }
   [[nodiscard]] NmtState nmt_state() const noexcept { return nmt_; }
@@ -49,6 +58,8 @@ class SimulatedCia402Node {
   PdoValues targets_;
   std::array<OdEntry, kMaxOdEntries> od_{};
   std::size_t od_count_ = 0;
+  bool sync_pending_ = false;       ///< a SYNC arrived since the last watchdog call
+  std::int64_t last_sync_ns_ = -1;  ///< plant time of the last SYNC (or of arming), -1 = unarmed
 };
 
 }  // namespace tandem::drivers

@@ -88,7 +88,7 @@ InProcessReport run_in_process(const team::TeamFile& team,
       plant->set_torque(static_cast<int>(k), Eigen::Map<const Eigen::VectorXd>(cmd[k].tau_Nm.data(), nj));
     }
     plant->step(dt);
-    truth.measure(plant->time_s(), true, n, n);
+    truth.measure(plant->time_s(), plant->time_s(), true, n, n);
   }
   r.truth = truth.report();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall).count();

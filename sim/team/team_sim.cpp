@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "rt/periodic_clock.hpp"
 #include "schema/config_error.hpp"
 
 namespace tandem::sim {
@@ -42,6 +43,62 @@ TeamSim::TeamSim(const team::TeamFile& team, std::vector<TeamVehicle> vehicles, 
 
 TeamSim::~TeamSim() = default;
 
+bool TeamSim::drop_quiet_members(std::int64_t now_ns, bool any_ready) {
+  bool dropped = false;
+  for (std::size_t k = 0; k < sims_.size() && any_ready; ++k) {
+    if (gone_[k] || ready_[k] || !seen_[k] || now_ns - last_round_ns_[k] < kGone_ns) continue;
+    gone_[k] = true;
+    sims_[k]->drop_out();
+    dropped = true;
+    std::fprintf(stderr,
+                 "tandem-sim team: %s sent no SYNC for %.0f ms while the others did: its drives "
+                 "drop out (brakes), the world goes on\n",
+                 vehicles_[k].vehicle.name.c_str(), static_cast<double>(now_ns - last_round_ns_[k]) * 1e-6);
+  }
+  return dropped;
+}
+
+void TeamSim::measure() {
+  std::size_t enabled = 0, drives = 0;
+  bool all_up = true;
+  for (const auto& s : sims_) {
+    enabled += s->drives_enabled();
+    drives += s->drives();
+    all_up = all_up && s->first_enabled_s() >= 0.0;
+  }
+  truth_->measure(plant_->time_s(),
+                  realtime_team_clock_ ? static_cast<double>(rt::realtime_ns()) * 1e-9 : plant_->time_s(),
+                  all_up, enabled, drives);
+}
+
+bool TeamSim::serve_realtime(std::int64_t now_ns) {
+  const std::size_t n = sims_.size();
+  bool any = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    ready_[k] = sims_[k]->take_syncs();
+    if (ready_[k]) {
+      seen_[k] = true;
+      last_round_ns_[k] = now_ns;
+      any = true;
+    }
+  }
+  (void)drop_quiet_members(now_ns, any);
+  const auto period_ns = static_cast<std::int64_t>(period_s_ * 1e9 + 0.5);
+  if (next_step_ns_ == 0) next_step_ns_ = now_ns + period_ns;
+  if (now_ns >= next_step_ns_) {
+    for (auto& s : sims_) s->apply_targets();
+    plant_->step(period_s_);
+    for (auto& s : sims_) s->stepped_only();
+    measure();
+    next_step_ns_ += period_ns;
+    if (next_step_ns_ < now_ns) next_step_ns_ = now_ns + period_ns;  // skip, never burst
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (ready_[k]) sims_[k]->answer();
+  for (auto& s : sims_) s->flush();
+  return any;
+}
+
 bool TeamSim::serve(std::int64_t now_ns) {
   const std::size_t n = sims_.size();
   if (gone_.size() != n) {
@@ -51,6 +108,7 @@ bool TeamSim::serve(std::int64_t now_ns) {
     ready_.assign(n, false);
   }
   for (auto& s : sims_) s->take_frames(now_ns);
+  if (realtime_team_clock_) return serve_realtime(now_ns);
   bool answered = false;
   std::vector<bool>& ready = ready_;
   for (;;) {
@@ -64,37 +122,20 @@ bool TeamSim::serve(std::int64_t now_ns) {
     }
     if (!anyone_left) break;
     if (!all) {
-      bool dropped = false;
-      for (std::size_t k = 0; k < n && any; ++k) {
-        if (gone_[k] || ready[k] || !seen_[k] || now_ns - last_round_ns_[k] < kGone_ns) continue;
-        gone_[k] = true;
-        sims_[k]->drop_out();
-        dropped = true;
-        std::fprintf(stderr,
-                     "tandem-sim team: %s sent no SYNC for %.0f ms while the others did: its drives "
-                     "drop out (brakes), the world goes on\n",
-                     vehicles_[k].vehicle.name.c_str(),
-                     static_cast<double>(now_ns - last_round_ns_[k]) * 1e-6);
-      }
-      if (!dropped) break;
+      if (!drop_quiet_members(now_ns, any)) break;
       continue;
     }
     answered = true;
     for (auto& s : sims_) s->apply_targets();
     plant_->step(period_s_);
     for (auto& s : sims_) s->stepped_and_answer();
-    std::size_t enabled = 0, drives = 0;
-    bool all_up = true;
     for (std::size_t k = 0; k < n; ++k) {
       if (ready[k]) {
         seen_[k] = true;
         last_round_ns_[k] = now_ns;
       }
-      enabled += sims_[k]->drives_enabled();
-      drives += sims_[k]->drives();
-      all_up = all_up && sims_[k]->first_enabled_s() >= 0.0;
     }
-    truth_->measure(plant_->time_s(), all_up, enabled, drives);
+    measure();
   }
   for (auto& s : sims_) s->flush();
   return answered;

@@ -18,8 +18,18 @@
 // the state at plant time c·T. A member that stops sending SYNC for
 // kGone_ns (1 s) of wall time (its tandem-rt ended, after a fault) while
 // another waits no longer paces the world: its drives drop out and brake,
-// as real drives do when their master goes quiet, and the others go on. The team clock of the controllers is
-// that plant time (tandem-rt --clock plant); the ground truth uses it too.
+// as real drives do when their master goes quiet, and the others go on. The
+// team clock of the controllers is that plant time (tandem-rt --clock
+// plant); the ground truth uses it too.
+//
+// With the controllers on their real-time clocks (set_realtime_team_clock)
+// the world steps on its own 1 kHz wall clock instead, as tandem-sim
+// --clock realtime does for one vehicle, each member's drives answering
+// every SYNC with the latest state: lock-step rounds would pair the k-th
+// SYNC of every member, so one controller held by the host for n periods
+// (it skips them) would leave every other n rounds behind for good. The
+// team clock is then CLOCK_REALTIME, for the controllers and the ground
+// truth.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
@@ -56,7 +66,8 @@ class TeamSim {
   TeamSim(const TeamSim&) = delete;
   TeamSim& operator=(const TeamSim&) = delete;
 
-  /// One pass: every member's frames, then one world step per complete round.
+  /// One pass: every member's frames, then one world step per complete
+  /// round (real-time: one step per period due). True if a SYNC was answered.
   bool serve(std::int64_t now_ns);
   /// Serves until `stop` or idle_timeout_s without a SYNC round (once one was seen).
   TeamReport run(const volatile bool& stop, double idle_timeout_s);
@@ -66,6 +77,10 @@ class TeamSim {
   /// (one number, seconds on the team clock; scripts/run-team writes it
   /// from tandem-team's answer) and starts the ground truth's reference there.
   void watch_start_file(std::string path) { start_file_ = std::move(path); }
+  /// The controllers run on their real-time clocks: the world steps on its
+  /// own wall clock, and the ground truth's team clock is CLOCK_REALTIME at
+  /// each step. Before run().
+  void set_realtime_team_clock(bool on) noexcept { realtime_team_clock_ = on; }
   [[nodiscard]] TeamPlant& plant() noexcept { return *plant_; }
   [[nodiscard]] std::size_t members() const noexcept { return vehicles_.size(); }
 
@@ -78,6 +93,7 @@ class TeamSim {
   double period_s_ = 1e-3;
   std::optional<TeamTruth> truth_;
   std::string start_file_;
+  bool realtime_team_clock_ = false;
   std::int64_t next_start_check_ns_ = 0;
   /// A member whose SYNC rounds stopped (its controller ended) for this long
   /// of wall time, while another member waits, no longer paces the world:
@@ -90,6 +106,11 @@ class TeamSim {
   static constexpr std::int64_t kGone_ns = 1'000'000'000;
   std::vector<bool> gone_, seen_, ready_;  ///< ready_: this pass's SYNC rounds (kept, not reallocated)
   std::vector<std::int64_t> last_round_ns_;
+  std::int64_t next_step_ns_ = 0;  ///< real-time world: the next step's wall time
+  bool serve_realtime(std::int64_t now_ns);
+  void measure();
+  /// A member that stopped sending SYNC while another still does: its drives drop out.
+  bool drop_quiet_members(std::int64_t now_ns, bool any_ready);
 };
 
 }  // namespace tandem::sim

@@ -39,7 +39,8 @@ void TeamTruth::set_start(double start_clock_s) noexcept {
   trajectory_.reset();
 }
 
-void TeamTruth::measure(double sim_time_s, bool all_up, std::size_t enabled, std::size_t drives) {
+void TeamTruth::measure(double sim_time_s, double team_clock_s, bool all_up, std::size_t enabled,
+                        std::size_t drives) {
   TeamReport& r = report_;
   ++r.steps;
   r.sim_time_s = sim_time_s;
@@ -48,7 +49,7 @@ void TeamTruth::measure(double sim_time_s, bool all_up, std::size_t enabled, std
   // The vehicles take the object's start pose from their grasps when they
   // switch to the grasp law (robot::TeamTask::switch_s) and hold it until
   // the start: the reference is anchored where the object is at the start.
-  const bool anchor_now = r.first_enabled_s >= 0.0 && r.sim_time_s >= start_s_;
+  const bool anchor_now = r.first_enabled_s >= 0.0 && team_clock_s >= start_s_;
   if (anchor_now && !trajectory_) {
     trajectory_.emplace(team::object_trajectory(team_, control::Pose{T_o.linear(), T_o.translation()}));
   }
@@ -94,7 +95,7 @@ void TeamTruth::measure(double sim_time_s, bool all_up, std::size_t enabled, std
   }
   if (!trajectory_) return;
   r.start_clock_s = start_s_;
-  const double tau = r.sim_time_s - start_s_;
+  const double tau = team_clock_s - start_s_;
   const control::TaskReference ref = trajectory_->evaluate(std::max(0.0, tau));
   if (tau < team_.hold_start_s || tau > trajectory_->duration_s()) return;
   // The last sample of the window: the end of the final hold, before the safe stop.

@@ -4,8 +4,9 @@
 // decomposed by the virtual linkage into resultant and internal parts
 // against the desired internal forces, the largest grasp force and object
 // speed, the paths for the plots. The motion's reference starts where the
-// object is at the common start, on the plant's clock: team time = plant
-// time − the start, as the controllers' (tandem-rt --clock plant).
+// object is at the common start, on the controllers' team clock: the plant's
+// time (tandem-rt --clock plant) or CLOCK_REALTIME when each step was taken
+// (tandem-rt on its real-time clock; TeamSim::set_realtime_team_clock).
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
@@ -66,9 +67,11 @@ class TeamTruth {
  public:
   TeamTruth(const team::TeamFile& team, TeamPlant& plant, const Eigen::Vector3d& object_start_m);
 
-  /// After a world step at `sim_time_s`: `drives_up` every vehicle's drives
-  /// have been enabled (once), `enabled` of `drives` are enabled now.
-  void measure(double sim_time_s, bool drives_up, std::size_t enabled, std::size_t drives);
+  /// After a world step at `sim_time_s`, `team_clock_s` on the controllers'
+  /// team clock: `drives_up` every vehicle's drives have been enabled
+  /// (once), `enabled` of `drives` are enabled now.
+  void measure(double sim_time_s, double team_clock_s, bool drives_up, std::size_t enabled,
+               std::size_t drives);
   /// The common start the vehicles were sent (tandem-team; default
   /// start_delay_s). The reference starts there, anchored where the object
   /// is then: the vehicles took its pose from their grasps at their switch

@@ -224,11 +224,17 @@ void SimVehicle::track_enable_state() {
       } else {
         d->hold[0] = q(static_cast<Eigen::Index>(d->joint));
       }
-      if (all_enabled_ && report_.safe_stop_seen_s < 0.0) report_.safe_stop_seen_s = report_.sim_time_s;
+      if (all_enabled_ && report_.safe_stop_seen_s < 0.0) {
+        report_.safe_stop_seen_s = report_.sim_time_s;
+        q_at_stop_ = q;
+      }
     }
     d->enabled = en;
     all = all && en;
   }
+  bool none = true;
+  for (const auto& d : drives_) none = none && !d->enabled;
+  if (none && all_enabled_ && report_.all_disabled_s < 0.0) report_.all_disabled_s = report_.sim_time_s;
   if (all && !all_enabled_ && report_.first_enabled_s < 0.0) {
     report_.first_enabled_s = report_.sim_time_s;
     all_enabled_ = true;
@@ -275,9 +281,30 @@ void SimVehicle::apply_targets() {
   plant_->set_torque(tau_);
 }
 
+void SimVehicle::drive_watchdogs() {
+  const auto now_ns = static_cast<std::int64_t>(std::llround(report_.sim_time_s * 1e9));
+  for (auto& d : drives_) {
+    CanFrame emcy;
+    if (!d->node.sync_watchdog(now_ns, emcy)) continue;
+    if (!silenced(d->name)) buses_[d->bus]->out.push_back(emcy);
+    if (report_.sync_watchdog_s < 0.0) {
+      report_.sync_watchdog_s = report_.sim_time_s;
+      report_.sync_watchdog_node = d->name;
+      std::fprintf(
+          stderr,
+          "tandem-sim %s: drive %s: no SYNC for %.0f ms while enabled: its abort-connection reaction "
+          "(0x6007 = fault): torque off, brakes\n",
+          vehicle_.name.c_str(), d->name.c_str(), (report_.sim_time_s - report_.last_sync_s) * 1e3);
+    }
+  }
+}
+
 void SimVehicle::stepped() {
   ++report_.steps;
   report_.sim_time_s += period_s_;
+  // On the plant's time: on the lock-step clock the world does not step
+  // without SYNCs, so these fire only on a world with its own clock.
+  drive_watchdogs();
   if (options_.silence_at_s >= 0.0 && report_.silenced_at_s < 0.0 &&
       report_.sim_time_s >= options_.silence_at_s)
     report_.silenced_at_s = report_.sim_time_s;
@@ -285,6 +312,9 @@ void SimVehicle::stepped() {
   const Eigen::VectorXd q1 = plant_->q();
   const Eigen::VectorXd qd1 = plant_->qd();
   report_.base_travel_m += std::hypot(q1(0) - q_before_(0), q1(1) - q_before_(1));
+  if (q_at_stop_.size() == q1.size())
+    report_.max_joint_travel_after_stop =
+        std::max(report_.max_joint_travel_after_stop, (q1 - q_at_stop_).cwiseAbs().maxCoeff());
   for (Eigen::Index i = 3; i < qd1.size(); ++i)
     report_.max_joint_speed = std::max(report_.max_joint_speed, std::abs(qd1(i)));
   const Eigen::Vector3d f_contact_world = plant_->contact_force_world();
@@ -311,6 +341,7 @@ void SimVehicle::measure_truth(const Eigen::Vector3d& f_contact_world) {
 }
 
 void SimVehicle::answer_syncs() {
+  report_.last_sync_s = report_.sim_time_s;
   // Feedback of the current plant state, in drive units (quantized).
   const Eigen::VectorXd q = plant_->q();
   const Eigen::VectorXd qd = plant_->qd();
@@ -430,13 +461,7 @@ bool SimVehicle::serve(std::int64_t now_ns) {
   } else {
     const std::int64_t period_ns = vehicle_.rt.period_ns;
     if (next_step_ns_ == 0) next_step_ns_ = now_ns + period_ns;
-    bool any_sync = false;
-    for (std::size_t bi = 0; bi < buses_.size(); ++bi) {
-      while (consume_to_sync(bi)) {
-        any_sync = true;
-        buses_[bi]->sync_seen = false;
-      }
-    }
+    const bool any_sync = take_syncs();
     if (now_ns >= next_step_ns_) {
       step_alone();
       next_step_ns_ += period_ns;
@@ -450,6 +475,22 @@ bool SimVehicle::serve(std::int64_t now_ns) {
   }
   flush();
   return answered;
+}
+
+bool SimVehicle::take_syncs() {
+  bool any_sync = false;
+  for (std::size_t bi = 0; bi < buses_.size(); ++bi) {
+    while (consume_to_sync(bi)) {
+      any_sync = true;
+      buses_[bi]->sync_seen = false;
+    }
+  }
+  return any_sync;
+}
+
+void SimVehicle::answer() {
+  ++report_.syncs;
+  answer_syncs();
 }
 
 void SimVehicle::stepped_and_answer() {

@@ -76,6 +76,12 @@ struct SimReport {
   double first_enabled_s = -1.0;   ///< every drive operation-enabled for the first time
   double silenced_at_s = -1.0;     ///< when silence_node went quiet
   double safe_stop_seen_s = -1.0;  ///< first drive leaving operation-enabled after first_enabled_s
+  double all_disabled_s = -1.0;    ///< every drive disabled, after first_enabled_s
+  double last_sync_s = -1.0;       ///< the last SYNC answered
+  double sync_watchdog_s = -1.0;   ///< a drive's own SYNC-loss watchdog fired (first time)
+  std::string sync_watchdog_node;  ///< which drive
+  /// After safe_stop_seen_s: the largest move of any joint from where it was then.
+  double max_joint_travel_after_stop = 0.0;
   std::uint64_t contact_samples = 0;
   double sum_contact_N = 0.0;  ///< normal contact force (|force| on the surfaces)
   double max_contact_N = 0.0;
@@ -131,6 +137,16 @@ class SimVehicle {
   void apply_targets();
   /// After the world stepped one period: the report, and the SYNC answers of the new state.
   void stepped_and_answer();
+  // A world on its own real-time clock instead (the team's controllers on
+  // theirs): each pass take_frames(); take_syncs(); when a period is due each
+  // apply_targets(), one world step, each stepped_only(); each answer() that
+  // took a SYNC; each flush().
+  /// Handles every frame queued, SYNCs included; true if any SYNC was among them.
+  [[nodiscard]] bool take_syncs();
+  /// After a world step on the world's own clock: the report only.
+  void stepped_only() { stepped(); }
+  /// The SYNC answers of the current state (a SYNC taken by take_syncs()).
+  void answer();
   /// Hands the queued frames to the buses (fast_wire: and delivers them).
   void flush();
   /// fast_wire: delivers what the controller sent since the last pass.
@@ -172,6 +188,8 @@ class SimVehicle {
   std::string ft_name_;
   std::uint8_t ft_seq_ = 0;
   Eigen::VectorXd tau_;
+  Eigen::VectorXd q_at_stop_;  ///< the joints when the first drive left operation-enabled
+  void drive_watchdogs();
   void measure_truth(const Eigen::Vector3d& f_contact_world);
   [[nodiscard]] double brake(Eigen::Index joint, double dq, double dqd);
   SimReport report_;

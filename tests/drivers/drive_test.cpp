@@ -281,3 +281,48 @@ TEST(BaseDrive, WrenchAndOdometryUnits) {
 
 }  // namespace
 }  // namespace tandem::drivers
+
+namespace tandem::drivers {
+namespace {
+
+// Issue 16: a controller that dies without a word (SIGKILL) left every drive
+// enabled with its last torque. The simulated drive's own watchdog: enabled
+// and no SYNC for sync_timeout_ns = the abort-connection reaction (fault).
+TEST(SimulatedDrive, SyncLossTakesTheAbortConnectionReaction) {
+  Cia402NodeConfig c = default_cst_drive_config(3, false);
+  c.sync_timeout_ns = 200'000'000;
+  SimulatedCia402Node node(c);
+  for (const std::uint16_t cw :
+       {controlword::kShutdown, controlword::kSwitchOn, controlword::kEnableOperation})
+    node.device().apply_controlword(cw);
+  ASSERT_TRUE(node.device().torque_enabled());
+  const CanFrame sync = encode_sync(kSyncCobId);
+  CanFrame out[4];
+  CanFrame emcy;
+  constexpr std::int64_t kMs = 1'000'000;
+  for (std::int64_t t = 0; t <= 100 * kMs; t += kMs) {  // SYNC every period: never fires
+    (void)node.on_frame(sync, out);
+    ASSERT_FALSE(node.sync_watchdog(t, emcy)) << t;
+  }
+  // Silence: 200 ms after the last SYNC is still within the timeout.
+  for (std::int64_t t = 101 * kMs; t <= 300 * kMs; t += kMs) ASSERT_FALSE(node.sync_watchdog(t, emcy)) << t;
+  EXPECT_TRUE(node.device().torque_enabled());
+  ASSERT_TRUE(node.sync_watchdog(301 * kMs, emcy));
+  EXPECT_FALSE(node.device().torque_enabled()) << "the fault reaction: torque off";
+  Emcy e;
+  ASSERT_TRUE(decode_emcy(emcy, 3, e));
+  EXPECT_EQ(e.error_code, SimulatedCia402Node::kEmcySyncLost);
+  EXPECT_FALSE(node.sync_watchdog(400 * kMs, emcy)) << "fires once";
+  // Off (0): a disabled watchdog never fires.
+  c.sync_timeout_ns = 0;
+  SimulatedCia402Node off(c);
+  for (const std::uint16_t cw :
+       {controlword::kShutdown, controlword::kSwitchOn, controlword::kEnableOperation})
+    off.device().apply_controlword(cw);
+  EXPECT_FALSE(off.sync_watchdog(0, emcy));
+  EXPECT_FALSE(off.sync_watchdog(10'000 * kMs, emcy));
+  EXPECT_TRUE(off.device().torque_enabled());
+}
+
+}  // namespace
+}  // namespace tandem::drivers

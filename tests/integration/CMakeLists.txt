@@ -50,7 +50,7 @@ set_tests_properties(scenario.host_noise_judgement PROPERTIES LABELS unit TIMEOU
 if(TARGET tandem-rt AND TARGET tandem-sim)
   # case@vehicle: the case with config/vehicles/<vehicle>.toml (default romeo,
   # 9 joints); mercutio carries a 7-joint arm (10 joints, issue 14).
-  foreach(case no_sim reach reach_realtime whiteboard desk payload beyond_reach silent_drive
+  foreach(case no_sim reach reach_realtime whiteboard desk payload beyond_reach silent_drive rt_killed
           reach@mercutio whiteboard@mercutio)
     add_test(NAME scenario.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
@@ -60,11 +60,13 @@ if(TARGET tandem-rt AND TARGET tandem-sim)
   endforeach()
 endif()
 # --- issue 15: a team carries one object, one tandem-rt per vehicle over its
-# own simulated buses, on the plant clock (deterministic: no host-noise skip).
+# own simulated buses, on the plant clock (deterministic: no host-noise skip),
+# and once on the real-time clock (77: the host stopped or held the run).
 if(TARGET tandem-rt AND TARGET tandem-sim)
-  foreach(case basket basket3 heavier refusals juliet_silent via_lcm)
+  foreach(case basket basket3 heavier refusals juliet_silent via_lcm realtime)
     add_test(NAME team.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/team_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
-    set_tests_properties(team.${case} PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE)
+    set_tests_properties(team.${case} PROPERTIES LABELS integration TIMEOUT 600 RUN_SERIAL TRUE
+      SKIP_RETURN_CODE 77)
   endforeach()
 endif()

@@ -79,6 +79,17 @@ void expect_safe_tail(const std::vector<shm::TelemetrySample>& s) {
   }
 }
 
+/// Waits on what the loop did, not on the wall clock: a VM stall only makes
+/// the wait longer (20 s at most). True once `done()` holds.
+template <typename F>
+bool wait_until(F&& done) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!done() && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return done();
+}
+
 TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
   // The host's overrun policy (docs/rt.md): machine noise must not stop this test.
   const vehicle::VehicleConfig v = test_vehicle(rt::testing::host_overrun_limit().value_or(5));
@@ -86,18 +97,9 @@ TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
   Harness h(v, controller);
   h.start();
   std::vector<shm::TelemetrySample> samples;
-  // Waits on what the loop did, not on the wall clock: a VM stall only
-  // makes the waits longer (bounded by `give_up`).
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  auto wait_until = [&](auto&& done) {
-    while (!done() && std::chrono::steady_clock::now() < give_up) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return done();
-  };
   ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= 100; })) << "the loop did not run";
   gains::GainValues g = gains::default_gains();
-  g[0] = 123.0;
+  g[0] = 323.0;  // within max_step (200) of the default 400: the RT thread's own check passes
   h.gains->mailbox.write(shm::GainsMessage{7, g});  // version 2
   ASSERT_TRUE(wait_until([&] { return h.telemetry->status.gains_version.load() == 2u; }))
       << "the mailbox write was not adopted";
@@ -127,6 +129,47 @@ TEST(ControlLoop, RealLoopCountsZeroAndAdoptsGains) {
   EXPECT_EQ(h.telemetry->timing.of(rt::Phase::kWakeup).count(), samples.size());
   expect_safe_tail(samples);
   EXPECT_EQ(h.tele_shm.header().heartbeat.load(), samples.size());
+}
+
+// The mailbox is writable by any process of tandem-rt's uid (issue 16: 1e9
+// and NaN were adopted within 4 ms): the RT thread adopts only a gain set
+// within the table's ranges and counts the others, once per version.
+TEST(ControlLoop, MailboxGainsOutsideTheTableAreNotAdopted) {
+  const vehicle::VehicleConfig v = test_vehicle(rt::testing::host_overrun_limit().value_or(5));
+  robot::ZeroTorqueController controller;
+  Harness h(v, controller);
+  h.start();
+  ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= 50; })) << "the loop did not run";
+  const gains::GainValues d = gains::default_gains();
+  const auto kp = static_cast<std::size_t>(gains::Gain::task_kp_lin_1_s2);
+  struct Bad {
+    double value;
+    const char* what;
+  };
+  const Bad bad[] = {{1e9, "above its maximum (2500)"},
+                     {std::numeric_limits<double>::quiet_NaN(), "NaN"},
+                     {std::numeric_limits<double>::infinity(), "inf"},
+                     {-1.0, "below its minimum (0)"}};
+  std::uint64_t refused = 0;
+  for (const Bad& b : bad) {
+    gains::GainValues g = d;
+    g[kp] = b.value;
+    h.gains->mailbox.write(shm::GainsMessage{11, g});
+    ++refused;
+    ASSERT_TRUE(wait_until([&] { return h.loop.gains_refused() == refused; })) << b.what << ": not refused";
+    EXPECT_EQ(h.telemetry->status.gains_version.load(), 1u) << b.what << ": adopted";
+  }
+  const std::uint64_t at = h.telemetry->status.cycles.load();
+  ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= at + 50; }));
+  EXPECT_EQ(h.loop.gains_refused(), refused) << "each refused version counted once";
+  gains::GainValues ok = d;
+  ok[kp] = gains::kGainFields[kp].max;  // a large step, in range: max_step is tandem-side's rule
+  h.gains->mailbox.write(shm::GainsMessage{12, ok});
+  EXPECT_TRUE(wait_until([&] { return h.telemetry->status.gains_version.load() == 6u; }))
+      << "a valid set after the refused ones is adopted";
+  h.loop.request_stop();
+  h.wait_finished();
+  EXPECT_EQ(h.loop.end(), robot::LoopEnd::kStopped);
 }
 
 class AllocatingController final : public robot::Controller {

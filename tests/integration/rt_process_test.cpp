@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <regex>
@@ -199,8 +200,11 @@ TEST(TandemRt, BestEffortWithoutRightsWarnsAndRuns) {
   EXPECT_TRUE(contains(r.out, "SCHED_OTHER on core 1")) << "reports what it actually got\n" << r.out;
 }
 
-TEST(TandemRt, SigtermDrivesToTheSafeStateThenExits) {
-  const TestVehicle v("sigterm");
+// Every terminating signal a shell, a terminal or systemd sends is a safe
+// stop, not the default action (SIGHUP and SIGQUIT left the drives enabled:
+// issue 16).
+void signal_drives_to_the_safe_state(int sig, const std::string& tag) {
+  const TestVehicle v(tag);
   Proc p({"--vehicle", v.path, "--rights", "best_effort"}, false);
   auto region = attach_telemetry(v.name);
   ASSERT_TRUE(region.has_value()) << "tandem-rt did not create its telemetry region";
@@ -209,11 +213,11 @@ TEST(TandemRt, SigtermDrivesToTheSafeStateThenExits) {
   std::vector<shm::TelemetrySample> s;
   shm::TelemetrySample x;
   while (t->ring.pop(x)) s.clear();  // keep only what comes after the signal
-  ::kill(p.pid(), SIGTERM);
+  ::kill(p.pid(), sig);
   const Result r = p.wait();
   while (t->ring.pop(x)) s.push_back(x);  // our mapping outlives the unlinked region
   EXPECT_EQ(r.code, ex::kOk) << r.err;
-  EXPECT_TRUE(contains(r.out, "Terminated: driving to the safe state")) << r.out;
+  EXPECT_TRUE(contains(r.out, std::string(::strsignal(sig)) + ": driving to the safe state")) << r.out;
   EXPECT_TRUE(contains(r.out, "phase        p50 us")) << r.out;
   ASSERT_GE(s.size(), static_cast<std::size_t>(robot::ControlLoop::kSafeCycles));
   for (std::size_t i = s.size() - robot::ControlLoop::kSafeCycles; i < s.size(); ++i) {
@@ -222,17 +226,48 @@ TEST(TandemRt, SigtermDrivesToTheSafeStateThenExits) {
   EXPECT_EQ(t->status.running.load(), 0u);
 }
 
+TEST(TandemRt, SigtermDrivesToTheSafeStateThenExits) {
+  signal_drives_to_the_safe_state(SIGTERM, "sigterm");
+}
+TEST(TandemRt, SighupDrivesToTheSafeStateThenExits) {
+  signal_drives_to_the_safe_state(SIGHUP, "sighup");
+}
+TEST(TandemRt, SigquitDrivesToTheSafeStateThenExits) {
+  signal_drives_to_the_safe_state(SIGQUIT, "sigquit");
+}
+
 TEST(TandemRt, SecondInstanceOfAVehicleExits5) {
   const TestVehicle v("twice");
   Proc first({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "5"}, false);
   ASSERT_TRUE(attach_telemetry(v.name).has_value());
   const Result r = run({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "1"});
   EXPECT_EQ(r.code, ex::kShm) << r.err;
-  EXPECT_TRUE(contains(r.err, "shm /tandem-" + v.name + "-telemetry: in use by running writer pid " +
-                                  std::to_string(first.pid())))
+  EXPECT_TRUE(contains(r.err, "vehicle " + v.name + " is already run by pid " + std::to_string(first.pid())))
       << r.err;
   ::kill(first.pid(), SIGINT);
   EXPECT_EQ(first.wait().code, ex::kOk);
+}
+
+// Removing the first instance's regions must not let a second one start
+// beside it (it then deleted the first's regions when it exited: issue 16):
+// the per-vehicle lock is not in /dev/shm, and the kernel releases it however
+// the owner ends.
+TEST(TandemRt, ASecondInstanceIsRefusedWithTheFirstsRegionsRemoved) {
+  const TestVehicle v("twice_rm");
+  Proc first({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "5"}, false);
+  ASSERT_TRUE(attach_telemetry(v.name).has_value());
+  for (const char* r : {"telemetry", "gains"}) {
+    const std::string shm = "/dev/shm/tandem-" + v.name + "-" + r;
+    ASSERT_EQ(::unlink(shm.c_str()), 0) << shm;
+  }
+  const Result r = run({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "1"});
+  EXPECT_EQ(r.code, ex::kShm) << r.err;
+  EXPECT_TRUE(contains(r.err, "vehicle " + v.name + " is already run by pid " + std::to_string(first.pid())))
+      << r.err;
+  ::kill(first.pid(), SIGKILL);  // the lock goes with the process, whatever ends it
+  (void)first.wait();
+  const Result again = run({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "0.3"});
+  EXPECT_EQ(again.code, ex::kOk) << again.err;
 }
 
 TEST(TandemRt, StaleRegionOfADeadInstanceIsReplaced) {

@@ -207,6 +207,58 @@ def silent_drive():
           silenced >= 0 and stop >= silenced and stop - silenced <= 0.052, f"silenced {silenced} s, safe stop {stop} s")
 
 
+def rt_killed():
+    """Issue 16: tandem-rt SIGKILLed 3 s into the reach scene on tandem-sim's
+    real-time clock (the plant steps on without it). Every drive's own
+    SYNC-loss watchdog (sync_timeout_ms, 200 ms) takes its abort-connection
+    reaction: all disabled within 250 ms of the last SYNC, and the brakes
+    hold: no joint moves more than 0.05 rad (or m) after. Before, all 7
+    drives stayed enabled on their last torques; q2 fell 1.3 rad."""
+    import signal
+    import time
+    out = tempfile.mkdtemp(prefix="tandem-scenario-killed-")
+    name = f"{VEHICLE}_killed{os.getpid()}"
+    ready = os.path.join(out, "sim.ready")
+    sim = subprocess.Popen([os.path.join(BUILD, "apps/tandem-sim/tandem-sim"), "--vehicle", VEHICLE_FILE, "--name",
+                            name, "--scene", scene_path("reach"), "--clock", "realtime", "--rt-priority", "70",
+                            "--core", "0", "--ready-file", ready, "--idle-exit", "2.0", "--report-json",
+                            os.path.join(out, "sim.json")], cwd=SRC, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                           text=True)
+    t0 = time.time()
+    while not os.path.exists(ready) and sim.poll() is None and time.time() - t0 < 30:
+        time.sleep(0.05)
+    limit = host_noise.host_policy(BUILD, "overrun-limit", "1000", "scenario_test")
+    rt_cmd = [os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", VEHICLE_FILE, "--name", name, "--scene",
+              scene_path("reach"), "--rights", "best_effort"]
+    if limit != "strict":
+        rt_cmd += ["--overrun-limit", limit]
+    rt = subprocess.Popen(rt_cmd, cwd=SRC, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    time.sleep(3.0)
+    alive = rt.poll() is None
+    rt.send_signal(signal.SIGKILL)
+    rt_out = rt.communicate(timeout=10)[0]
+    try:
+        sim_out = sim.communicate(timeout=30)[0]
+    except subprocess.TimeoutExpired:
+        sim.send_signal(signal.SIGINT)
+        sim_out = sim.communicate(timeout=10)[0]
+    print(rt_out[-2000:])
+    print(sim_out[-3000:])
+    check("tandem-rt was running when killed", alive, "after 3 s")
+    r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
+    last = r.get("last_sync_s", -1.0)
+    check("every drive was enabled", r.get("first_enabled_s", -1.0) >= 0, f"at {r.get('first_enabled_s')} s")
+    check("the plant stepped on after the last SYNC", r.get("sim_time_s", 0.0) >= last + 1.0,
+          f"last SYNC {last:.3f} s, plant time {r.get('sim_time_s', 0.0):.3f} s")
+    fired, off = r.get("sync_watchdog_s", -1.0), r.get("all_disabled_s", -1.0)
+    check("a drive's own watchdog fired", fired >= 0 and 0.19 <= fired - last <= 0.25,
+          f"{r.get('sync_watchdog_node')} at {fired:.3f} s, {(fired - last) * 1e3:.0f} ms after the last SYNC")
+    check("every drive disabled within 250 ms of the last SYNC", off >= 0 and off - last <= 0.25,
+          f"at {off:.3f} s ({(off - last) * 1e3:.0f} ms)")
+    check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+          f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+
+
 def no_sim():
     # --io can with nothing serving the simulated buses: refused before the
     # RT thread starts, naming the bus and what to do.
@@ -246,7 +298,7 @@ def no_sim():
 
 
 {"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
- "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive}[CASE]()
+ "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive, "rt_killed": rt_killed}[CASE]()
 if failures and last_run_noisy[0]:
     print(f"scenario {CASE}: SKIPPED (exit 77): every run was stopped by the host; "
           f"{len(failures)} check(s) could not be judged: {', '.join(failures)}")

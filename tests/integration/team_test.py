@@ -18,13 +18,18 @@ via_lcm (the team task sent once over LCM by tandem-team, every tandem-side
 killed once it is accepted: the carry goes on as with the file) |
 juliet_silent (one of juliet's drives goes silent mid-carry,
 with a tandem-side per vehicle: every vehicle reaches its safe state
-within 100 ms of plant time and the object is not thrown).
+within 100 ms of plant time and the object is not thrown) |
+realtime (the basket with every tandem-rt on its real-time 1 kHz clock, as
+on the vehicles: CLOCK_REALTIME is the team clock, the common start given
+to each; the same bounds as on the plant clock. A run the host stopped or
+held, judged per vehicle as the scenario tests judge theirs, exits 77).
 """
 import json
 import os
 import subprocess
 import sys
 import tempfile
+import time
 
 SRC, BUILD, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
 # Issue 15's bounds; base travel: the object moves 3 m (basket) and 1.6 m
@@ -57,8 +62,12 @@ def refusals():
     sim = os.path.join(BUILD, "apps/tandem-sim/tandem-sim")
     basket = os.path.join(SRC, "config/teams/basket.toml")
     name = ["--name", f"refused_{os.getpid()}"]
-    refused("a team on the real-time clock", [rt, "--vehicle", "config/vehicles/romeo.toml", "--team", basket,
-                                              *name], 2, ["--team needs --clock plant"])
+    refused("a team on the real-time clock without its common start",
+            [rt, "--vehicle", "config/vehicles/romeo.toml", "--team", basket, *name], 2,
+            ["--team on the real-time clock needs --team-start"])
+    refused("a common start too close", [rt, "--vehicle", "config/vehicles/romeo.toml", "--team", basket,
+                                         "--team-start", f"{time.time() + 0.5:.3f}", *name], 2,
+            ["s from now (allowed: at least 1.5 s ahead"])
     refused("a vehicle that holds no grasp", [rt, "--vehicle", "config/vehicles/benvolio.toml", "--team", basket,
                                               "--clock", "plant", "--rights", "best_effort", *name], 3,
             ['no grasp is held by vehicle "benvolio"'])
@@ -163,7 +172,55 @@ def via_lcm():
     return 1 if failures else 0
 
 
+def realtime():
+    """The basket over CAN with both tandem-rt on the real-time clock. The
+    same bounds as the plant-clock run; a run the host stopped or held
+    (scripts/host_noise.py, per vehicle) is skipped with its figures."""
+    sys.path.insert(0, os.path.join(SRC, "scripts"))
+    import host_noise
+    out = tempfile.mkdtemp(prefix="tandem-team-realtime-")
+    r = subprocess.run([os.path.join(SRC, "scripts/run-team"), "--team", os.path.join(SRC, "config/teams/basket.toml"),
+                        "--build", BUILD, "--out", out, "--suffix", f"_r{os.getpid() % 100000}", "--baseline", "none",
+                        "--clock", "realtime"], cwd=SRC, capture_output=True, text=True)
+    print(r.stdout[-5000:])
+    print(r.stderr[-2000:], file=sys.stderr)
+    truth = {}
+    if os.path.exists(os.path.join(out, "team.json")):
+        truth = json.load(open(os.path.join(out, "team.json")))
+    held = host_noise.judge_team(out, os.path.join(SRC, "config/vehicles"), r.returncode)
+    check("every vehicle finished", r.returncode == 0, f"run-team exit {r.returncode}")
+    if truth:
+        check("the reference ran on CLOCK_REALTIME", truth.get("start_clock_s", 0.0) > 1.6e9,
+              f"common start {truth.get('start_clock_s', 0.0):.3f} s")
+        check("carry window measured", truth.get("samples", 0) > 1000, f"{truth.get('samples', 0)} samples")
+        check("object position RMS <= 5 mm", truth.get("rms_pos_m", 1.0) <= 5e-3,
+              f"{truth.get('rms_pos_m', 1.0) * 1e3:.3f} mm")
+        check("object orientation RMS <= 1 deg", truth.get("rms_ang_deg", 99.0) <= 1.0,
+              f"{truth.get('rms_ang_deg', 99.0):.4f} deg")
+        check("worst tension error RMS <= 2 N", truth.get("rms_tension_err_N", 99.0) <= 2.0,
+              f"{truth.get('rms_tension_err_N', 99.0):.3f} N")
+    for v in ("romeo", "juliet"):
+        # On its real-time clock: one grid period per ms of its life (the
+        # plant clock runs 2-3x faster), every one a cycle or a counted skip.
+        t = {}
+        if os.path.exists(os.path.join(out, f"{v}-timing.json")):
+            t = json.load(open(os.path.join(out, f"{v}-timing.json")))
+        rate = t.get("grid_periods", 0) / t["seconds"] if t.get("seconds") else 0.0
+        check(f"{v} ran on the 1 kHz grid", 950.0 <= rate <= 1001.0 and
+              t.get("cycles", 0) + t.get("skipped_periods", 0) == t.get("grid_periods", -1),
+              f"{rate:.1f} periods/s, {t.get('cycles', 0)} cycles + {t.get('skipped_periods', 0)} skipped")
+    check("tandem-sim wrote its report", bool(truth), "team.json")
+    if failures and held:
+        print(f"host too noisy: {held}")
+        print(f"team {CASE}: skipped: the host stopped or held the run ({len(failures)} check(s) failed with it)")
+        return 77
+    print(f"team {CASE}: {len(failures)} failure(s)")
+    return 1 if failures else 0
+
+
 def main():
+    if CASE == "realtime":
+        return realtime()
     if CASE == "via_lcm":
         return via_lcm()
     if CASE == "refusals":

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <type_traits>
+
 #include "rt/phase_stats.hpp"
 
 namespace tandem::rt {
@@ -29,6 +32,22 @@ TEST(Histogram, OverflowReportsTheExactMax) {
   EXPECT_EQ(h.bin(kHistogramBins - 1), 1u);
   EXPECT_DOUBLE_EQ(quantile_ns(h, 1.0), 10'000'000.0);
   EXPECT_DOUBLE_EQ(quantile_ns(h, 0.5), 1000.0);
+}
+
+// The histogram lives in shared memory, writable by other processes of the
+// uid (issue 16): a bin width of 0 written there must not raise SIGFPE in
+// the control thread's record().
+TEST(Histogram, AZeroBinWidthInSharedMemoryIsNotADivisionByZero) {
+  static_assert(std::is_standard_layout_v<Histogram>);
+  static Histogram h;
+  h.init(1000);
+  const std::uint32_t zero = 0;
+  std::memcpy(reinterpret_cast<unsigned char*>(&h), &zero, sizeof zero);  // another process's write
+  ASSERT_EQ(h.bin_width_ns(), 0u);
+  h.record(5000);
+  EXPECT_EQ(h.count(), 1u);
+  EXPECT_EQ(h.bin(kHistogramBins - 1), 1u) << "an unusable width: the overflow bin, max still exact";
+  EXPECT_EQ(h.max_ns(), 5000u);
 }
 
 TEST(PhaseStats, NamesAndResolutions) {

@@ -89,5 +89,29 @@ TEST(PeriodicClock, AnOnTimeCycleEndsTheRun) {
   EXPECT_FALSE(clock.overrun_fault());
 }
 
+// Two clocks started apart on the same offset wake on one grid (a team's
+// controllers in phase): every deadline + offset is a multiple of the period.
+TEST(PeriodicClock, AlignedStartsShareOneGrid) {
+  constexpr std::int64_t kPeriod = 2 * kMs;
+  constexpr std::int64_t kOffset = 1'797'846'340'447'123'457;  // CLOCK_REALTIME − CLOCK_MONOTONIC, say
+  PeriodicClock a(kPeriod, 100);
+  a.start_aligned(kOffset);
+  const Tick ta = a.wait();
+  busy_for(kMs / 3);  // the second one starts a third of a period later
+  PeriodicClock b(kPeriod, 100);
+  b.start_aligned(kOffset);
+  const Tick tb = b.wait();
+  for (const Tick& t : {ta, tb}) {
+    EXPECT_EQ((t.deadline_ns + kOffset) % kPeriod, 0) << "on the offset's grid";
+    EXPECT_GE(t.wake_ns, t.deadline_ns);
+  }
+  EXPECT_EQ((tb.deadline_ns - ta.deadline_ns) % kPeriod, 0) << "the same grid";
+  // A plain start() is on a grid of its own (now + a period).
+  PeriodicClock c(kPeriod, 100);
+  c.start();
+  const Tick tc = c.wait();
+  EXPECT_NE((tc.deadline_ns + kOffset) % kPeriod, 0) << "unaligned (1 in 2e6 by chance)";
+}
+
 }  // namespace
 }  // namespace tandem::rt

@@ -1,0 +1,61 @@
+#include "rt/instance_lock.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+namespace tandem::rt {
+
+namespace {
+
+std::string lock_dir() {
+  if (const char* d = std::getenv("TANDEM_LOCK_DIR"); d != nullptr && *d != '\0') return d;
+  if (::access("/run/lock", W_OK) == 0) return "/run/lock";
+  return "/tmp";
+}
+
+/// The pid the holder wrote, or "?" (it may be between open and write).
+std::string holder_pid(int fd) {
+  char buf[32] = {};
+  const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+  if (n <= 0) return "?";
+  std::string s(buf, static_cast<std::size_t>(n));
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s.empty() ? "?" : s;
+}
+
+}  // namespace
+
+InstanceLock::InstanceLock(const std::string& name) : path_(lock_dir() + "/tandem-" + name + ".lock") {
+  // 0644: other users may read who holds it; only the owner's uid may lock it for writing.
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw Error(ErrorKind::kShm, "instance lock " + path_ + ": " + std::strerror(errno) +
+                                     " (set TANDEM_LOCK_DIR to a writable directory)");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    const std::string pid = holder_pid(fd_);
+    ::close(fd_);
+    fd_ = -1;
+    if (e == EWOULDBLOCK)
+      throw Error(ErrorKind::kShm, "vehicle " + name + " is already run by pid " + pid + " (lock " + path_ +
+                                       "): one tandem-rt per vehicle name (--name runs another instance)");
+    throw Error(ErrorKind::kShm, "instance lock " + path_ + ": flock: " + std::strerror(e));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 ||
+      ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    // The lock holds without the pid; a refused second instance then prints "?".
+  }
+}
+
+InstanceLock::~InstanceLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock; the file stays (removing it would race a new owner)
+}
+
+}  // namespace tandem::rt

@@ -1,0 +1,33 @@
+#pragma once
+// One running owner per vehicle (name): an exclusive lock on a file outside
+// /dev/shm, held for the process's life and released by the kernel however
+// it ends (SIGKILL included). The shared-memory regions' own "in use" check
+// reads the writer pid from the region, so removing /dev/shm/tandem-<v>-*
+// let a second instance start beside the first and delete the first's
+// regions when it exited (issue 16); the lock is not in /dev/shm.
+// Configuration time only (before the RT thread starts).
+#include <string>
+
+#include "error/error.hpp"
+
+namespace tandem::rt {
+
+class InstanceLock {
+ public:
+  /// Locks `<dir>/tandem-<name>.lock`, dir = /run/lock if writable, else
+  /// /tmp (TANDEM_LOCK_DIR overrides, for tests). @throws Error (kShm)
+  /// naming the running owner's pid when another process holds it, or the
+  /// file and errno when it cannot be opened.
+  explicit InstanceLock(const std::string& name);
+  ~InstanceLock();
+  InstanceLock(const InstanceLock&) = delete;
+  InstanceLock& operator=(const InstanceLock&) = delete;
+
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+}  // namespace tandem::rt
