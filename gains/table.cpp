@@ -1,5 +1,7 @@
 #include "gains/table.hpp"
 
+#include <cmath>
+
 namespace tandem::gains {
 
 namespace {
@@ -28,6 +30,22 @@ GainValues default_gains() noexcept {
     g[i] = kGainFields[i].default_value;
   }
   return g;
+}
+
+bool slew_towards(GainValues& running, const GainValues& target, double dt_s) noexcept {
+  bool changed = false;
+  for (std::size_t i = 0; i < kNumGains; ++i) {
+    const double diff = target[i] - running[i];
+    if (diff == 0.0) continue;
+    const double limit = kGainFields[i].max_step * kSlewSteps_per_s * dt_s;
+    if (kGainFields[i].max_step == 0.0 || std::abs(diff) <= limit) {
+      running[i] = target[i];
+    } else {
+      running[i] += diff > 0.0 ? limit : -limit;
+    }
+    changed = true;
+  }
+  return changed;
 }
 
 std::optional<std::size_t> find_gain(std::string_view name) noexcept {

@@ -101,6 +101,16 @@ struct Gains {
   return kNumGains;
 }
 
+/// The RT thread's own rate limit (issue 16: ten requests of +max_step each
+/// took a gain from 400 to 2400 in 0.6 s). The running set moves towards
+/// the adopted one by at most max_step per second per gain (kSlewSteps_per_s
+/// steps a second), however many requests or mailbox writes came; a gain
+/// without a step limit (max_step 0: changed at rest only) moves at once.
+/// `dt_s` is the time since the last call. Returns true if `running`
+/// changed; it ends exactly on `target`. RT-safe.
+inline constexpr double kSlewSteps_per_s = 1.0;
+[[nodiscard]] bool slew_towards(GainValues& running, const GainValues& target, double dt_s) noexcept;
+
 /// Index of `name` in kGainFields, or nullopt for an unknown name.
 [[nodiscard]] std::optional<std::size_t> find_gain(std::string_view name) noexcept;
 

@@ -52,7 +52,11 @@ enum FaultBit : std::uint32_t {
   kFaultTorque = 1U << 8,        ///< a commanded torque was not finite (never sent: brakes instead)
   kFaultTeam = 1U << 9,          ///< the team task cannot be followed (drives up after the common start)
   kFaultTeamStop = 1U << 10,     ///< stopped from outside the loop: a team member faulted (tandem-side)
-  kFaultSafeStop = 1U << 31,     ///< the robot is in (or driving to) its safe state
+  /// A drive left operation-enabled while enabled, without a fault: its own
+  /// quick stop, STO, a local disable. Without this bit the master would
+  /// walk it back up to operation-enabled with the law's torque.
+  kFaultDriveDropout = 1U << 11,
+  kFaultSafeStop = 1U << 31,  ///< the robot is in (or driving to) its safe state
 };
 
 /// The name of one fault bit as tandem-rt's summary and tandem-side's fault
@@ -81,6 +85,8 @@ enum FaultBit : std::uint32_t {
       return "team";
     case kFaultTeamStop:
       return "team-stop";
+    case kFaultDriveDropout:
+      return "drive-dropped-out";
     case kFaultSafeStop:
       return "safe-stop";
     default:

@@ -118,14 +118,18 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
     }
     ports_.push_back(std::move(port));
   }
+  at_stop_.resize(arms_.size() + 1);
 }
 
 CanRobotBus::~CanRobotBus() = default;
 
-void CanRobotBus::start() {
+void CanRobotBus::start(std::uint32_t cycle_period_us) {
   // Start-up configuration over SDO while the nodes are pre-operational
-  // (CiA 301/402): cyclic synchronous torque mode and the heartbeat the
-  // consumer here watches. A node that does not answer stops the start.
+  // (CiA 301/402): cyclic synchronous torque mode, the heartbeat the
+  // consumer here watches, the SYNC period, and the abort-connection option
+  // 1 (fault): a drive that loses its controller (SYNC, NMT) takes its
+  // fault reaction instead of keeping the last torque. A node that does not
+  // answer stops the start.
   drivers::SdoTiming timing;
   timing.idle = [] {
     const timespec nap{0, 100'000};
@@ -138,6 +142,8 @@ void CanRobotBus::start() {
     try {
       if (cst) drivers::sdo_write(bus, id, 0x6060, 0, kModeCst, 1, timing);  // modes of operation
       drivers::sdo_write(bus, id, 0x1017, 0, heartbeat_ms, 2, timing);       // producer heartbeat time
+      drivers::sdo_write(bus, id, 0x1006, 0, cycle_period_us, 4, timing);    // communication cycle period
+      drivers::sdo_write(bus, id, 0x6007, 0, 1, 2, timing);                  // abort connection: fault
     } catch (const std::exception& e) {
       throw IoError("node " + name + " on bus " + ports_[port]->name + ": start-up SDO failed: " + e.what());
     }
@@ -238,6 +244,7 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
 
   bool ready = true;
   bool complete = true;
+  bool disabled = true;
   const auto watch = [&](drivers::Cia402Node& node, std::uint32_t& missed, int index) {
     if (node.feedback_complete()) {
       missed = 0;
@@ -255,6 +262,11 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
         node.state() == drivers::Cia402State::kFaultReactionActive ||
         (node.emcy_count() > 0 && node.last_emcy().error_code != 0))
       faults |= shm::kFaultDrive;
+    if (node.dropped_out()) {
+      faults |= shm::kFaultDriveDropout;
+      if (dropped_index_ == -2) dropped_index_ = index;
+    }
+    disabled = disabled && node.feedback_complete() && !drivers::applies_torque(node.state());
     // Ready = the drive applies torque. A cycle whose feedback is late still
     // gets a command (from the last state, 1 ms older): the watchdog above
     // decides when late becomes a fault.
@@ -292,6 +304,7 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
   } else {
     s.wrench_valid = false;
   }
+  disabled_ = disabled;
   ++stats_.cycles;
   if (!complete) ++stats_.incomplete_cycles;
   s.ready = ready && faults == 0;
@@ -335,10 +348,40 @@ IoStatus CanRobotBus::write(const Command& cmd) noexcept {
   return status;
 }
 
+void CanRobotBus::stop_nodes() noexcept {
+  for (std::size_t i = 0; i <= arms_.size() && i < at_stop_.size(); ++i) {
+    const drivers::Cia402Node& node = i < arms_.size() ? arms_[i].drive.node() : base_->node();
+    at_stop_[i] = {node.feedback_complete(), node.state()};
+  }
+  stopped_nodes_ = true;
+  const drivers::CanFrame stop = drivers::encode_nmt(drivers::NmtCommand::kStop, 0);  // 0: every node
+  for (auto& p : ports_) {
+    std::size_t sent = 0;
+    (void)p->bus.port->send({&stop, 1}, sent);
+    stats_.frames_tx += sent;
+    stats_.tx_refused += 1 - sent;
+  }
+}
+
 CanIoStats CanRobotBus::stats() const {
   CanIoStats s = stats_;
-  if (silent_index_ == -1) s.silent_node = base_name_;
-  if (silent_index_ >= 0) s.silent_node = arms_[static_cast<std::size_t>(silent_index_)].name;
+  const auto name_of = [&](int index) {
+    return index == -1 ? base_name_ : arms_[static_cast<std::size_t>(index)].name;
+  };
+  if (silent_index_ != -2) s.silent_node = name_of(silent_index_);
+  if (dropped_index_ != -2) s.dropped_node = name_of(dropped_index_);
+  // As the drives answered when the stop was given up on (after the NMT
+  // stop they send no PDOs), else as they answer now.
+  const auto add = [&](std::size_t i, const std::string& name) {
+    const drivers::Cia402Node& node = i < arms_.size() ? arms_[i].drive.node() : base_->node();
+    const AtStop now{node.feedback_complete(), node.state()};
+    const AtStop& a = stopped_nodes_ ? at_stop_[i] : now;
+    if (a.answered && !drivers::applies_torque(a.state)) return;
+    if (!s.not_disabled.empty()) s.not_disabled += ", ";
+    s.not_disabled += name + " (" + (a.answered ? drivers::to_string(a.state) : "no answer") + ")";
+  };
+  for (std::size_t i = 0; i < arms_.size(); ++i) add(i, arms_[i].name);
+  add(arms_.size(), base_name_);
   return s;
 }
 

@@ -34,7 +34,11 @@ struct CanIoStats {
   std::uint64_t frames_tx = 0;
   std::uint64_t tx_refused = 0;  ///< frames the bus did not accept (queue full, bus-off)
   std::uint64_t max_missed_cycles = 0;
-  std::string silent_node;  ///< first node the watchdog fired on (set outside the RT path)
+  std::string silent_node;   ///< first node the watchdog fired on (set outside the RT path)
+  std::string dropped_node;  ///< first drive that left operation-enabled without a fault
+  /// Drives whose last answer did not say disabled (drives_disabled()), in
+  /// bus order, e.g. "j2 (operation-enabled), j3 (no answer)"; "" = all did.
+  std::string not_disabled;
 };
 
 class CanRobotBus final : public Bus {
@@ -56,13 +60,16 @@ class CanRobotBus final : public Bus {
   ~CanRobotBus() override;
 
   /// Before the RT thread: SDO start-up configuration of every drive (CST
-  /// mode, heartbeat time), NMT start on every bus, arm the heartbeat
-  /// consumers. @throws std::runtime_error naming a node that does not answer.
-  void start();
+  /// mode, heartbeat time, SYNC period `cycle_period_us` in 0x1006, the
+  /// abort-connection option 0x6007 = 1), NMT start on every bus, arm the
+  /// heartbeat consumers. @throws std::runtime_error naming a node that does not answer.
+  void start(std::uint32_t cycle_period_us);
 
   [[nodiscard]] IoStatus read(RobotState& state) noexcept override;
   [[nodiscard]] IoStatus write(const Command& cmd) noexcept override;
   [[nodiscard]] FeedbackWait await_feedback(std::int64_t timeout_ns, std::int64_t grace_ns) noexcept override;
+  [[nodiscard]] bool drives_disabled() const noexcept override { return disabled_; }
+  void stop_nodes() noexcept override;
 
   /// Valid after the RT thread ended.
   [[nodiscard]] CanIoStats stats() const;
@@ -100,7 +107,17 @@ class CanRobotBus final : public Bus {
   double cos_theta_ = 1.0,
          sin_theta_ = 0.0;  ///< base heading from the last odometry (write() rotates with it)
   CanIoStats stats_;
-  int silent_index_ = -2;        ///< -2 none, -1 base, >= 0 arm drive
+  int silent_index_ = -2;   ///< -2 none, -1 base, >= 0 arm drive
+  int dropped_index_ = -2;  ///< the same for the first drive that dropped out
+  /// Each drive's answer when stop_nodes() was called (arms, then the base):
+  /// what stats().not_disabled names, the nodes being silent after the stop.
+  struct AtStop {
+    bool answered = false;
+    drivers::Cia402State state = drivers::Cia402State::kNotReadyToSwitchOn;
+  };
+  std::vector<AtStop> at_stop_;
+  bool stopped_nodes_ = false;
+  bool disabled_ = false;        ///< every drive's feedback of this cycle says disabled
   bool feedback_begun_ = false;  ///< await_feedback() began this cycle's feedback
 };
 

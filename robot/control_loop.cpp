@@ -35,19 +35,55 @@ ControlLoop::ControlLoop(const vehicle::VehicleConfig& vehicle, Bus& bus, Contro
       heartbeat_(heartbeat),
       clock_(vehicle.rt.period_ns, vehicle.rt.overrun_limit),
       dt_s_(static_cast<double>(vehicle.rt.period_ns) * 1e-9),
-      gains_(vehicle.gains) {
+      gains_(vehicle.gains),
+      gains_target_(vehicle.gains),
+      damping_max_cycles_(std::max<std::int64_t>(1, kDampingMax_ns / vehicle.rt.period_ns)),
+      confirm_timeout_cycles_(
+          std::max<std::int64_t>(kSafeCycles, kSafeConfirmTimeout_ns / vehicle.rt.period_ns)) {
   state_.n_joints = static_cast<std::uint32_t>(vehicle.n_joints);
 }
 
-Command ControlLoop::safe_command(const RobotState& s) const noexcept {
+Command ControlLoop::safe_command(const RobotState& s) noexcept {
   Command c;
-  if (vehicle_.limits.safe_state == vehicle::SafeState::kJointDamping) {
+  if (damping_) {
+    double fastest = 0.0;
+    bool finite_state = true;  // a damping torque from NaN would not be finite: brakes at once
+    for (std::size_t i = 0; i < vehicle_.n_joints; ++i) {
+      finite_state = finite_state && std::isfinite(s.dq_rad_s[i]);
+      fastest = std::max(fastest, std::abs(s.dq_rad_s[i]));
+    }
+    if (!finite_state || fastest < kDampedSpeed || ++damping_cycles_ > damping_max_cycles_) damping_ = false;
+  }
+  if (damping_) {
     for (std::size_t i = 0; i < vehicle_.n_joints; ++i)
       c.tau_Nm[i] = -vehicle_.limits.safe_damping_Nms_rad * s.dq_rad_s[i];  // checked and clamped in cycle()
   } else {
-    c.brakes = true;  // zero torque + brakes
+    c.brakes = true;  // zero torque + brakes: the drives are disabled
   }
   return c;
+}
+
+bool ControlLoop::continue_safe_stop(const Command& sent) noexcept {
+  if (!sent.brakes) return true;  // damping: the drives stay enabled
+  ++brake_cycles_;
+  // The statusword read this cycle answers the controlword of the last:
+  // kSafeCycles is more than that one cycle, and keeps the command going
+  // while drives with a slower state machine follow.
+  SafeEnd end = SafeEnd::kNone;
+  if (nmt_stop_left_ > 0) {
+    // Cycles go on after the NMT stop (the stopped nodes ignore their
+    // RPDOs and SYNC): a lock-step plant steps on SYNC only and would
+    // otherwise never take the stop.
+    if (--nmt_stop_left_ == 0) end = SafeEnd::kNodesStopped;
+  } else if (brake_cycles_ >= kSafeCycles && bus_.drives_disabled()) {
+    end = SafeEnd::kConfirmed;
+  } else if (brake_cycles_ >= confirm_timeout_cycles_) {
+    bus_.stop_nodes();
+    nmt_stop_left_ = kNmtStopCycles;
+  }
+  if (end == SafeEnd::kNone) return true;
+  safe_end_.store(end, std::memory_order_release);
+  return false;
 }
 
 bool ControlLoop::finite(const Command& cmd) const noexcept {
@@ -75,10 +111,13 @@ void ControlLoop::poll_gains() noexcept {
       gains_refused_.store(gains_refused_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
       return;
     }
-    gains_ = msg.values;
+    gains_target_ = msg.values;
     gains_version_ = version;
-    controller_.set_gains(gains::to_gains(gains_));  // once per version, not per cycle
   }
+  // The running set follows at the table's rate (gains::slew_towards), so
+  // neither a burst of valid requests nor a rogue mailbox write jumps a
+  // gain; set_gains only while it moves.
+  if (gains::slew_towards(gains_, gains_target_, dt_s_)) controller_.set_gains(gains::to_gains(gains_));
 }
 
 void ControlLoop::publish(const RobotState& s, const Command& cmd, const rt::Tick& tick,
@@ -110,8 +149,9 @@ void ControlLoop::publish(const RobotState& s, const Command& cmd, const rt::Tic
 }
 
 void ControlLoop::begin() noexcept {
-  controller_.set_gains(gains::to_gains(gains_));  // the vehicle file's, until the mailbox has a version
-  poll_gains();  // adopt the gains written before start (version 1) for cycle 0
+  poll_gains();                                    // the gains written before start (version 1)
+  gains_ = gains_target_;                          // taken whole: the robot has not moved yet
+  controller_.set_gains(gains::to_gains(gains_));  // for cycle 0
   telemetry_.status.running.store(1, std::memory_order_release);
   // The seccomp filter goes on before the section; its own setup calls
   // (prctl, seccomp, the string of a refusal) are outside it.
@@ -160,6 +200,8 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
     safe_ = true;  // never resumes without a restart
     why_ = faults_ != 0 ? LoopEnd::kFault : LoopEnd::kStopped;
     faults_ |= shm::kFaultSafeStop;
+    damping_ = vehicle_.limits.safe_state == vehicle::SafeState::kJointDamping;
+    safe_start_cycle_ = tick.cycle;
   }
   // The dynamics phase: the controller's model quantities at this state.
   const std::uint32_t dyn_faults = safe_ ? 0u : controller_.prepare(state);
@@ -208,7 +250,9 @@ bool ControlLoop::cycle(const rt::Tick& tick) noexcept {
   st.rt_locks.store(counts_.locks, std::memory_order_relaxed);
   st.gains_version.store(gains_version_, std::memory_order_relaxed);
   st.fault_bits.store(faults_, std::memory_order_relaxed);
-  return !(safe_ && --safe_left_ <= 0);
+  if (!safe_ || continue_safe_stop(cmd)) return true;
+  safe_stop_cycles_ = tick.cycle + 1 - safe_start_cycle_;
+  return false;
 }
 
 void ControlLoop::finish() noexcept {

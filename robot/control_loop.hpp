@@ -20,6 +20,13 @@ namespace tandem::robot {
 /// How the loop ended.
 enum class LoopEnd : std::uint32_t { kRunning, kStopped, kFault };
 
+/// How the safe stop ended (ControlLoop::safe_end()).
+enum class SafeEnd : std::uint8_t {
+  kNone,          ///< not ended (the loop runs, or has not stopped yet)
+  kConfirmed,     ///< every drive's statusword said disabled
+  kNodesStopped,  ///< not confirmed within kSafeConfirmTimeout_ns: NMT stop sent to every node
+};
+
 /// What paces the cycles. kRealTime: the absolute-deadline periodic clock.
 /// kPlant (simulation only, tandem-rt --clock plant): the plant is the time
 /// master: each cycle starts as soon as the feedback to the last SYNC has
@@ -36,8 +43,8 @@ class ControlLoop {
   ControlLoop(const ControlLoop&) = delete;
   ControlLoop& operator=(const ControlLoop&) = delete;
 
-  /// RT thread body: runs until request_stop() or a fault, then holds the
-  /// safe state for kSafeCycles cycles before returning. RT-safe.
+  /// RT thread body: runs until request_stop() or a fault, then drives to
+  /// the safe state (see kSafeCycles) before returning. RT-safe.
   void run() noexcept;
   static void run_thunk(void* self) noexcept { static_cast<ControlLoop*>(self)->run(); }
 
@@ -103,10 +110,29 @@ class ControlLoop {
   [[nodiscard]] std::int64_t rt_syscalls() const noexcept { return syscalls_; }
   [[nodiscard]] const std::string& syscall_monitor_error() const noexcept { return monitor_error_; }
 
-  static constexpr int kSafeCycles = 20;  ///< cycles of safe command sent before the thread ends
+  /// The safe stop (docs/safety.md): with safe_state = "joint_damping" the
+  /// drives first damp the motion, until every joint is slower than
+  /// kDampedSpeed or for kDampingMax_ns; then zero torque, brakes and
+  /// disable, for at least kSafeCycles cycles and until every drive's
+  /// statusword says disabled (Bus::drives_disabled()), or for
+  /// kSafeConfirmTimeout_ns, after which every node gets an NMT stop
+  /// (Bus::stop_nodes()) and kNmtStopCycles more cycles
+  /// (SafeEnd::kNodesStopped): the drives' abort-connection reaction
+  /// (0x6007) then disables them.
+  static constexpr int kSafeCycles = 20;
+  static constexpr int kNmtStopCycles = 10;
+  static constexpr std::int64_t kSafeConfirmTimeout_ns = 200'000'000;
+  static constexpr std::int64_t kDampingMax_ns = 1'000'000'000;
+  static constexpr double kDampedSpeed = 0.05;  ///< rad/s (base: m/s)
+  [[nodiscard]] SafeEnd safe_end() const noexcept { return safe_end_.load(std::memory_order_acquire); }
+  /// Cycles from the safe stop's start to its end (valid once finished()).
+  [[nodiscard]] std::uint64_t safe_stop_cycles() const noexcept { return safe_stop_cycles_; }
 
  private:
-  [[nodiscard]] Command safe_command(const RobotState& s) const noexcept;
+  /// The safe state's command: damping while that phase lasts, else brakes.
+  [[nodiscard]] Command safe_command(const RobotState& s) noexcept;
+  /// After the safe state's write: true while it must go on.
+  [[nodiscard]] bool continue_safe_stop(const Command& sent) noexcept;
   /// Every joint's torque finite (NaN, inf: false).
   [[nodiscard]] bool finite(const Command& cmd) const noexcept;
   void clamp(Command& cmd) const noexcept;
@@ -122,8 +148,9 @@ class ControlLoop {
   const shm::GainsRegion& gains_box_;
   rt::ShmRegion& heartbeat_;
   rt::PeriodicClock clock_;
-  double dt_s_;  ///< the period, s
-  gains::GainValues gains_;
+  double dt_s_;                           ///< the period, s
+  gains::GainValues gains_;               ///< running (what the controller has)
+  gains::GainValues gains_target_;        ///< the adopted mailbox set, gains_ slews to it
   std::uint64_t gains_version_ = 0;       ///< adopted
   std::uint64_t gains_seen_version_ = 0;  ///< adopted or refused
   std::atomic<std::uint64_t> gains_refused_{0};
@@ -138,7 +165,15 @@ class ControlLoop {
   Command cmd_;
   std::array<std::int32_t, rt::kPhaseCount> phase_ns_{};
   std::uint64_t max_consecutive_ = 0;
-  int safe_left_ = kSafeCycles;
+  bool damping_ = false;  ///< the joint-damping phase of the safe stop
+  std::int64_t damping_cycles_ = 0;
+  std::int64_t damping_max_cycles_;
+  std::int64_t brake_cycles_ = 0;  ///< cycles of the disabling command sent
+  std::int64_t confirm_timeout_cycles_;
+  int nmt_stop_left_ = 0;  ///< cycles still to run after the NMT stop
+  std::uint64_t safe_start_cycle_ = 0;
+  std::uint64_t safe_stop_cycles_ = 0;
+  std::atomic<SafeEnd> safe_end_{SafeEnd::kNone};
   ClockSource clock_source_ = ClockSource::kRealTime;
   bool stop_when_done_ = false;
   bool epoch_clock_ = false;

@@ -59,6 +59,15 @@ class Bus {
                                                     std::int64_t /*grace_ns*/) noexcept {
     return FeedbackWait::kComplete;
   }
+  /// The safe stop's confirmation, after read(): every drive answered this
+  /// cycle with a statusword that says its power stage is off
+  /// (drivers::applies_torque false). A silent drive does not confirm. A
+  /// bus without drives has nothing to confirm. RT-safe.
+  [[nodiscard]] virtual bool drives_disabled() const noexcept { return true; }
+  /// The safe stop's last resort when drives_disabled() does not come: NMT
+  /// stop to every node of every bus (CiA 301), which ends their PDOs; a
+  /// drive answers with its abort-connection reaction (0x6007). RT-safe.
+  virtual void stop_nodes() noexcept {}
 };
 
 class Controller {

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 namespace tandem::rt {
@@ -57,6 +58,21 @@ int existing_writer(const std::string& name) {
   return pid;
 }
 
+/// "0660": the permission bits, in octal.
+std::string mode_string(mode_t mode) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%04o", static_cast<unsigned>(mode & 07777));
+  return buf;
+}
+
+/// "owned by uid 1000, mode 0600" for an existing region ("" when it cannot be read).
+std::string owner_of(const std::string& name) {
+  struct stat st {};
+  const std::string path = "/dev/shm" + name;
+  if (::stat(path.c_str(), &st) != 0) return "owner unknown";
+  return str_cat({"owned by uid ", std::to_string(st.st_uid), ", mode ", mode_string(st.st_mode)});
+}
+
 }  // namespace
 
 std::string describe(const ShmLayout& layout) {
@@ -69,7 +85,7 @@ ShmRegion ShmRegion::create(const std::string& shm_name, const ShmLayout& layout
     throw ShmError(ShmErrorKind::kSystem, str_cat({"shm ", shm_name, ": layout name too long"}));
   }
   int stale = 0;
-  int fd = ::shm_open(shm_name.c_str(), O_RDWR | O_CREAT | O_EXCL, 0660);
+  int fd = ::shm_open(shm_name.c_str(), O_RDWR | O_CREAT | O_EXCL, kShmMode);
   if (fd < 0 && errno == EEXIST) {
     const int pid = existing_writer(shm_name);
     if (pid != ::getpid() && pid_alive(pid)) {
@@ -78,9 +94,25 @@ ShmRegion ShmRegion::create(const std::string& shm_name, const ShmLayout& layout
     }
     stale = pid != 0 ? pid : -1;  // -1: a region without a valid header
     ::shm_unlink(shm_name.c_str());
-    fd = ::shm_open(shm_name.c_str(), O_RDWR | O_CREAT | O_EXCL, 0660);
+    fd = ::shm_open(shm_name.c_str(), O_RDWR | O_CREAT | O_EXCL, kShmMode);
+  }
+  if (fd < 0 && errno == EEXIST) {
+    // Still there: not ours to remove (/dev/shm is sticky), e.g. created by another user.
+    throw ShmError(
+        ShmErrorKind::kSystem,
+        str_cat({"shm ", shm_name, ": exists and cannot be replaced by uid ", std::to_string(::geteuid()),
+                 " (", owner_of(shm_name), "); remove /dev/shm", shm_name, " as its owner or root"}));
   }
   if (fd < 0) throw ShmError(ShmErrorKind::kSystem, sys_error("shm_open(create)", shm_name));
+  // Exactly owner read/write, whatever the umask: every other process of
+  // another uid is kept out (the gains mailbox is what the RT thread obeys).
+  if (::fchmod(fd, kShmMode) != 0) {
+    const int err = errno;
+    ::close(fd);
+    ::shm_unlink(shm_name.c_str());
+    errno = err;
+    throw ShmError(ShmErrorKind::kSystem, sys_error("fchmod", shm_name));
+  }
   const std::size_t size = shm_header_size() + layout.payload_size;
   if (::ftruncate(fd, static_cast<off_t>(size)) != 0) {
     const int err = errno;
@@ -113,6 +145,16 @@ ShmRegion ShmRegion::attach(const std::string& shm_name, const ShmLayout& layout
   if (::fstat(fd, &st) != 0) {
     ::close(fd);
     throw ShmError(ShmErrorKind::kSystem, sys_error("fstat", shm_name));
+  }
+  // Only a region tandem-rt of this uid created (mode 0600): one planted
+  // by someone else, or opened up to a group, could feed this peer anything.
+  if (st.st_uid != ::geteuid() || (st.st_mode & 07777) != kShmMode) {
+    ::close(fd);
+    throw ShmError(
+        ShmErrorKind::kSystem,
+        str_cat({"shm ", shm_name, ": refusing to attach: owned by uid ", std::to_string(st.st_uid),
+                 " with mode ", mode_string(st.st_mode), "; expected uid ", std::to_string(::geteuid()),
+                 " (this process) and mode 0600, as tandem-rt creates it"}));
   }
   const auto size = static_cast<std::size_t>(st.st_size);
   if (size < sizeof(ShmHeader)) {

@@ -20,6 +20,9 @@
 
 namespace tandem::rt {
 
+/// Every region is created with exactly this mode (umask notwithstanding)
+/// and attached only when it has it and this process's uid owns it.
+inline constexpr unsigned kShmMode = 0600;
 inline constexpr std::uint64_t kShmMagic = 0x4853'4D45'444E'4154ULL;  // "TANDEMSH" little-endian
 
 /// What a program expects to find in a region.

@@ -118,7 +118,7 @@ bool ShmRtLink::rt_alive() {
 }
 
 std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const gains::GainValues& file_gains,
-                                  double wait_s) {
+                                  double wait_s, const std::atomic<bool>* stop) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto deadline = t0 + std::chrono::duration<double>(wait_s);
   while (true) {
@@ -131,7 +131,7 @@ std::unique_ptr<RtLink> attach_rt(const std::string& vehicle, const gains::GainV
                             std::chrono::steady_clock::now() < t0 + std::chrono::seconds(1);
       const bool transient =
           e.shm_kind() == rt::ShmErrorKind::kNotFound || e.shm_kind() == rt::ShmErrorKind::kStale || creating;
-      if (!transient || std::chrono::steady_clock::now() >= deadline) {
+      if (!transient || std::chrono::steady_clock::now() >= deadline || (stop != nullptr && stop->load())) {
         throw;
       }
     }

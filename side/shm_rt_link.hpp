@@ -3,6 +3,7 @@
 // pops the telemetry ring (tandem-side is its only consumer), reads the
 // histograms and status counters, writes validated gain sets into the seqlock
 // mailbox (tandem-side is its only writer).
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -41,9 +42,11 @@ class ShmRtLink final : public RtLink {
 };
 
 /// Attaches to tandem-rt of `vehicle`, retrying for up to `wait_s` while the
-/// regions do not exist yet or are not initialised.
+/// regions do not exist yet or are not initialised, and not after `stop`
+/// turns true (a signal during the wait: nullptr = never).
 /// @throws rt::ShmError when the wait ends, or at once on a layout mismatch.
 [[nodiscard]] std::unique_ptr<RtLink> attach_rt(const std::string& vehicle,
-                                                const gains::GainValues& file_gains, double wait_s);
+                                                const gains::GainValues& file_gains, double wait_s,
+                                                const std::atomic<bool>* stop = nullptr);
 
 }  // namespace tandem::side

@@ -30,13 +30,14 @@ SideCore::SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGat
   seen_version_ = running_version_;
 }
 
-void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
+int SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
   // A fault is published from tandem-rt's latched bits first, not when the
   // sample that carries it is drained: a team peer must not wait for this
   // side's telemetry backlog to stop.
   publish_faults(rt_.current_faults(), rt_.current_cycle(), now_us);
   tandem::lcmt_state& s = sample_;
-  for (int n = 0; n < config_.max_per_step && rt_.pop_state(s); ++n) {
+  int taken = 0;
+  for (; taken < config_.max_per_step && rt_.pop_state(s); ++taken) {
     last_cycle_ = s.cycle;
     seen_version_ = s.gains_version;
     double dq_max = 0.0;
@@ -51,9 +52,10 @@ void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
       pending_.pop_front();
     }
     publish_faults(s.fault_bits, s.cycle, now_us);
-    if (config_.decimation <= 1 || s.cycle % config_.decimation == 0) {
-      publish_state(s);
-    }
+    const bool changed = s.fault_bits != prev_sample_faults_;
+    prev_sample_faults_ = s.fault_bits;
+    last_published_ = config_.decimation <= 1 || s.cycle % config_.decimation == 0 || changed;
+    if (last_published_) publish_state(s);
   }
   while (!pending_.empty() && mono_us > pending_.front().deadline_mono_us) {
     PendingAck& p = pending_.front();
@@ -72,6 +74,13 @@ void SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
     next_timing_mono_us_ = mono_us + config_.timing_period_us;
     publish_timing(now_us);
   }
+  return taken;
+}
+
+void SideCore::publish_last() {
+  if (last_published_) return;
+  publish_state(sample_);
+  last_published_ = true;
 }
 
 void SideCore::on_gains(const void* data, std::size_t size, std::int64_t now_us, std::int64_t mono_us) {

@@ -58,9 +58,16 @@ class SideCore {
   SideCore(SideConfig config, RtLink& rt, lcm::LCM& lcm, gains::GainsGate gate,
            std::optional<TeamGate> team = std::nullopt);
 
-  /// Drains every waiting sample, publishes, resolves pending acks and sends
-  /// TIMING when due. `now_us` is CLOCK_REALTIME, `mono_us` CLOCK_MONOTONIC.
-  void step(std::int64_t now_us, std::int64_t mono_us);
+  /// Drains waiting samples (config.max_per_step at most), publishes every
+  /// decimation-th one and every one whose fault bits differ from the
+  /// sample before (the fault and the start of the safe stop are never
+  /// decimated away), resolves pending acks and sends TIMING when due.
+  /// `now_us` is CLOCK_REALTIME, `mono_us` CLOCK_MONOTONIC. Returns the
+  /// samples taken (0: the ring is empty).
+  int step(std::int64_t now_us, std::int64_t mono_us);
+  /// When tandem-rt is gone: publishes the last sample taken if decimation
+  /// skipped it (the end of the safe stop). Call once the ring is drained.
+  void publish_last();
 
   /// One received payload on TANDEM_<VEHICLE>_GAINS.
   void on_gains(const void* data, std::size_t size, std::int64_t now_us, std::int64_t mono_us);
@@ -108,6 +115,8 @@ class SideCore {
   std::int64_t seen_version_ = 0;  // gains_version in the latest sample
   std::int64_t last_cycle_ = -1;
   std::int64_t last_fault_bits_ = 0;
+  std::int64_t prev_sample_faults_ = 0;  ///< fault bits of the sample taken before
+  bool last_published_ = true;           ///< the last sample taken was published
   bool moving_ = false;
   std::int64_t next_timing_mono_us_ = 0;
   float cpu_percent_ = 0.0F;

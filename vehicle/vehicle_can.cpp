@@ -87,8 +87,9 @@ std::vector<schema::FieldSpec> drive_fields(bool arm) {
        .min = 0,
        .max = 65535,
        .description = "drive side: enabled and no SYNC for this long = the drive's abort-connection reaction "
-                      "(0x6007 = fault: torque off, brakes), so a controller that dies leaves no torque; "
-                      "0 = off (simulated drives; a real drive is configured with its own tool)"},
+                      "(0x6007, which tandem-rt sets to 1 = fault at start-up: torque off, brakes), so a "
+                      "controller that dies leaves no torque; 0 = off (simulated drives; a real drive's "
+                      "SYNC-loss time is its own setting)"},
   };
   if (arm) {
     f.push_back({.key = "joint",

@@ -13,7 +13,7 @@ inline constexpr int kConfig = 3;         ///< vehicle file rejected
 inline constexpr int kRights = 4;         ///< RT rights missing under rights = "enforce"
 inline constexpr int kShm = 5;            ///< shared memory in use / cannot be created
 inline constexpr int kCheckRtFailed = 6;  ///< --check-rt saw allocations or locks after start
-inline constexpr int kFault = 7;          ///< the loop stopped on a fault (safe state reached)
+inline constexpr int kFault = 7;          ///< the loop stopped on a fault, or its safe stop was not confirmed
 inline constexpr int kIo = 8;             ///< a bus could not be opened, or a node did not answer
 
 /// The exit code of an error that ended the run, by its kind (error/error.hpp);

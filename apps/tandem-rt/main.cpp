@@ -259,7 +259,8 @@ int run(const Options& opt) {
   const double seconds = opt.check_rt && opt.seconds <= 0 ? 10.0 : opt.seconds;
   if (can != nullptr) {
     try {
-      can->start();  // NMT start; the drives' heartbeat watchdogs run from here
+      can->start(static_cast<std::uint32_t>(
+          vehicle.rt.period_ns / 1000));  // NMT start; the drives' heartbeat watchdogs run from here
     } catch (const Error& e) {
       std::cerr << "tandem-rt: " << e.what() << "\n";
       return rt_exit::exit_code(e);
@@ -311,12 +312,33 @@ int run(const Options& opt) {
   }
 
   int code = rt_exit::kOk;
+  const double period_ms = static_cast<double>(vehicle.rt.period_ns) * 1e-6;
+  const double safe_ms = static_cast<double>(loop.safe_stop_cycles()) * period_ms;
+  const bool confirmed = loop.safe_end() == robot::SafeEnd::kConfirmed;
+  if (confirmed) {
+    std::cout << "tandem-rt: safe state reached: every drive's statusword says disabled, " << safe_ms
+              << " ms after the stop began\n";
+  } else {
+    // Not confirmed: the nodes got an NMT stop (their abort-connection
+    // reaction, 0x6007, disables them), which is a fault whatever the stop's cause.
+    std::cerr
+        << "tandem-rt: safe stop NOT confirmed within "
+        << static_cast<double>(robot::ControlLoop::kSafeConfirmTimeout_ns) * 1e-6 << " ms: "
+        << (can != nullptr && !can->stats().not_disabled.empty()
+                ? "still not disabled: " + can->stats().not_disabled
+                : std::string("not every drive said disabled"))
+        << "; NMT stop sent to every node (their 0x6007 reaction must disable them: check the drives)\n";
+    code = rt_exit::kFault;
+  }
   if (loop.end() == robot::LoopEnd::kFault) {
     const std::uint32_t bits = telemetry->status.fault_bits.load();
     std::cerr << "tandem-rt: stopped on fault bits 0x" << std::hex << bits << std::dec << " ("
-              << fault_names(bits) << "; safe state reached)\n";
+              << fault_names(bits) << ")\n";
     if (can != nullptr && !can->stats().silent_node.empty())
       std::cerr << "tandem-rt: watchdog: node " << can->stats().silent_node << " stopped answering\n";
+    if (can != nullptr && !can->stats().dropped_node.empty())
+      std::cerr << "tandem-rt: drive " << can->stats().dropped_node
+                << " left operation-enabled without a fault (quick stop, STO or a local disable)\n";
     code = rt_exit::kFault;
   }
   if (opt.check_rt) {

@@ -73,6 +73,11 @@ std::string timing_json(const RunFacts& run, const shm::TelemetryRegion& t, cons
   j["rt_major_faults"] = u.major_faults;
   j["rt_voluntary_switches"] = u.voluntary_switches;
   j["rt_involuntary_switches"] = u.involuntary_switches;
+  const robot::SafeEnd end = loop.safe_end();
+  j["safe_stop"] = {{"end", end == robot::SafeEnd::kConfirmed      ? "confirmed"
+                            : end == robot::SafeEnd::kNodesStopped ? "nmt-stop"
+                                                                   : "none"},
+                    {"cycles", loop.safe_stop_cycles()}};
   return j.dump(2) + "\n";
 }
 

@@ -8,7 +8,9 @@
 //               [--seq-file FILE] [--duration-s S] [--exit-with-rt] [--team-peer NAME ...]
 // When tandem-rt goes away it waits (--attach-wait-s) for the next one.
 // Exit: 0 on SIGINT/SIGTERM or after --duration-s, 1 on setup errors (or no
-// tandem-rt within the wait), 4 when tandem-rt goes away (with --exit-with-rt).
+// tandem-rt within the wait), 4 when tandem-rt goes away (with --exit-with-rt),
+// 5 when another tandem-side already serves the vehicle (two would both
+// write the gains mailbox, whose seqlock has one writer).
 #include <poll.h>
 #include <sys/resource.h>
 #include <lcm/lcm-cpp.hpp>
@@ -19,11 +21,14 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "error/error.hpp"
 #include "gains/auth.hpp"
+#include "rt/instance_lock.hpp"
 #include "schema/config_error.hpp"
 #include "side/channels.hpp"
 #include "side/clock.hpp"
@@ -101,6 +106,14 @@ int main(int argc, char** argv) {
     vehicle::VehicleConfig vehicle = vehicle::load_vehicle(vehicle_file);
     const std::string member = vehicle.name;  // the name a team file knows it by
     if (!name.empty()) vehicle::set_instance_name(vehicle, name);
+    std::optional<rt::InstanceLock> instance;  // held for the life of the process
+    try {
+      instance.emplace("side-" + vehicle.name);
+    } catch (const Error& e) {
+      std::fprintf(stderr, "tandem-side: another tandem-side serves %s: %s\n", vehicle.name.c_str(),
+                   e.what());
+      return 5;
+    }
     side::SideConfig cfg;
     cfg.vehicle = vehicle.name;
     cfg.decimation = decimation > 0 ? decimation : vehicle.lcm.telemetry_decimation;
@@ -138,7 +151,7 @@ int main(int argc, char** argv) {
 
     // One pass per tandem-rt lifetime: when it goes away, wait for the next.
     while (!g_stop.load() && !out_of_time(side::monotonic_us())) {
-      std::unique_ptr<side::RtLink> rt = side::attach_rt(vehicle.name, vehicle.gains, attach_wait_s);
+      std::unique_ptr<side::RtLink> rt = side::attach_rt(vehicle.name, vehicle.gains, attach_wait_s, &g_stop);
       // Team tasks (tandem-team) are authenticated with the same key, their
       // sequence numbers kept apart.
       side::TeamGateConfig tc;
@@ -184,7 +197,12 @@ int main(int argc, char** argv) {
           break;
         }
       }
-      core.step(side::realtime_us(), side::monotonic_us());  // what is left in the ring
+      // What is left in the ring, all of it (the fault and the safe stop
+      // are its last seconds), paced like any backlog: max_per_step per ms.
+      for (int ms = 0; ms < 20'000 && core.step(side::realtime_us(), side::monotonic_us()) > 0; ++ms) {
+        if (::poll(&pfd, 1, 1) > 0 && (pfd.revents & POLLIN) != 0) lcm.handle();
+      }
+      core.publish_last();
       lcm.unsubscribe(sub);
       lcm.unsubscribe(team_sub);
       for (lcm::Subscription* p : peer_subs) lcm.unsubscribe(p);
@@ -209,6 +227,10 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
+    if (g_stop.load()) {  // SIGINT/SIGTERM while waiting for tandem-rt: as asked
+      std::fprintf(stderr, "tandem-side: stopped while waiting for tandem-rt (%s)\n", e.what());
+      return 0;
+    }
     std::fprintf(stderr, "tandem-side: %s\n", e.what());
     return 1;
   }

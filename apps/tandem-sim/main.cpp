@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   std::string scene_path = "config/scenes/whiteboard.toml";
   std::string clock = "lockstep";
   std::string silence;
+  std::string drive_event;
   std::string report_json;
   std::string ready_file;
   double idle_s = 2.0;
@@ -74,6 +75,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--silence", silence,
                  "NODE@SECONDS: the node stops answering at that simulated time (tests)");
+  app.add_option("--drive-event", drive_event,
+                 "NODE@SECONDS:EVENT: at that simulated time the drive does EVENT on its own: quick-stop, "
+                 "sto (safe torque off, no fault) or ignore-disable (its CiA 402 layer ignores disabling "
+                 "controlwords; NMT and its watchdog still act) (tests)");
   app.add_option("--idle-exit", idle_s, "exit this long after the last SYNC (once one was seen)")
       ->capture_default_str();
   app.add_option("--report-json", report_json, "write the ground-truth report as JSON");
@@ -164,6 +169,29 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (!drive_event.empty()) {
+    const auto at = drive_event.find('@');
+    const auto colon = drive_event.find(':', at == std::string::npos ? 0 : at);
+    bool ok = at != std::string::npos && colon != std::string::npos && at > 0 &&
+              sim::parse_drive_event(drive_event.substr(colon + 1), opt.event);
+    if (ok) {
+      try {
+        std::size_t used = 0;
+        const std::string t = drive_event.substr(at + 1, colon - at - 1);
+        opt.event_at_s = std::stod(t, &used);
+        ok = used == t.size() && opt.event_at_s >= 0.0;
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) {
+      std::cerr << "tandem-sim: --drive-event: expected NODE@SECONDS:EVENT (SECONDS >= 0; EVENT one of "
+                   "quick-stop, sto, ignore-disable), got \""
+                << drive_event << "\"\n";
+      return 2;
+    }
+    opt.event_node = drive_event.substr(0, at);
+  }
   try {
     vehicle::VehicleConfig vehicle = vehicle::load_vehicle(vehicle_path);
     tandem::drivers::BusLayout layout = vehicle::load_vehicle_can(vehicle);
@@ -173,6 +201,14 @@ int main(int argc, char** argv) {
       std::cerr << "tandem-sim: --silence: " << vehicle.file << " has no node \"" << opt.silence_node
                 << "\"\n";
       return 2;
+    }
+    if (!opt.event_node.empty()) {
+      const drivers::NodeConfig* n = layout.node(opt.event_node);
+      if (n == nullptr || n->kind == drivers::NodeKind::kFtSensor) {
+        std::cerr << "tandem-sim: --drive-event: " << vehicle.file << " has no drive \"" << opt.event_node
+                  << "\"\n";
+        return 2;
+      }
     }
     sim::SimVehicle sim(vehicle, layout, scene, opt);
     tandem::rt::ProcessRt process_rt;  // kept for the whole run
@@ -214,9 +250,12 @@ int main(int argc, char** argv) {
                        {"sim_time_s", r.sim_time_s},
                        {"first_enabled_s", r.first_enabled_s},
                        {"silenced_at_s", r.silenced_at_s},
+                       {"drive_event_s", r.drive_event_s},
                        {"safe_stop_seen_s", r.safe_stop_seen_s},
                        {"all_disabled_s", r.all_disabled_s},
                        {"last_sync_s", r.last_sync_s},
+                       {"drives", r.drives},
+                       {"drives_abort_armed", r.drives_abort_armed},
                        {"sync_watchdog_s", r.sync_watchdog_s},
                        {"sync_watchdog_node", r.sync_watchdog_node},
                        {"max_joint_travel_after_stop", r.max_joint_travel_after_stop},

@@ -289,7 +289,8 @@ int main(int argc, char** argv) {
         t.join();
       }
     } join{quit, drives};
-    bus.start();  // SDO start-up configuration, NMT start
+    bus.start(
+        static_cast<std::uint32_t>(vehicle.rt.period_ns / 1000));  // SDO start-up configuration, NMT start
     paced = true;
     const auto serve = [&](int k) {  // no allocation on this thread
       state_k.store(k);

@@ -71,6 +71,15 @@ std::uint16_t Cia402Master::update(std::uint16_t statusword) noexcept {
   return out;
 }
 
+void Cia402Device::quick_stop() noexcept {
+  if (state_ == Cia402State::kOperationEnabled) state_ = Cia402State::kQuickStopActive;
+}
+
+void Cia402Device::safe_torque_off() noexcept {
+  if (state_ != Cia402State::kFault && state_ != Cia402State::kFaultReactionActive)
+    state_ = Cia402State::kSwitchOnDisabled;
+}
+
 void Cia402Device::apply_controlword(std::uint16_t cw) noexcept {
   const bool reset_edge = (cw & 0x80U) != 0 && (last_cw_ & 0x80U) == 0;
   last_cw_ = cw;

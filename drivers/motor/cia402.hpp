@@ -22,6 +22,14 @@ enum class Cia402State : std::uint8_t {
 /// Statusword (0x6041) -> state, by the masks of CiA 402-2 table 30. RT-safe.
 [[nodiscard]] Cia402State decode_statusword(std::uint16_t statusword) noexcept;
 
+/// The power stage may still produce torque in `s`: operation-enabled, and
+/// the two states that ramp down with it on (quick-stop-active,
+/// fault-reaction-active). Everything else is disabled. RT-safe.
+[[nodiscard]] constexpr bool applies_torque(Cia402State s) noexcept {
+  return s == Cia402State::kOperationEnabled || s == Cia402State::kQuickStopActive ||
+         s == Cia402State::kFaultReactionActive;
+}
+
 namespace controlword {
 inline constexpr std::uint16_t kDisableVoltage = 0x0000;
 inline constexpr std::uint16_t kQuickStop = 0x0002;
@@ -40,6 +48,7 @@ inline constexpr std::int8_t kModeCyclicSyncTorque = 10;  ///< 0x6060 value for 
 class Cia402Master {
  public:
   void set_enabled(bool enabled) noexcept { enabled_ = enabled; }
+  [[nodiscard]] bool enabled() const noexcept { return enabled_; }
   /// Asks for one fault reset (rising edge of bit 7) next time the drive is in fault.
   void request_fault_reset() noexcept { reset_requested_ = true; }
   /// Next controlword for the drive's last statusword. RT-safe.
@@ -63,6 +72,12 @@ class Cia402Device {
   /// apply_controlword or complete_fault_reaction() (transition 14).
   void raise_fault(std::uint16_t error_code) noexcept;
   void complete_fault_reaction() noexcept;
+  /// The drive's own quick stop (a local input, its firmware): transition
+  /// 11 without a controlword, operation-enabled -> quick-stop-active.
+  void quick_stop() noexcept;
+  /// Safe torque off (the STO input): the power stage is off, the drive
+  /// reports switch-on-disabled without a fault (as many drives do).
+  void safe_torque_off() noexcept;
   [[nodiscard]] std::uint16_t statusword() const noexcept;
   [[nodiscard]] Cia402State state() const noexcept { return state_; }
   [[nodiscard]] std::uint16_t error_code() const noexcept { return error_code_; }

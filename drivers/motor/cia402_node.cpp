@@ -6,6 +6,17 @@ bool Cia402Node::on_frame(const CanFrame& f, std::int64_t now_ns) noexcept {
   for (std::uint8_t i = 0; i < config_.tpdo_count; ++i) {
     if (decode_pdo(config_.tpdo[i], f, feedback_)) {
       fresh_mask_ |= 1U << i;
+      // On the statusword as it arrives, not on the controller's next write:
+      // the master would answer a drop to switch-on-disabled by walking the
+      // drive back up, with the law's torque, before anyone noticed.
+      const Cia402State s = state();
+      if (!master_.enabled()) {
+        reached_enabled_ = false;
+      } else if (s == Cia402State::kOperationEnabled) {
+        reached_enabled_ = true;
+      } else if (reached_enabled_ && s != Cia402State::kFault && s != Cia402State::kFaultReactionActive) {
+        dropped_out_ = true;
+      }
       return true;
     }
   }

@@ -53,6 +53,10 @@ class Cia402Node {
   [[nodiscard]] const Emcy& last_emcy() const noexcept { return last_emcy_; }
   [[nodiscard]] std::uint64_t emcy_count() const noexcept { return emcy_count_; }
   [[nodiscard]] const Cia402NodeConfig& config() const noexcept { return config_; }
+  /// The drive left operation-enabled while the master wanted it enabled,
+  /// into a state that is not a fault (quick stop, STO, a local disable):
+  /// latched, like a fault; faults are reported by state() and EMCY. RT-safe.
+  [[nodiscard]] bool dropped_out() const noexcept { return dropped_out_; }
   /// Arms the heartbeat consumer from `now_ns` (call when the node is started).
   void start_heartbeat_watch(std::int64_t now_ns) noexcept { watch_since_ns_ = now_ns; }
 
@@ -67,6 +71,8 @@ class Cia402Node {
   std::int64_t watch_since_ns_ = 0;
   Emcy last_emcy_;
   std::uint64_t emcy_count_ = 0;
+  bool reached_enabled_ = false;  ///< operation-enabled seen while the master wanted it
+  bool dropped_out_ = false;
 };
 
 }  // namespace tandem::drivers

@@ -8,7 +8,27 @@ SimulatedCia402Node::SimulatedCia402Node(const Cia402NodeConfig& config) noexcep
   (void)add_object({0x6060, 0, 1, true, 0});            // modes of operation
   (void)add_object({0x6061, 0, 1, false, 0});           // modes of operation display
   (void)add_object({0x6076, 0, 4, true, 1000});         // motor rated torque, mN m
-  (void)add_object({0x6007, 0, 2, true, 1});            // abort connection option: 1 = fault
+  (void)add_object({0x1006, 0, 4, true, 0});            // communication cycle period, us
+  // Abort connection option, as shipped: 0 = no reaction. tandem-rt writes
+  // 1 (fault) at start-up; until then a dead controller would leave the
+  // torque on (the tests rely on this default to show that write).
+  (void)add_object({0x6007, 0, 2, true, 0});
+}
+
+bool SimulatedCia402Node::abort_connection(CanFrame& emcy) noexcept {
+  const OdEntry* option = object(0x6007, 0);
+  const std::uint32_t reaction = option != nullptr ? option->value : 0;
+  if (reaction == 0 || !device_.torque_enabled()) return false;
+  if (reaction == 1) {
+    emcy = raise_fault(kEmcySyncLost);
+  } else {  // 2 disable voltage, 3 quick stop: both end in switch-on-disabled here
+    device_.safe_torque_off();
+    Emcy e;
+    e.error_code = kEmcySyncLost;
+    e.error_register = 0x10;  // communication error
+    emcy = encode_emcy(config_.node_id, e);
+  }
+  return true;
 }
 
 bool SimulatedCia402Node::sync_watchdog(std::int64_t now_ns, CanFrame& emcy) noexcept {
@@ -26,8 +46,7 @@ bool SimulatedCia402Node::sync_watchdog(std::int64_t now_ns, CanFrame& emcy) noe
   }
   if (now_ns - last_sync_ns_ <= config_.sync_timeout_ns) return false;
   last_sync_ns_ = -1;
-  emcy = raise_fault(kEmcySyncLost);
-  return true;
+  return abort_connection(emcy);
 }
 
 bool SimulatedCia402Node::add_object(const OdEntry& e) noexcept {
@@ -63,11 +82,16 @@ std::size_t SimulatedCia402Node::on_frame(const CanFrame& f, std::span<CanFrame>
         nmt_ = NmtState::kOperational;
         break;
       case NmtCommand::kStop:
-        nmt_ = NmtState::kStopped;
+      case NmtCommand::kEnterPreOperational: {
+        // Leaving operational ends the PDOs the torque came by: a
+        // communication error, answered by the abort-connection option
+        // 0x6007. The controller's last resort when its safe stop is not
+        // confirmed. (No EMCY: a stopped node sends none.)
+        CanFrame unused;
+        if (nmt_ == NmtState::kOperational) (void)abort_connection(unused);
+        nmt_ = cmd == NmtCommand::kStop ? NmtState::kStopped : NmtState::kPreOperational;
         break;
-      case NmtCommand::kEnterPreOperational:
-        nmt_ = NmtState::kPreOperational;
-        break;
+      }
       case NmtCommand::kResetNode:
       case NmtCommand::kResetCommunication:
         device_ = Cia402Device{};
@@ -88,9 +112,9 @@ std::size_t SimulatedCia402Node::on_frame(const CanFrame& f, std::span<CanFrame>
     return n;
   }
   if (decode_pdo(config_.rpdo, f, targets_)) {
-    if (nmt_ == NmtState::kOperational) {
-      device_.apply_controlword(static_cast<std::uint16_t>(targets_[PdoObject::kControlword]));
-    }
+    const auto cw = static_cast<std::uint16_t>(targets_[PdoObject::kControlword]);
+    const bool ignored = ignore_disable_ && device_.torque_enabled() && (cw & 0x0FU) != 0x0FU;
+    if (nmt_ == NmtState::kOperational && !ignored) device_.apply_controlword(cw);
     return 0;
   }
   SdoRequest req;

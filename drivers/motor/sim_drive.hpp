@@ -35,12 +35,17 @@ class SimulatedCia402Node {
   /// The drive's own SYNC-loss watchdog, on the plant's time (`now_ns`,
   /// called after each step): torque enabled and no SYNC for
   /// config.sync_timeout_ns since the last one (or since this watchdog first
-  /// saw it enabled) = the abort-connection reaction of 0x6007 (1: fault):
-  /// the fault reaction, torque off, and true with the EMCY (0x8100,
-  /// communication) in `emcy`. A controller that dies without a word
-  /// (SIGKILL, a crash) leaves no torque applied. RT-safe.
+  /// saw it enabled) = the abort-connection reaction of 0x6007 (0: none, as
+  /// shipped; 1: fault; 2, 3: disable), true with the EMCY (0x8100,
+  /// communication) in `emcy`. With 0x6007 = 1, as tandem-rt configures it,
+  /// a controller that dies without a word (SIGKILL, a crash) leaves no
+  /// torque applied. RT-safe.
   [[nodiscard]] bool sync_watchdog(std::int64_t now_ns, CanFrame& emcy) noexcept;
   static constexpr std::uint16_t kEmcySyncLost = 0x8100;
+  /// A drive whose CiA 402 layer ignores every controlword that would take
+  /// it out of operation-enabled (a firmware fault; tests of the safe
+  /// stop's timeout). NMT and its own watchdog still act on it.
+  void set_ignore_disable(bool on) noexcept { ignore_disable_ = on; }
 
   [[nodiscard]] Cia402Device& device() noexcept { return device_; }
   [[nodiscard]] NmtState nmt_state() const noexcept { return nmt_; }
@@ -51,6 +56,10 @@ class SimulatedCia402Node {
   [[nodiscard]] const OdEntry* object(std::uint16_t index, std::uint8_t subindex) const noexcept;
 
  private:
+  /// The reaction of 0x6007 to a communication error, if torque is on: true
+  /// and the EMCY to send in `emcy`.
+  [[nodiscard]] bool abort_connection(CanFrame& emcy) noexcept;
+
   Cia402NodeConfig config_;
   Cia402Device device_;
   NmtState nmt_ = NmtState::kPreOperational;
@@ -58,6 +67,7 @@ class SimulatedCia402Node {
   PdoValues targets_;
   std::array<OdEntry, kMaxOdEntries> od_{};
   std::size_t od_count_ = 0;
+  bool ignore_disable_ = false;
   bool sync_pending_ = false;       ///< a SYNC arrived since the last watchdog call
   std::int64_t last_sync_ns_ = -1;  ///< plant time of the last SYNC (or of arming), -1 = unarmed
 };

@@ -299,12 +299,55 @@ void SimVehicle::drive_watchdogs() {
   }
 }
 
+bool parse_drive_event(const std::string& text, DriveEvent& out) noexcept {
+  if (text == "quick-stop") {
+    out = DriveEvent::kQuickStop;
+  } else if (text == "sto") {
+    out = DriveEvent::kSafeTorqueOff;
+  } else if (text == "ignore-disable") {
+    out = DriveEvent::kIgnoreDisable;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void SimVehicle::drive_event() {
+  if (options_.event == DriveEvent::kNone || report_.drive_event_s >= 0.0 ||
+      report_.sim_time_s < options_.event_at_s)
+    return;
+  for (auto& d : drives_) {
+    if (d->name != options_.event_node) continue;
+    const char* what = "";
+    switch (options_.event) {
+      case DriveEvent::kQuickStop:
+        d->node.device().quick_stop();
+        what = "its own quick stop";
+        break;
+      case DriveEvent::kSafeTorqueOff:
+        d->node.device().safe_torque_off();
+        what = "safe torque off (STO)";
+        break;
+      case DriveEvent::kIgnoreDisable:
+        d->node.set_ignore_disable(true);
+        what = "ignores disabling controlwords from now on";
+        break;
+      case DriveEvent::kNone:
+        break;
+    }
+    report_.drive_event_s = report_.sim_time_s;
+    std::fprintf(stderr, "tandem-sim %s: drive %s at %.3f s: %s\n", vehicle_.name.c_str(), d->name.c_str(),
+                 report_.sim_time_s, what);
+  }
+}
+
 void SimVehicle::stepped() {
   ++report_.steps;
   report_.sim_time_s += period_s_;
   // On the plant's time: on the lock-step clock the world does not step
   // without SYNCs, so these fire only on a world with its own clock.
   drive_watchdogs();
+  drive_event();
   if (options_.silence_at_s >= 0.0 && report_.silenced_at_s < 0.0 &&
       report_.sim_time_s >= options_.silence_at_s)
     report_.silenced_at_s = report_.sim_time_s;
@@ -536,6 +579,11 @@ SimReport SimVehicle::report() const {
   SimReport r = report_;
   r.joints = plant_->dof();
   if (truth_) r.truth = truth_->stats();
+  for (const auto& d : drives_) {
+    ++r.drives;
+    const drivers::SimulatedCia402Node::OdEntry* option = d->node.object(0x6007, 0);
+    if (option != nullptr && option->value != 0) ++r.drives_abort_armed;
+  }
   return r;
 }
 

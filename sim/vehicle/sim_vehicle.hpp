@@ -36,6 +36,16 @@ namespace tandem::sim {
 
 enum class SimClock { kLockStep, kRealTime };
 
+/// Something a drive does on its own, at a set time (tests of the fault paths).
+enum class DriveEvent : std::uint8_t {
+  kNone,
+  kQuickStop,      ///< its own quick stop (operation-enabled -> quick-stop-active)
+  kSafeTorqueOff,  ///< STO: switch-on-disabled, no fault
+  kIgnoreDisable,  ///< its CiA 402 layer ignores every disabling controlword from then on
+};
+/// "quick-stop", "sto", "ignore-disable" -> the event; false for anything else.
+[[nodiscard]] bool parse_drive_event(const std::string& text, DriveEvent& out) noexcept;
+
 struct SimOptions {
   SimClock clock = SimClock::kLockStep;
   /// The simulated wire's clock. False: wall time, every frame takes its
@@ -45,8 +55,11 @@ struct SimOptions {
   /// at once and the run is paced by the plant and the controllers only
   /// (the buses' load statistics then mean nothing).
   bool fast_wire = false;
-  std::string silence_node;    ///< this node stops answering (TPDO, heartbeat) ...
-  double silence_at_s = -1.0;  ///< ... from this simulated time on (< 0: never)
+  std::string silence_node;              ///< this node stops answering (TPDO, heartbeat) ...
+  double silence_at_s = -1.0;            ///< ... from this simulated time on (< 0: never)
+  DriveEvent event = DriveEvent::kNone;  ///< what happens to event_node ...
+  std::string event_node;
+  double event_at_s = -1.0;  ///< ... at this simulated time
 };
 
 /// The plant loop's own gaps (wall time between two passes once SYNCs
@@ -75,9 +88,12 @@ struct SimReport {
   double sim_time_s = 0.0;
   double first_enabled_s = -1.0;   ///< every drive operation-enabled for the first time
   double silenced_at_s = -1.0;     ///< when silence_node went quiet
+  double drive_event_s = -1.0;     ///< when SimOptions::event happened
   double safe_stop_seen_s = -1.0;  ///< first drive leaving operation-enabled after first_enabled_s
   double all_disabled_s = -1.0;    ///< every drive disabled, after first_enabled_s
   double last_sync_s = -1.0;       ///< the last SYNC answered
+  int drives = 0;                  ///< CiA 402 drives simulated (arm and base)
+  int drives_abort_armed = 0;      ///< of those, with an abort-connection option (0x6007) != 0
   double sync_watchdog_s = -1.0;   ///< a drive's own SYNC-loss watchdog fired (first time)
   std::string sync_watchdog_node;  ///< which drive
   /// After safe_stop_seen_s: the largest move of any joint from where it was then.
@@ -190,6 +206,8 @@ class SimVehicle {
   Eigen::VectorXd tau_;
   Eigen::VectorXd q_at_stop_;  ///< the joints when the first drive left operation-enabled
   void drive_watchdogs();
+  /// SimOptions::event, once its time has come.
+  void drive_event();
   void measure_truth(const Eigen::Vector3d& f_contact_world);
   [[nodiscard]] double brake(Eigen::Index joint, double dq, double dqd);
   SimReport report_;

@@ -151,6 +151,62 @@ TEST_F(DriveOverSimBus, StartEnableCommandFaultAndReset) {
   EXPECT_EQ(drive.node().state(), Cia402State::kOperationEnabled);
 }
 
+// Issue 16: a drive that leaves operation-enabled on its own without a fault
+// (its quick stop, STO) was not a fault: the master walked it back up and
+// the law's torque came back. Now the node latches it, and a disable by the
+// master itself is not one.
+TEST_F(DriveOverSimBus, QuickStopOrStoIsADropOut) {
+  const auto enabled_pair = [&](CstDrive& drive, SimulatedCia402Node& dev) {
+    send_one(*ctl_port_, encode_nmt(NmtCommand::kStart, 2));
+    drive.node().master().set_enabled(true);
+    for (int i = 0; i < 6; ++i) cycle(drive, dev, 5.0);
+    ASSERT_EQ(drive.node().state(), Cia402State::kOperationEnabled);
+    ASSERT_FALSE(drive.node().dropped_out()) << "walking up is not a drop-out";
+  };
+  {
+    SCOPED_TRACE("quick stop");
+    CstDrive drive(node_cfg_, scaling_);
+    SimulatedCia402Node dev(node_cfg_);
+    enabled_pair(drive, dev);
+    dev.device().quick_stop();
+    cycle(drive, dev, 5.0);
+    EXPECT_EQ(drive.node().state(), Cia402State::kQuickStopActive);
+    EXPECT_TRUE(drive.node().dropped_out());
+    for (int i = 0; i < 6; ++i) cycle(drive, dev, 5.0);  // the master walks it up again ...
+    EXPECT_TRUE(drive.node().dropped_out()) << "... but the drop-out stays latched";
+  }
+  {
+    SCOPED_TRACE("STO");
+    CstDrive drive(node_cfg_, scaling_);
+    SimulatedCia402Node dev(node_cfg_);
+    enabled_pair(drive, dev);
+    dev.device().safe_torque_off();
+    cycle(drive, dev, 5.0);
+    EXPECT_EQ(drive.node().state(), Cia402State::kSwitchOnDisabled);
+    EXPECT_TRUE(drive.node().dropped_out());
+  }
+  {
+    SCOPED_TRACE("a fault is reported as a fault, not as a drop-out");
+    CstDrive drive(node_cfg_, scaling_);
+    SimulatedCia402Node dev(node_cfg_);
+    enabled_pair(drive, dev);
+    send_one(*drv_port_, dev.raise_fault(0x2310));
+    for (int i = 0; i < 3; ++i) cycle(drive, dev, 5.0);
+    EXPECT_EQ(drive.node().state(), Cia402State::kFault);
+    EXPECT_FALSE(drive.node().dropped_out());
+  }
+  {
+    SCOPED_TRACE("the master's own disable");
+    CstDrive drive(node_cfg_, scaling_);
+    SimulatedCia402Node dev(node_cfg_);
+    enabled_pair(drive, dev);
+    drive.node().master().set_enabled(false);
+    for (int i = 0; i < 4; ++i) cycle(drive, dev, 0.0);
+    EXPECT_FALSE(applies_torque(drive.node().state())) << to_string(drive.node().state());
+    EXPECT_FALSE(drive.node().dropped_out());
+  }
+}
+
 TEST_F(DriveOverSimBus, SilencedDriveIsNoticedByTheController) {
   node_cfg_.heartbeat_timeout_ns = 30'000'000;
   CstDrive drive(node_cfg_, scaling_);
@@ -285,16 +341,37 @@ TEST(BaseDrive, WrenchAndOdometryUnits) {
 namespace tandem::drivers {
 namespace {
 
+/// 0x6007 written over SDO, as tandem-rt's start-up does.
+void set_abort_option(SimulatedCia402Node& node, std::uint8_t id, std::uint32_t option) {
+  SdoRequest w;
+  w.write = true;
+  w.index = 0x6007;
+  w.value = option;
+  w.size = 2;
+  CanFrame out[4];
+  ASSERT_EQ(node.on_frame(encode_sdo_request(id, w), out), 1U);
+  ASSERT_EQ(node.object(0x6007, 0)->value, option);
+}
+
+/// NMT operational, 0x6007 = `option`, walked to operation-enabled.
+SimulatedCia402Node enabled_node(const Cia402NodeConfig& c, std::uint32_t option) {
+  SimulatedCia402Node node(c);
+  CanFrame out[4];
+  set_abort_option(node, c.node_id, option);
+  (void)node.on_frame(encode_nmt(NmtCommand::kStart, 0), out);
+  for (const std::uint16_t cw :
+       {controlword::kShutdown, controlword::kSwitchOn, controlword::kEnableOperation})
+    node.device().apply_controlword(cw);
+  return node;
+}
+
 // Issue 16: a controller that dies without a word (SIGKILL) left every drive
 // enabled with its last torque. The simulated drive's own watchdog: enabled
 // and no SYNC for sync_timeout_ns = the abort-connection reaction (fault).
 TEST(SimulatedDrive, SyncLossTakesTheAbortConnectionReaction) {
   Cia402NodeConfig c = default_cst_drive_config(3, false);
   c.sync_timeout_ns = 200'000'000;
-  SimulatedCia402Node node(c);
-  for (const std::uint16_t cw :
-       {controlword::kShutdown, controlword::kSwitchOn, controlword::kEnableOperation})
-    node.device().apply_controlword(cw);
+  SimulatedCia402Node node = enabled_node(c, 1);  // 1: fault, as tandem-rt configures it
   ASSERT_TRUE(node.device().torque_enabled());
   const CanFrame sync = encode_sync(kSyncCobId);
   CanFrame out[4];
@@ -313,15 +390,68 @@ TEST(SimulatedDrive, SyncLossTakesTheAbortConnectionReaction) {
   ASSERT_TRUE(decode_emcy(emcy, 3, e));
   EXPECT_EQ(e.error_code, SimulatedCia402Node::kEmcySyncLost);
   EXPECT_FALSE(node.sync_watchdog(400 * kMs, emcy)) << "fires once";
-  // Off (0): a disabled watchdog never fires.
-  c.sync_timeout_ns = 0;
-  SimulatedCia402Node off(c);
+  // As shipped (0x6007 = 0: no reaction): the torque stays on. Why
+  // tandem-rt writes 0x6007 at start-up (CanRobotBus::start).
+  SimulatedCia402Node shipped(c);
+  EXPECT_EQ(shipped.object(0x6007, 0)->value, 0U);
+  (void)shipped.on_frame(encode_nmt(NmtCommand::kStart, 0), out);
   for (const std::uint16_t cw :
        {controlword::kShutdown, controlword::kSwitchOn, controlword::kEnableOperation})
-    off.device().apply_controlword(cw);
+    shipped.device().apply_controlword(cw);
+  EXPECT_FALSE(shipped.sync_watchdog(0, emcy));
+  EXPECT_FALSE(shipped.sync_watchdog(10'000 * kMs, emcy));
+  EXPECT_TRUE(shipped.device().torque_enabled());
+  // Off (sync_timeout 0): a disabled watchdog never fires.
+  c.sync_timeout_ns = 0;
+  SimulatedCia402Node off = enabled_node(c, 1);
   EXPECT_FALSE(off.sync_watchdog(0, emcy));
   EXPECT_FALSE(off.sync_watchdog(10'000 * kMs, emcy));
   EXPECT_TRUE(off.device().torque_enabled());
+}
+
+// The safe stop's last resort: an NMT stop (or pre-operational) to an
+// enabled drive ends its PDOs, a communication error answered by its
+// abort-connection option 0x6007: 1 = fault, 2 = disable voltage, 0 = none.
+TEST(SimulatedDrive, NmtStopWhileEnabledTakesTheAbortConnectionReaction) {
+  const Cia402NodeConfig c = default_cst_drive_config(3, false);
+  CanFrame out[4];
+  SimulatedCia402Node fault = enabled_node(c, 1);
+  ASSERT_TRUE(fault.device().torque_enabled());
+  (void)fault.on_frame(encode_nmt(NmtCommand::kStop, 0), out);
+  EXPECT_EQ(fault.nmt_state(), NmtState::kStopped);
+  EXPECT_EQ(fault.device().state(), Cia402State::kFaultReactionActive);
+  EXPECT_FALSE(fault.device().torque_enabled());
+
+  SimulatedCia402Node preop = enabled_node(c, 1);
+  (void)preop.on_frame(encode_nmt(NmtCommand::kEnterPreOperational, 3), out);
+  EXPECT_FALSE(preop.device().torque_enabled());
+
+  for (const std::uint32_t option : {2U, 0U}) {
+    SimulatedCia402Node n = enabled_node(c, option);
+    (void)n.on_frame(encode_nmt(NmtCommand::kStop, 0), out);
+    if (option == 2U)
+      EXPECT_EQ(n.device().state(), Cia402State::kSwitchOnDisabled);
+    else
+      EXPECT_TRUE(n.device().torque_enabled()) << "0x6007 = 0: no reaction (why tandem sets it)";
+  }
+}
+
+// A drive whose CiA 402 layer ignores disabling controlwords (the safe
+// stop's timeout case) still obeys NMT.
+TEST(SimulatedDrive, IgnoreDisableKeepsTheTorqueUntilNmtStop) {
+  const Cia402NodeConfig c = default_cst_drive_config(3, false);
+  SimulatedCia402Node n = enabled_node(c, 1);
+  n.set_ignore_disable(true);
+  PdoValues t;
+  CanFrame out[4];
+  for (const std::uint16_t cw :
+       {controlword::kSwitchOn, controlword::kShutdown, controlword::kDisableVoltage}) {
+    t[PdoObject::kControlword] = cw;
+    (void)n.on_frame(encode_pdo(c.rpdo, t), out);
+    EXPECT_TRUE(n.device().torque_enabled()) << "controlword 0x" << std::hex << cw;
+  }
+  (void)n.on_frame(encode_nmt(NmtCommand::kStop, 0), out);
+  EXPECT_FALSE(n.device().torque_enabled());
 }
 
 }  // namespace

@@ -28,6 +28,11 @@ if(TARGET tandem-rt AND TARGET tandem-side)
   set_tests_properties(side.telemetry_60s_kill_restart PROPERTIES LABELS integration TIMEOUT 150 RUN_SERIAL TRUE
     SKIP_RETURN_CODE 77)
 endif()
+if(TARGET tandem-side)
+  add_test(NAME side.second_instance
+    COMMAND ${TANDEM_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/side_second_instance_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  set_tests_properties(side.second_instance PROPERTIES LABELS integration TIMEOUT 60)
+endif()
 
 if(TARGET tandem-rt AND TARGET tandem-side AND TARGET tandem-gains AND TARGET tandem-sim)
   add_executable(side_gains_e2e_test side_gains_e2e_test.cpp)
@@ -51,7 +56,7 @@ if(TARGET tandem-rt AND TARGET tandem-sim)
   # case@vehicle: the case with config/vehicles/<vehicle>.toml (default romeo,
   # 9 joints); mercutio carries a 7-joint arm (10 joints, issue 14).
   foreach(case no_sim reach reach_realtime whiteboard desk payload beyond_reach silent_drive rt_killed
-          reach@mercutio whiteboard@mercutio)
+          drive_dropout stuck_drive reach@mercutio whiteboard@mercutio)
     add_test(NAME scenario.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
     # 77: every run stopped by the host (scenario_test.py says how), never a failure.

@@ -172,6 +172,56 @@ TEST(ControlLoop, MailboxGainsOutsideTheTableAreNotAdopted) {
   EXPECT_EQ(h.loop.end(), robot::LoopEnd::kStopped);
 }
 
+// Issue 16: ten signed requests of +max_step each took a gain from 400 to
+// 2400 in 0.6 s, and a rogue mailbox write in range jumped at once. The RT
+// thread now slews what the controller runs at max_step per second
+// (gains::slew_towards), counted in cycles, so a stalled host only slows it.
+class GainsRecorder final : public robot::Controller {
+ public:
+  void set_gains(const gains::Gains& g) noexcept override {
+    kp.store(g.task_kp_lin_1_s2);
+    calls.fetch_add(1);
+  }
+  robot::Command update(const robot::RobotState&, double) noexcept override { return {}; }
+  std::atomic<double> kp{0.0};
+  std::atomic<int> calls{0};
+};
+
+TEST(ControlLoop, ManyValidGainWritesCannotRampAGainFasterThanTheTable) {
+  const vehicle::VehicleConfig v = test_vehicle(1000);
+  GainsRecorder controller;
+  Harness h(v, controller);
+  h.start();
+  ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= 20; }));
+  ASSERT_EQ(controller.kp.load(), 400.0);
+  const auto kp = static_cast<std::size_t>(gains::Gain::task_kp_lin_1_s2);
+  const double rate_per_cycle = gains::kGainFields[kp].max_step * 1e-3;  // 200 per s at 1 kHz
+  const std::uint64_t c0 = h.telemetry->status.cycles.load();
+  gains::GainValues g = gains::default_gains();
+  for (int i = 1; i <= 10; ++i) {  // 600, 800, ..., 2400: each +max_step, as tandem-side allows
+    g[kp] = 400.0 + 200.0 * i;
+    h.gains->mailbox.write(shm::GainsMessage{static_cast<std::uint64_t>(i), g});
+    std::this_thread::sleep_for(std::chrono::milliseconds(6));
+  }
+  ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= c0 + 300; }));
+  const double at = controller.kp.load();
+  const std::uint64_t c1 = h.telemetry->status.cycles.load();
+  EXPECT_GT(at, 400.0) << "it moves";
+  EXPECT_LE(at, 400.0 + rate_per_cycle * static_cast<double>(c1 - c0 + 1) + 1e-9)
+      << "no faster than max_step per second of cycles (" << c1 - c0 << " cycles)";
+  EXPECT_EQ(h.telemetry->status.gains_version.load(), 11u) << "the last set is adopted as the target";
+  // Back down to 450, from wherever it is: reached exactly, and then left alone.
+  g[kp] = 450.0;
+  h.gains->mailbox.write(shm::GainsMessage{20, g});
+  ASSERT_TRUE(wait_until([&] { return controller.kp.load() == 450.0; })) << controller.kp.load();
+  const int calls = controller.calls.load();
+  const std::uint64_t c3 = h.telemetry->status.cycles.load();
+  ASSERT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= c3 + 50; }));
+  EXPECT_EQ(controller.calls.load(), calls) << "set_gains only while a gain moves, not every cycle";
+  h.loop.request_stop();
+  h.wait_finished();
+}
+
 class AllocatingController final : public robot::Controller {
  public:
   robot::Command update(const robot::RobotState&, double) noexcept override {
@@ -339,6 +389,124 @@ TEST(ControlLoop, ANonFiniteTorqueIsNeverSentAndStopsTheLoop) {
   expect_never_sent(std::numeric_limits<double>::infinity());
   expect_never_sent(-std::numeric_limits<double>::infinity());
   EXPECT_EQ(shm::fault_name(shm::kFaultTorque), "torque-not-finite");
+}
+
+// Issue 16: the safe stop ended after a fixed 20 cycles and said "safe state
+// reached" without looking at a statusword. Now it ends when the bus says
+// every drive is disabled (and not before kSafeCycles), or after
+// kSafeConfirmTimeout_ns with an NMT stop to every node.
+class ConfirmingBus final : public robot::Bus {
+ public:
+  /// Confirms once it has seen `confirm_after` disabling writes (0: never).
+  explicit ConfirmingBus(int confirm_after, double dq = 0.0) : confirm_after_(confirm_after), dq_(dq) {}
+  [[nodiscard]] robot::IoStatus read(robot::RobotState& s) noexcept override {
+    s.ready = true;
+    for (std::size_t i = 0; i < s.n_joints; ++i) s.dq_rad_s[i] = dq_;
+    return robot::IoStatus::kOk;
+  }
+  [[nodiscard]] robot::IoStatus write(const robot::Command& cmd) noexcept override {
+    if (cmd.brakes) {
+      ++brake_writes;
+    } else if (brake_writes.load() > 0) {
+      ++released_after_brakes;
+    }
+    // A damping drive slows down: the speed the next read reports.
+    if (!cmd.brakes && cmd.tau_Nm[3] != 0.0) {
+      ++damping_writes;
+      last_damping_tau = cmd.tau_Nm[3];
+      dq_.store(dq_.load() * 0.99);
+    }
+    return robot::IoStatus::kOk;
+  }
+  [[nodiscard]] bool drives_disabled() const noexcept override {
+    return confirm_after_ > 0 && brake_writes.load() >= confirm_after_;
+  }
+  void stop_nodes() noexcept override { ++nmt_stops; }
+  std::atomic<int> brake_writes{0}, released_after_brakes{0}, nmt_stops{0}, damping_writes{0};
+  std::atomic<double> last_damping_tau{0.0};
+
+ private:
+  int confirm_after_;
+  std::atomic<double> dq_;
+};
+
+struct SafeStopRun {
+  robot::SafeEnd end;
+  std::uint64_t safe_cycles;
+  std::vector<shm::TelemetrySample> samples;
+};
+
+SafeStopRun stop_after_100(const vehicle::VehicleConfig& v, ConfirmingBus& bus) {
+  robot::ZeroTorqueController controller;
+  Harness h(v, controller, &bus);
+  h.start();
+  EXPECT_TRUE(wait_until([&] { return h.telemetry->status.cycles.load() >= 100; }));
+  h.loop.request_stop();
+  h.wait_finished();
+  SafeStopRun r{h.loop.safe_end(), h.loop.safe_stop_cycles(), {}};
+  h.drain(r.samples);
+  return r;
+}
+
+TEST(ControlLoop, TheSafeStopEndsWhenEveryDriveSaysDisabled) {
+  const vehicle::VehicleConfig v = test_vehicle(1000);
+  ConfirmingBus bus(35);  // a drive that needs 35 cycles to report disabled
+  const SafeStopRun r = stop_after_100(v, bus);
+  EXPECT_EQ(r.end, robot::SafeEnd::kConfirmed);
+  EXPECT_EQ(bus.brake_writes.load(), 35) << "ended in the cycle the drives confirmed, not after 20";
+  EXPECT_EQ(r.safe_cycles, 35u);
+  EXPECT_EQ(bus.nmt_stops.load(), 0);
+  EXPECT_EQ(bus.released_after_brakes.load(), 0) << "once disabling, only disabling";
+  expect_safe_tail(r.samples);
+  // A bus that confirms at once still gets kSafeCycles of the disabling command.
+  ConfirmingBus quick(1);
+  const SafeStopRun q = stop_after_100(v, quick);
+  EXPECT_EQ(q.end, robot::SafeEnd::kConfirmed);
+  EXPECT_EQ(quick.brake_writes.load(), robot::ControlLoop::kSafeCycles);
+}
+
+TEST(ControlLoop, AnUnconfirmedSafeStopEndsWithNmtStopAfterItsTimeout) {
+  const vehicle::VehicleConfig v = test_vehicle(1000);
+  ConfirmingBus bus(0);  // never says disabled (a stuck or silent drive)
+  const SafeStopRun r = stop_after_100(v, bus);
+  EXPECT_EQ(r.end, robot::SafeEnd::kNodesStopped);
+  const auto timeout_cycles = robot::ControlLoop::kSafeConfirmTimeout_ns / v.rt.period_ns;
+  const auto tail = robot::ControlLoop::kNmtStopCycles;
+  EXPECT_EQ(bus.brake_writes.load(), timeout_cycles + tail) << "the timeout, then the NMT stop's tail";
+  EXPECT_EQ(bus.nmt_stops.load(), 1) << "once, at the timeout";
+  EXPECT_EQ(r.safe_cycles, static_cast<std::uint64_t>(timeout_cycles + tail));
+  expect_safe_tail(r.samples);
+}
+
+// safe_state = "joint_damping" ended with the drives enabled, the brakes off
+// and a last non-zero torque. Now the damping phase ends when the joints are
+// slow (or after kDampingMax_ns) and the stop ends disabled like any other.
+TEST(ControlLoop, JointDampingDampsThenDisables) {
+  vehicle::VehicleConfig v = test_vehicle(1000);
+  v.limits.safe_state = vehicle::SafeState::kJointDamping;
+  v.limits.safe_damping_Nms_rad = 10.0;
+  {
+    ConfirmingBus bus(1, 0.5);  // 0.5 rad/s, slowing 1 % per damping cycle
+    const SafeStopRun r = stop_after_100(v, bus);
+    EXPECT_EQ(r.end, robot::SafeEnd::kConfirmed);
+    // 0.5 * 0.99^k < 0.05 from k = 230 on.
+    EXPECT_NEAR(bus.damping_writes.load(), 230, 2);
+    EXPECT_LT(bus.last_damping_tau.load(), 0.0) << "damping opposes the motion";
+    EXPECT_EQ(bus.released_after_brakes.load(), 0);
+    EXPECT_EQ(bus.brake_writes.load(), robot::ControlLoop::kSafeCycles);
+    ASSERT_FALSE(r.samples.empty());
+    for (std::size_t j = 0; j < v.n_joints; ++j) EXPECT_EQ(r.samples.back().tau_cmd_Nm[j], 0.0);
+  }
+  {
+    // A joint that never slows: damped for kDampingMax_ns at most, then disabled.
+    v.limits.safe_damping_Nms_rad = 0.0;  // no damping force: it keeps its 0.5 rad/s
+    ConfirmingBus bus(1, 0.5);
+    const SafeStopRun r = stop_after_100(v, bus);
+    EXPECT_EQ(r.end, robot::SafeEnd::kConfirmed);
+    EXPECT_EQ(bus.brake_writes.load(), robot::ControlLoop::kSafeCycles);
+    EXPECT_EQ(r.safe_cycles, static_cast<std::uint64_t>(robot::ControlLoop::kDampingMax_ns / v.rt.period_ns +
+                                                        robot::ControlLoop::kSafeCycles));
+  }
 }
 
 }  // namespace

@@ -207,11 +207,63 @@ def silent_drive():
           silenced >= 0 and stop >= silenced and stop - silenced <= 0.052, f"silenced {silenced} s, safe stop {stop} s")
 
 
+def early_stop_noise(rc, task, sim, text):
+    """A run the host stopped before the drive event happened is the host's doing."""
+    why = stopped_by_host(rc, sim, text)
+    if why is None:
+        return None
+    event, stop = sim.get("drive_event_s", -1), sim.get("safe_stop_seen_s", -1)
+    return why if event < 0 or stop < event else None
+
+
+def drive_dropout():
+    """Issue 16: a drive that leaves operation-enabled on its own without a
+    fault (its quick stop, STO) was not a fault: tandem-rt's master walked it
+    back up, with the law's torque. Now it is one (drive-dropped-out), and
+    the safe stop ends confirmed by every drive's statusword."""
+    for event in ("quick-stop", "sto"):
+        print(f"--- j2: {event} 2 s into the reach")
+        rc, task, sim, text = run_on_host(scene_path("reach"), f"drop{event[:2]}",
+                                          ["--drive-event", f"j2@2.0:{event}"], early_stop_noise)
+        check(f"{event}: tandem-rt stops on the fault (exit 7)", rc == 7, f"rc {rc}")
+        check(f"{event}: fault bits name it", "drive-dropped-out" in text, "")
+        check(f"{event}: the drive is named", "drive j2 left operation-enabled without a fault" in text, "")
+        check(f"{event}: the safe stop is confirmed by the statuswords",
+              "safe state reached: every drive's statusword says disabled" in text, "")
+        at, off = sim.get("drive_event_s", -1), sim.get("all_disabled_s", -1)
+        # Seen in the feedback to the next SYNC, disabled by the RPDOs of the
+        # cycle after: a few cycles, 10 ms bounds it.
+        check(f"{event}: every drive disabled (MuJoCo's drives) within 10 ms", at >= 0 and 0 <= off - at <= 0.010,
+              f"event at {at} s, all disabled at {off} s")
+        check(f"{event}: the brakes hold (no joint moves more than 0.05 after)",
+              sim.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+              f"{sim.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+
+
+def stuck_drive():
+    """Issue 16: the safe stop said "safe state reached" after 20 cycles
+    without reading a statusword. A drive that ignores its disabling
+    controlwords (from 0.5 s on) now keeps the stop unconfirmed: after 200 ms
+    tandem-rt sends NMT stop, the drive's abort-connection reaction (0x6007)
+    disables it, and tandem-rt exits 7 naming the drive."""
+    rc, task, sim, text = run_on_host(scene_path("reach"), "stuck", ["--drive-event", "j2@0.5:ignore-disable"])
+    check("the task ran to its end first", task.get("done") is True, run_detail(rc, task, sim))
+    check("exit 7: the stop was not confirmed", rc == 7, f"rc {rc}")
+    check("tandem-rt names the drive that stayed enabled", "j2 (operation-enabled)" in text and
+          "safe stop NOT confirmed" in text, "")
+    check("and says it sent NMT stop", "NMT stop sent to every node" in text, "")
+    check("no false confirmation", "safe state reached" not in text, "")
+    first, off = sim.get("safe_stop_seen_s", -1), sim.get("all_disabled_s", -1)
+    # The others disable at once; j2 only on the NMT stop, 200 ms later.
+    check("j2 disabled by the NMT stop 200 ms after the others", first >= 0 and 0.195 <= off - first <= 0.215,
+          f"first drive off at {first} s, all off at {off} s ({(off - first) * 1e3:.0f} ms)")
+
+
 def rt_killed():
     """Issue 16: tandem-rt SIGKILLed 3 s into the reach scene on tandem-sim's
     real-time clock (the plant steps on without it). Every drive's own
     SYNC-loss watchdog (sync_timeout_ms, 200 ms) takes its abort-connection
-    reaction: all disabled within 250 ms of the last SYNC, and the brakes
+    reaction (0x6007 = 1, which tandem-rt wrote at start-up): all disabled within 250 ms of the last SYNC, and the brakes
     hold: no joint moves more than 0.05 rad (or m) after. Before, all 7
     drives stayed enabled on their last torques; q2 fell 1.3 rad."""
     import signal
@@ -248,6 +300,11 @@ def rt_killed():
     r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
     last = r.get("last_sync_s", -1.0)
     check("every drive was enabled", r.get("first_enabled_s", -1.0) >= 0, f"at {r.get('first_enabled_s')} s")
+    # The simulated drives ship with 0x6007 = 0 (no reaction): only
+    # tandem-rt's start-up SDO write (CanRobotBus::start) arms them.
+    check("tandem-rt armed every drive's abort-connection option (0x6007)",
+          r.get("drives", 0) > 0 and r.get("drives_abort_armed") == r.get("drives"),
+          f"{r.get('drives_abort_armed')} of {r.get('drives')}")
     check("the plant stepped on after the last SYNC", r.get("sim_time_s", 0.0) >= last + 1.0,
           f"last SYNC {last:.3f} s, plant time {r.get('sim_time_s', 0.0):.3f} s")
     fired, off = r.get("sync_watchdog_s", -1.0), r.get("all_disabled_s", -1.0)
@@ -298,7 +355,8 @@ def no_sim():
 
 
 {"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
- "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive, "rt_killed": rt_killed}[CASE]()
+ "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive, "rt_killed": rt_killed,
+ "drive_dropout": drive_dropout, "stuck_drive": stuck_drive}[CASE]()
 if failures and last_run_noisy[0]:
     print(f"scenario {CASE}: SKIPPED (exit 77): every run was stopped by the host; "
           f"{len(failures)} check(s) could not be judged: {', '.join(failures)}")

@@ -346,6 +346,30 @@ TEST_F(SideCoreTest, BacklogIsPacedNotBurst) {
   }
 }
 
+// Issue 16: when tandem-rt exited, tandem-side's last drain published at most
+// 3 samples, and decimation could skip the fault's: the fault and safe-stop
+// samples were lost. Now the backlog is drained to the end, every change of
+// the fault bits is published whatever the decimation, and the last sample too.
+TEST_F(SideCoreTest, TheEndOfARunIsPublishedWhateverTheDecimation) {
+  start(/*decimation=*/10);
+  rt_.run_cycles(95);  // 1..95
+  rt_.fault_bits = 1 << 2;
+  rt_.run_cycles(1);  // 96: the fault
+  rt_.fault_bits = (1 << 2) | (1U << 31);
+  rt_.run_cycles(22);  // 97..118: the safe stop
+  rt_.alive = false;
+  int steps = 0;
+  for (std::int64_t mono = 1000; core_->step(side::realtime_us(), mono) > 0; mono += 1000) ++steps;
+  core_->publish_last();
+  settle();
+  EXPECT_EQ(steps, 40) << "118 samples, 3 per step";
+  std::vector<std::int64_t> cycles;
+  for (const auto& st : in_.states) cycles.push_back(st.cycle);
+  // Decimated: 10, 20, ..., 110; the fault bits changed at 96 and 97; the last, 118.
+  const std::vector<std::int64_t> expected = {10, 20, 30, 40, 50, 60, 70, 80, 90, 96, 97, 100, 110, 118};
+  EXPECT_EQ(cycles, expected);
+}
+
 // A team peer's fault stops this vehicle: once, only for the peers named,
 // and never for bytes that are not an lcmt_fault.
 TEST_F(SideCoreTest, APeersFaultStopsThisVehicleOnce) {

@@ -332,9 +332,10 @@ TEST_F(SideGainsE2E, TimingAt10HzWithRtPercentilesAndCounters) {
 // Every gain of the table takes effect over LCM (issue 14): tandem-rt on the
 // simulated CAN buses with the whole-body controller holding romeo's pose
 // (tandem-sim behind them), tandem-side, and one signed request per gain.
-// After each ack, the STATE stream shows the new value in gains_applied, which
-// tandem-rt reads back from the law's own configuration (not from the
-// mailbox), and every other gain unchanged. That the law's configuration
+// After each ack, the STATE stream shows the new value in gains_applied
+// (once tandem-rt has slewed to it), which tandem-rt reads back from the
+// law's own configuration (not from the mailbox), and every other gain
+// unchanged. That the law's configuration
 // changes its output is WbcGains.EveryGainTakesEffect (tests/robot).
 class GainsOverCan : public SideGainsE2E {
  protected:
@@ -374,6 +375,25 @@ class GainsOverCan : public SideGainsE2E {
     }
     return std::nullopt;
   }
+  /// The first STATE of gains version `version` or later whose gains_applied
+  /// is `running` (pumping up to 3 s): tandem-rt slews a new value in at
+  /// max_step per second (gains::slew_towards), half a step takes 0.5 s.
+  std::optional<tandem::lcmt_state> state_running(std::int64_t version, const gains::GainValues& running) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    std::size_t seen = 0;
+    std::optional<tandem::lcmt_state> last;
+    while (std::chrono::steady_clock::now() < end) {
+      for (; seen < in_.states.size(); ++seen) {
+        const tandem::lcmt_state& st = in_.states[seen];
+        if (st.gains_version < version) continue;
+        last = st;
+        if (std::equal(running.begin(), running.end(), st.gains_applied.begin(), st.gains_applied.end()))
+          return st;
+      }
+      lcm_.handleTimeout(5);
+    }
+    return last;  // the caller's checks name what differs
+  }
   static inline pid_t sim_pid_ = -1;
 };
 
@@ -396,7 +416,7 @@ TEST_F(GainsOverCan, EveryGainChangedOverLcmIsWhatTheLawRunsWith) {
     ASSERT_TRUE(ack) << f.name << ": no ack";
     ASSERT_TRUE(ack->accepted) << f.name << ": " << ack->reason << ": " << ack->detail;
     running[k] = value;
-    s = state_of_version(ack->gains_version);
+    s = state_running(ack->gains_version, running);
     ASSERT_TRUE(s) << f.name << ": no STATE of version " << ack->gains_version;
     for (std::size_t i = 0; i < gains::kNumGains; ++i) {
       EXPECT_EQ(s->gains_applied[i], running[i])

@@ -64,6 +64,13 @@ grep -E "published|attached|gone" "$TMP/side.log"
 [ $rrc = 0 ] || fail "tandem-rt exited with $rrc"
 grep -q "0 allocations, 0 frees, 0 locks" "$TMP/rt.log" || fail "tandem-rt RT section allocated or locked"
 wait "$RECORD" || fail "scripts/record failed"
+grep -q "record: lcm-logger" "$TMP/record.log" || grep -q "bytes in" "$TMP/record.log" || fail "scripts/record printed no summary"
+# A recording is evidence: a second record onto it is refused (exit 2) and leaves it as it was.
+before=$(md5sum <"$TMP/run.lcmlog")
+scripts/record --seconds 1 "$TMP/run.lcmlog" >"$TMP/record2.log" 2>&1; rc2=$?
+[ $rc2 = 2 ] || fail "scripts/record onto an existing log: exit $rc2, expected 2"
+grep -q "exists; not overwriting it" "$TMP/record2.log" || fail "scripts/record did not say why it refused"
+[ "$(md5sum <"$TMP/run.lcmlog")" = "$before" ] || fail "scripts/record changed an existing log"
 /usr/bin/python3 scripts/plot "$TMP/run.lcmlog" "$TMP/plots" >"$TMP/plot.log" 2>&1 || fail "scripts/plot failed"
 cat "$TMP/plot.log"
 for p in tracking_error joint_torques wrench sigma_w timing; do

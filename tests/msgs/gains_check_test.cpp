@@ -168,5 +168,29 @@ TEST(GainsTable, DocumentationTableMatchesTheCode) {
   EXPECT_EQ(rows, gains::kNumGains) << "docs/lcm.md must list every gain once";
 }
 
+// Issue 16: the per-request step was no rate limit (400 -> 2400 in ten
+// requests, 0.6 s). The RT thread's slew: at most max_step per second.
+TEST(GainsTable, TheRunningSetSlewsAtMaxStepPerSecond) {
+  const auto kp = static_cast<std::size_t>(gains::Gain::task_kp_lin_1_s2);
+  const auto filt = static_cast<std::size_t>(gains::Gain::force_filter_Hz);
+  gains::GainValues running = gains::default_gains();
+  gains::GainValues target = running;
+  EXPECT_FALSE(gains::slew_towards(running, target, 1e-3)) << "nothing to do";
+  target[kp] = 2400.0;  // max_step 200: 10 s at 1 kHz
+  target[filt] = 60.0;  // max_step 0 (at rest only): at once
+  ASSERT_TRUE(gains::slew_towards(running, target, 1e-3));
+  EXPECT_EQ(running[filt], 60.0);
+  EXPECT_DOUBLE_EQ(running[kp], 400.2);
+  for (int c = 1; c < 1000; ++c) (void)gains::slew_towards(running, target, 1e-3);
+  EXPECT_NEAR(running[kp], 600.0, 1e-9) << "1 s: one max_step";
+  int cycles = 1000;
+  while (gains::slew_towards(running, target, 1e-3)) ++cycles;
+  EXPECT_EQ(running[kp], 2400.0) << "ends exactly on the target";
+  EXPECT_NEAR(cycles, 10'000, 1) << "2000 / 200 per s = 10 s";
+  target[kp] = 2399.99;  // a step below the per-cycle limit: taken whole
+  ASSERT_TRUE(gains::slew_towards(running, target, 1e-3));
+  EXPECT_EQ(running[kp], 2399.99);
+}
+
 }  // namespace
 }  // namespace tandem

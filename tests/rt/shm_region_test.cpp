@@ -1,6 +1,9 @@
 #include "rt/shm_region.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -124,6 +127,92 @@ TEST(ShmRegion, LiveWriterIsNotReplaced) {
   ::close(ready[1]);
   ShmRegion after = ShmRegion::create(name, kV1);  // now stale: recreated
   EXPECT_EQ(after.stale_pid(), child);
+}
+
+// Issue 16: the regions were created 0660 under the process umask (0666
+// under umask 0) and attached with no owner check.
+TEST(ShmRegion, CreatedOwnerOnlyWhateverTheUmask) {
+  const std::string name = unique_name("mode");
+  const mode_t old = ::umask(0);
+  ShmRegion owner = ShmRegion::create(name, kV1);
+  ::umask(old);
+  struct stat st {};
+  ASSERT_EQ(::stat(("/dev/shm" + name).c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0600u);
+  EXPECT_EQ(st.st_uid, ::geteuid());
+}
+
+std::string attach_error(const std::string& name) {
+  try {
+    (void)ShmRegion::attach(name, kV1);
+  } catch (const ShmError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ShmRegion, APeerRefusesARegionOpenToOthersOrOwnedByAnotherUser) {
+  const std::string name = unique_name("perm");
+  ShmRegion owner = ShmRegion::create(name, kV1);
+  owner.construct<PayloadV1>();
+  owner.publish();
+  const std::string path = "/dev/shm" + name;
+  ASSERT_EQ(::chmod(path.c_str(), 0660), 0);  // opened up to the group
+  const std::string e = attach_error(name);
+  EXPECT_NE(e.find("refusing to attach: owned by uid " + std::to_string(::geteuid()) + " with mode 0660"),
+            std::string::npos)
+      << e;
+  ASSERT_EQ(::chmod(path.c_str(), 0600), 0);
+  EXPECT_EQ(attach_error(name), "");
+  if (::geteuid() != 0) return;                       // chown needs root (CI and scripts/test run as root)
+  ASSERT_EQ(::chown(path.c_str(), 65534, 65534), 0);  // planted by another user (nobody)
+  const std::string planted = attach_error(name);
+  EXPECT_NE(planted.find("owned by uid 65534 with mode 0600; expected uid 0"), std::string::npos) << planted;
+}
+
+// A region of another user that this uid cannot remove (/dev/shm is
+// sticky): a clear error naming its owner, not "File exists".
+TEST(ShmRegion, ARegionOfAnotherUserIsNamedWhenItBlocksTheStart) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to run as two other users";
+  const std::string name = unique_name("foreign");
+  const auto as_user = [](uid_t uid, const auto& body) {
+    int out[2];
+    if (::pipe(out) != 0) return std::string("pipe failed");
+    const pid_t child = ::fork();
+    if (child == 0) {
+      ::close(out[0]);
+      if (::setgid(uid) != 0 || ::setuid(uid) != 0) ::_exit(3);
+      const std::string text = body();
+      (void)!::write(out[1], text.data(), text.size());
+      ::_exit(0);
+    }
+    ::close(out[1]);
+    std::string text;
+    char buf[512];
+    ssize_t n = 0;
+    while ((n = ::read(out[0], buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+    ::close(out[0]);
+    ::waitpid(child, nullptr, 0);
+    return text;
+  };
+  EXPECT_EQ(as_user(65534,
+                    [&] {
+                      const int fd = ::shm_open(name.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
+                      return std::string(fd >= 0 ? "planted" : "not planted");
+                    }),
+            "planted");
+  const std::string e = as_user(65533, [&] {
+    try {
+      (void)ShmRegion::create(name, kV1);
+    } catch (const ShmError& err) {
+      return std::string(err.what());
+    }
+    return std::string("created");
+  });
+  EXPECT_NE(e.find("exists and cannot be replaced by uid 65533 (owned by uid 65534, mode 0600)"),
+            std::string::npos)
+      << e;
+  EXPECT_NO_THROW((void)ShmRegion::create(name, kV1)) << "root may replace it";
 }
 
 }  // namespace
