@@ -1,9 +1,12 @@
 #include "gains/auth.hpp"
 
+#include <fcntl.h>
 #include <sodium.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <bit>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -152,16 +155,31 @@ void SequenceStore::advance(std::int64_t seq) {
   if (path_.empty()) {
     return;
   }
-  const std::filesystem::path tmp = path_.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << seq << '\n';
-    f.flush();
-    if (!f) {
-      throw schema::ConfigError(tmp.string() + ": cannot write gains sequence file");
-    }
+  // Atomic and durable: a fresh temporary of our own next to the file
+  // (mkstemp: O_EXCL, never a link someone left at a fixed ".tmp" name, as
+  // /tmp allows in lab mode), fsync, rename over the file, fsync the
+  // directory. A power cut leaves the old number or the new one.
+  const std::filesystem::path dir =
+      path_.has_parent_path() ? path_.parent_path() : std::filesystem::path(".");
+  std::string tmpl = (dir / (path_.filename().string() + ".XXXXXX")).string();
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0)
+    throw schema::ConfigError(tmpl + ": cannot create the gains sequence file: " + std::strerror(errno));
+  const std::string text = std::to_string(seq) + "\n";
+  const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()) &&
+                       ::fchmod(fd, 0600) == 0 && ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!written || ::rename(tmpl.c_str(), path_.c_str()) != 0) {
+    const int e = written ? errno : err;
+    ::unlink(tmpl.c_str());
+    throw schema::ConfigError(path_.string() + ": cannot write the gains sequence file: " + std::strerror(e));
   }
-  std::filesystem::rename(tmp, path_);
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) {
+    (void)::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 }  // namespace tandem::gains

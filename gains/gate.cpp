@@ -57,6 +57,15 @@ GainsVerdict GainsGate::check(const GainsRequest& req, std::int64_t now_us, cons
     return refuse(GainsReason::kReplayed, "",
                   "seq " + std::to_string(req.seq) + " <= last accepted " + std::to_string(seq_.last()));
   }
+  // Senders take seq from their clock (µs): one far ahead, once accepted,
+  // would refuse every later request, across restarts (INT64_MAX did).
+  if (req.seq > now_us + lim.max_ahead_us) {
+    return refuse(GainsReason::kStale, "",
+                  "seq " + std::to_string(req.seq) + " is ahead of this vehicle's clock (" +
+                      std::to_string(now_us) + " us) by more than the " +
+                      std::to_string(lim.max_ahead_us / 1000) +
+                      " ms of clock skew allowed; take seq from the sending clock (tandem-gains does)");
+  }
   if (req.stamp_us < now_us - lim.max_age_us || req.stamp_us > now_us + lim.max_ahead_us) {
     return refuse(GainsReason::kStale, "",
                   "stamp " + std::to_string((now_us - req.stamp_us) / 1000) + " ms old (allowed: -" +

@@ -103,4 +103,29 @@ tandem::lcmt_gains_ack make_ack(const GainsGate& gate, std::int64_t seq, const G
   return a;
 }
 
+namespace {
+std::vector<std::uint8_t> ack_bytes(tandem::lcmt_gains_ack ack) {
+  ack.mac_len = 0;
+  ack.mac.clear();
+  static constexpr char kDomain[] = "tandem-gains-ack-v1";
+  std::vector<std::uint8_t> b(kDomain, kDomain + sizeof kDomain);
+  const std::vector<std::uint8_t> body = encode_lcm(ack);
+  b.insert(b.end(), body.begin(), body.end());
+  return b;
+}
+}  // namespace
+
+void sign_ack(tandem::lcmt_gains_ack& ack, const GainsKey& key) {
+  ack.mac = compute_mac(ack_bytes(ack), key);
+  ack.mac_len = static_cast<std::int16_t>(ack.mac.size());
+}
+
+bool verify_ack(const tandem::lcmt_gains_ack& ack, const GainsKey& key) noexcept {
+  try {
+    return !ack.mac.empty() && check_mac(ack_bytes(ack), ack.mac, key);
+  } catch (...) {  // allocation failure: not authentic
+    return false;
+  }
+}
+
 }  // namespace tandem::gains

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "gains/auth.hpp"
 #include "gains/gate.hpp"
 #include "gains/request.hpp"
 #include "tandem/lcmt_gains.hpp"
@@ -38,5 +39,12 @@ template <class Msg>
 /// the gain set (names + values) and the unsigned-mode warning.
 [[nodiscard]] tandem::lcmt_gains_ack make_ack(const GainsGate& gate, std::int64_t seq, const GainsVerdict& v,
                                               const GainValues& running);
+
+/// Signs an ack with the vehicle's key: mac = crypto_auth over the ack
+/// encoded with an empty mac (LCM encoding is deterministic), under its own
+/// domain, so a request's MAC can never pass for an ack's.
+void sign_ack(tandem::lcmt_gains_ack& ack, const GainsKey& key);
+/// True if the ack carries a MAC that matches `key` (constant time).
+[[nodiscard]] bool verify_ack(const tandem::lcmt_gains_ack& ack, const GainsKey& key) noexcept;
 
 }  // namespace tandem::gains

@@ -202,6 +202,10 @@ void SideCore::count_verdict(gains::GainsReason r) {
 
 void SideCore::send_ack(tandem::lcmt_gains_ack& ack, std::int64_t now_us) {
   ack.stamp_us = now_us;
+  // Signed whenever this vehicle has its key (an unsigned lab vehicle
+  // without one says so in the ack's warning): tandem-gains believes only
+  // an ack that verifies.
+  if (gate_.config().key) gains::sign_ack(ack, *gate_.config().key);
   if (lcm_.publish(ch_ack_, &ack) != 0) {
     ++counters_.lcm_errors;
   }

@@ -70,6 +70,10 @@ TeamVerdict TeamGate::check(const void* data, std::size_t size, std::int64_t now
   }
   if (r.seq <= seq_.last())
     return no("replayed", "seq " + std::to_string(r.seq) + " not above " + std::to_string(seq_.last()));
+  // As for gains: a seq far ahead of the clock would lock out every later request.
+  if (r.seq > now_us + config_.max_ahead_us)
+    return no("stale", "seq " + std::to_string(r.seq) + " is ahead of this vehicle's clock by more than " +
+                           std::to_string(config_.max_ahead_us / 1000) + " ms");
   try {
     seq_.advance(r.seq);  // authenticated: consumed whatever follows
   } catch (const std::exception& e) {

@@ -4,6 +4,8 @@
 //   tandem-gains set    --vehicle romeo [--key FILE | --unsigned] name=value ...
 // get/set wait for the vehicle's ack; exit 0 = accepted, 2 = rejected (the
 // reason is printed), 3 = no ack before the timeout, 1 = usage or setup error.
+// With a key (set always, get with --key) only an ack signed with the
+// vehicle's key counts; others are named and ignored.
 #include <lcm/lcm-cpp.hpp>
 
 #include <CLI/CLI.hpp>
@@ -43,13 +45,21 @@ void parse_assignment(const std::string& text, gains::GainsRequest& req) {
   req.values.push_back(v[0]);
 }
 
+/// Waits for the ack to `seq`. With the vehicle's key, only an ack whose
+/// MAC verifies counts: anyone on the LCM group can publish "accepted"
+/// (issue 16); those are counted and named, never believed.
 struct AckWaiter {
   std::int64_t seq = 0;
+  std::optional<gains::GainsKey> key;
   std::optional<tandem::lcmt_gains_ack> ack;
+  int forged = 0;
   void on(const lcm::ReceiveBuffer*, const std::string&, const tandem::lcmt_gains_ack* a) {
-    if (a->seq == seq) {
-      ack = *a;
+    if (a->seq != seq || ack) return;
+    if (key && !gains::verify_ack(*a, *key)) {
+      ++forged;
+      return;
     }
+    ack = *a;
   }
 };
 
@@ -62,7 +72,7 @@ void print_gains(const tandem::lcmt_gains_ack& a) {
 }
 
 int exchange(const std::string& url, const std::string& vehicle, const gains::GainsRequest& req,
-             int timeout_ms, bool is_get) {
+             int timeout_ms, bool is_get, const std::optional<gains::GainsKey>& key) {
   lcm::LCM lc(url);
   if (!lc.good()) {
     std::fprintf(stderr, "tandem-gains: cannot open LCM at %s (no multicast route? see docs/lcm.md)\n",
@@ -71,6 +81,7 @@ int exchange(const std::string& url, const std::string& vehicle, const gains::Ga
   }
   AckWaiter w;
   w.seq = req.seq;
+  w.key = key;
   lc.subscribe(side::channel(vehicle, "GAINS_ACK"), &AckWaiter::on, &w);
   const tandem::lcmt_gains msg = gains::to_lcm(req);
   if (lc.publish(side::channel(vehicle, "GAINS"), &msg) != 0) {
@@ -81,12 +92,21 @@ int exchange(const std::string& url, const std::string& vehicle, const gains::Ga
   while (!w.ack && std::chrono::steady_clock::now() < deadline) {
     lc.handleTimeout(20);
   }
+  if (w.forged > 0)
+    std::fprintf(
+        stderr,
+        "tandem-gains: ignored %d ack(s) to seq %lld that failed authentication (not signed with %s's "
+        "key: forged, or another key)\n",
+        w.forged, static_cast<long long>(req.seq), vehicle.c_str());
   if (!w.ack) {
-    std::fprintf(stderr, "tandem-gains: no ack from %s within %d ms (is tandem-side running?)\n",
-                 vehicle.c_str(), timeout_ms);
+    std::fprintf(stderr, "tandem-gains: no %sack from %s within %d ms (is tandem-side running?)\n",
+                 key ? "authentic " : "", vehicle.c_str(), timeout_ms);
     return kExitTimeout;
   }
   const tandem::lcmt_gains_ack& a = *w.ack;
+  if (!key)
+    std::fprintf(stderr, "tandem-gains: the ack was not verified (no key for %s: --key FILE)\n",
+                 vehicle.c_str());
   if (!a.warning.empty()) {
     std::fprintf(stderr, "!!! %s !!!\n", a.warning.c_str());
   }
@@ -170,18 +190,20 @@ int main(int argc, char** argv) {
     // The wall clock in µs is monotonic enough across invocations and needs no
     // client-side state; tandem-side refuses anything not above the last seq.
     req.seq = req.stamp_us;
+    // The key verifies the ack (and signs a set). A get reads one only when
+    // given --key: without, it still works, its answer marked unverified.
+    std::optional<gains::GainsKey> key;
+    if (!unsigned_req && (set->parsed() || !key_file.empty())) key = gains::read_gains_key(key_path);
     if (get->parsed()) {
       req.op = static_cast<std::int8_t>(gains::GainsOp::kGet);
-      return exchange(url, vehicle, req, timeout_ms, true);
+      return exchange(url, vehicle, req, timeout_ms, true, key);
     }
     req.op = static_cast<std::int8_t>(gains::GainsOp::kSet);
     for (const std::string& a : assignments) {
       parse_assignment(a, req);
     }
-    if (!unsigned_req) {
-      gains::sign_request(req, gains::read_gains_key(key_path));
-    }
-    return exchange(url, vehicle, req, timeout_ms, false);
+    if (key) gains::sign_request(req, *key);
+    return exchange(url, vehicle, req, timeout_ms, false, key);
   } catch (const schema::UsageError& e) {
     std::fprintf(stderr, "tandem-gains: %s\n", e.what());
     return 1;

@@ -168,6 +168,7 @@ TEST_F(SideCoreTest, AcceptedGainsAreAckedWithTheCycleTheyTookEffectAndShowInTel
   EXPECT_EQ(ack->reason, "ok");
   EXPECT_FALSE(ack->unsigned_mode);
   EXPECT_TRUE(ack->warning.empty());
+  EXPECT_TRUE(gains::verify_ack(*ack, key_)) << "signed with the vehicle's key";
   EXPECT_EQ(rt_.gains()[0], 450.0);
   EXPECT_EQ(ack->gains_version, rt_.version());
   // Applied at the first cycle boundary after the request reached the side.
@@ -305,6 +306,12 @@ TEST_F(SideCoreTest, DecimationFaultsAndTiming) {
   cycle(5);
   settle();
   ASSERT_EQ(in_.faults.size(), 2u);  // one message per raised bit, not per cycle
+  // Decimation keeps every 10th STATE, and the samples whose fault bits
+  // changed (101, 106) whatever their cycle: 10 + 2, and 110.
+  ASSERT_EQ(in_.states.size(), 13u);
+  EXPECT_EQ(in_.states[10].cycle, 101);
+  EXPECT_EQ(in_.states[11].cycle, 106);
+  EXPECT_EQ(in_.states[12].cycle, 110);
   EXPECT_EQ(in_.faults[0].code, 3);
   EXPECT_EQ(in_.faults[0].cycle, 101);
   EXPECT_EQ(in_.faults[1].code, 5);
@@ -313,7 +320,7 @@ TEST_F(SideCoreTest, DecimationFaultsAndTiming) {
   EXPECT_EQ(in_.timings.size(), 2u);
   ASSERT_FALSE(in_.timings.empty());
   EXPECT_EQ(in_.timings.back().num_phases, 1);
-  EXPECT_EQ(in_.timings.back().side_published, 10);
+  EXPECT_EQ(in_.timings.back().side_published, 11);  // at 101 ms: 10 decimated + the fault's
 }
 
 TEST_F(SideCoreTest, AtRestOnlyGainRefusedWhileMoving) {

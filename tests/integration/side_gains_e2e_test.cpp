@@ -29,6 +29,7 @@
 #include "gains/auth.hpp"
 #include "gains/lcm_codec.hpp"
 #include "side/channels.hpp"
+#include "tandem/lcmt_gains.hpp"
 #include "tandem/lcmt_gains_ack.hpp"
 #include "tandem/lcmt_state.hpp"
 #include "tests/integration/side_test_util.hpp"
@@ -292,6 +293,47 @@ TEST_F(SideGainsE2E, MatrixThenAcceptedGainsRunWithinTwoCycles) {
   auto [rc_to, out_to] =
       run({TANDEM_GAINS_BIN, "get", "-v", "juliet", "--timeout-ms", "300"}, dir_ / "g5.log");
   EXPECT_EQ(rc_to, 3) << out_to;  // nobody answers for juliet
+  // Every ack romeo's tandem-side sent is signed with romeo's key.
+  ASSERT_FALSE(in_.acks.empty());
+  for (const tandem::lcmt_gains_ack& a : in_.acks)
+    EXPECT_TRUE(gains::verify_ack(a, key_)) << "ack to seq " << a.seq << " does not verify";
+}
+
+// Issue 16: acks were not authenticated, so anyone on the group could
+// forge "accepted". A forger answers juliet's requests (juliet has no
+// tandem-side here) with "accepted" and a made-up MAC: tandem-gains, holding
+// the key, ignores it, says so, and times out (exit 3).
+TEST_F(SideGainsE2E, AForgedAckIsNotBelieved) {
+  struct Forger {
+    lcm::LCM* lcm;
+    int answered = 0;
+    void on(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+      tandem::lcmt_gains req;
+      if (req.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return;
+      tandem::lcmt_gains_ack ack{};
+      ack.stamp_us = side::realtime_us();
+      ack.seq = req.seq;
+      ack.vehicle = "juliet";
+      ack.accepted = true;
+      ack.reason = "ok";
+      ack.mac.assign(32, 0x5A);
+      ack.mac_len = 32;
+      lcm->publish(side::channel("juliet", "GAINS_ACK"), &ack);
+      ++answered;
+    }
+  } forger{&lcm_};
+  lcm_.subscribe(side::channel("juliet", "GAINS"), &Forger::on, &forger);
+  const pid_t pid = spawn({TANDEM_GAINS_BIN, "set", "-v", "juliet", "--key", key_path_.string(),
+                           "--timeout-ms", "1000", "force_kf=0.25"},
+                          dir_ / "forged.log");
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) lcm_.handleTimeout(5);
+  const std::string out = slurp(dir_ / "forged.log");
+  EXPECT_GE(forger.answered, 1) << "the forger never saw the request";
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 3) << out;
+  EXPECT_NE(out.find("ignored 1 ack(s) to seq"), std::string::npos) << out;
+  EXPECT_NE(out.find("failed authentication"), std::string::npos) << out;
+  EXPECT_EQ(out.find("accepted:"), std::string::npos) << out;
 }
 
 TEST_F(SideGainsE2E, TimingAt10HzWithRtPercentilesAndCounters) {

@@ -15,6 +15,7 @@
 #include "gains/gate.hpp"
 #include "gains/lcm_codec.hpp"
 #include "schema/config_error.hpp"
+#include "tandem/lcmt_gains_ack.hpp"
 #include "tandem/lcmt_state.hpp"
 
 namespace tandem {
@@ -204,6 +205,52 @@ TEST_F(GainsGateTest, SequenceSurvivesARestartOfTheSideProcess) {
   EXPECT_EQ(handle(restarted, req).reason, gains::GainsReason::kReplayed);
 }
 
+// Issue 16: one signed request with seq = INT64_MAX locked out every later
+// request, across restarts. seq is now bounded by the clock skew allowed.
+TEST_F(GainsGateTest, ASeqAheadOfTheClockIsRefusedAndLocksNothingOut) {
+  gains::GainsGate gate = make_gate();
+  for (const std::int64_t far : {std::numeric_limits<std::int64_t>::max(), kNow + 2'000'001}) {
+    gains::GainsRequest r = request({"force_kf"}, {0.25}, far);
+    gains::sign_request(r, key_);
+    const gains::GainsVerdict v = handle(gate, bytes_of(r));
+    EXPECT_EQ(v.reason, gains::GainsReason::kStale) << far;
+    EXPECT_NE(v.detail.find("ahead of this vehicle's clock"), std::string::npos) << v.detail;
+  }
+  gains::GainsRequest edge = request({"force_kf"}, {0.25}, kNow + 2'000'000);  // within the skew
+  gains::sign_request(edge, key_);
+  EXPECT_TRUE(handle(gate, bytes_of(edge)).ok());
+  gains::GainsRequest next = request({"force_kf"}, {0.3}, kNow + 2'000'000 + 1);
+  gains::sign_request(next, key_);
+  EXPECT_EQ(handle(gate, bytes_of(next)).reason, gains::GainsReason::kStale)
+      << "still bounded by the clock, not by the last seq";
+}
+
+// The sequence file went through a fixed "<file>.tmp" (in lab mode a
+// symlink-following path in /tmp) without fsync. A link planted at that
+// name is now left alone, and no temporary is left behind.
+TEST_F(GainsGateTest, TheSequenceFileIsNotWrittenThroughAPlantedLink) {
+  const std::filesystem::path victim = dir_ / "victim";
+  { std::ofstream(victim) << "precious\n"; }
+  std::filesystem::create_symlink(victim, dir_ / "romeo.seq.tmp");
+  gains::GainsGate gate = make_gate();
+  ASSERT_TRUE(handle(gate, bytes_of(signed_request({"force_kf"}, {0.25}))).ok());
+  std::string text;
+  std::getline(std::ifstream(victim), text);
+  EXPECT_EQ(text, "precious");
+  std::int64_t stored = 0;
+  std::ifstream(dir_ / "romeo.seq") >> stored;
+  EXPECT_EQ(stored, seq_);
+  struct stat st {};
+  ASSERT_EQ(::stat((dir_ / "romeo.seq").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir_)) {
+    (void)e;
+    ++files;
+  }
+  EXPECT_EQ(files, 3) << "victim, the link, romeo.seq: no temporary left";
+}
+
 TEST_F(GainsGateTest, UnsignedModeAcceptsButSaysSoAndStillChecksEverythingElse) {
   gains::GainsGate gate = make_gate(/*allow_unsigned=*/true, /*with_key=*/false);
   const gains::GainsVerdict v = handle(gate, bytes_of(request({"force_kf"}, {0.25})));
@@ -300,6 +347,41 @@ TEST(GainsKeyFile, RoundTripPermissionsAndGarbage) {
   EXPECT_THROW((void)gains::read_gains_key(bad), schema::ConfigError);
   EXPECT_THROW((void)gains::read_gains_key(dir / "missing.key"), schema::ConfigError);
   std::filesystem::remove_all(dir);
+}
+
+// Issue 16: acks were not authenticated. sign_ack / verify_ack: any change
+// of the ack, another key, or no MAC fails.
+TEST(GainsAuth, AnAckVerifiesOnlyUntouchedAndWithItsKey) {
+  const gains::GainsKey key = gains::generate_gains_key();
+  tandem::lcmt_gains_ack ack{};
+  ack.stamp_us = kNow;
+  ack.seq = 42;
+  ack.vehicle = "romeo";
+  ack.accepted = false;
+  ack.reason = "out_of_range";
+  ack.num_gains = 1;
+  ack.name = {"force_kf"};
+  ack.value = {0.2};
+  EXPECT_FALSE(gains::verify_ack(ack, key)) << "no MAC";
+  gains::sign_ack(ack, key);
+  EXPECT_EQ(ack.mac_len, 32);
+  EXPECT_TRUE(gains::verify_ack(ack, key));
+  EXPECT_FALSE(gains::verify_ack(ack, gains::generate_gains_key())) << "another key";
+  auto tampered = [&](auto change) {
+    tandem::lcmt_gains_ack t = ack;
+    change(t);
+    return gains::verify_ack(t, key);
+  };
+  EXPECT_FALSE(tampered([](auto& t) { t.accepted = true; }));
+  EXPECT_FALSE(tampered([](auto& t) { t.seq = 43; }));
+  EXPECT_FALSE(tampered([](auto& t) { t.value[0] = 0.3; }));
+  EXPECT_FALSE(tampered([](auto& t) { t.detail = "x"; }));
+  EXPECT_FALSE(tampered([](auto& t) { t.mac[0] ^= 1; }));
+  // Survives the wire: encoded, decoded, still verifies.
+  const std::vector<std::uint8_t> wire = gains::encode_lcm(ack);
+  tandem::lcmt_gains_ack back;
+  ASSERT_GT(back.decode(wire.data(), 0, static_cast<int>(wire.size())), 0);
+  EXPECT_TRUE(gains::verify_ack(back, key));
 }
 
 TEST(GainsAuth, MacCoversEveryField) {
