@@ -1,5 +1,7 @@
 #include "gains/gate.hpp"
 
+#include <algorithm>
+
 #include "schema/config_error.hpp"
 
 namespace tandem::gains {
@@ -67,10 +69,12 @@ GainsVerdict GainsGate::check(const GainsRequest& req, std::int64_t now_us, cons
                       " ms of clock skew allowed; take seq from the sending clock (tandem-gains does)");
   }
   if (req.stamp_us < now_us - lim.max_age_us || req.stamp_us > now_us + lim.max_ahead_us) {
+    // In double: now - stamp overflows int64 for a stamp near INT64_MIN (found by fuzz_gains_request).
+    const double age_ms = (static_cast<double>(now_us) - static_cast<double>(req.stamp_us)) / 1000.0;
     return refuse(GainsReason::kStale, "",
-                  "stamp " + std::to_string((now_us - req.stamp_us) / 1000) + " ms old (allowed: -" +
-                      std::to_string(lim.max_ahead_us / 1000) + ".." + std::to_string(lim.max_age_us / 1000) +
-                      " ms)");
+                  "stamp " + std::to_string(static_cast<long long>(std::clamp(age_ms, -9e15, 9e15))) +
+                      " ms old (allowed: -" + std::to_string(lim.max_ahead_us / 1000) + ".." +
+                      std::to_string(lim.max_age_us / 1000) + " ms)");
   }
   seq_.advance(req.seq);
   return check_gain_values(req, current, moving);

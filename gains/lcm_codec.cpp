@@ -1,5 +1,7 @@
 #include "gains/lcm_codec.hpp"
 
+#include "gains/lcm_wire.hpp"
+
 #include <exception>
 #include <string>
 
@@ -32,6 +34,23 @@ DecodedRequest decode_gains_request(const void* data, std::size_t size, const Ga
     out.reason = GainsReason::kGarbage;
     out.detail = "not an lcmt_gains message (" + std::to_string(size) + " bytes, type hash differs)";
     return out;
+  }
+  // The wire walked first (gains/lcm_wire.hpp): hash, stamp, seq, vehicle,
+  // op, num_gains, names, values, mac_len, mac.
+  {
+    LcmWire w(data, size);
+    std::int16_t n = 0, mac_len = 0;
+    bool ok = w.skip(8 + 8 + 8) && w.string() && w.skip(1) && w.i16(n) && n >= 0;
+    for (std::int16_t i = 0; ok && i < n; ++i) ok = w.string();
+    ok = ok && w.skip(8 * static_cast<std::size_t>(n)) && w.i16(mac_len) && mac_len >= 0 &&
+         w.skip(static_cast<std::size_t>(mac_len)) && w.at_end();
+    if (!ok) {
+      out.reason = GainsReason::kTruncated;
+      out.detail =
+          "bad lcmt_gains body: a length field out of range, a string with a NUL inside or unterminated, "
+          "or trailing bytes";
+      return out;
+    }
   }
   tandem::lcmt_gains m;
   // LCM's decoder bounds-checks reads against `size`, but a zero or negative
@@ -100,6 +119,7 @@ tandem::lcmt_gains_ack make_ack(const GainsGate& gate, std::int64_t seq, const G
     a.name.emplace_back(kGainFields[i].name);
     a.value.push_back(running[i]);
   }
+  a.mac_len = 0;  // LCM types have no initializers: unsigned until sign_ack
   return a;
 }
 

@@ -1,9 +1,11 @@
 #include "side/team_gate.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <utility>
 
+#include "gains/lcm_wire.hpp"
 #include "schema/config_error.hpp"
 
 namespace tandem::side {
@@ -45,6 +47,17 @@ TeamVerdict TeamGate::check(const void* data, std::size_t size, std::int64_t now
     return v;
   };
   if (size > kMaxTeamToml + 4096) return no("oversize", std::to_string(size) + " bytes");
+  {  // the wire first (gains/lcm_wire.hpp): lcm-gen's decoder trusts string lengths
+    gains::LcmWire w(data, size);
+    std::int16_t mac_len = 0;
+    const bool ok = w.skip(8 + 8 + 8) && w.string() && w.string() && w.skip(1) && w.string() && w.string() &&
+                    w.skip(8) && w.i16(mac_len) && mac_len >= 0 &&
+                    w.skip(static_cast<std::size_t>(mac_len)) && w.at_end();
+    if (!ok)
+      return no("garbage",
+                "not an lcmt_team_task (a length field out of range, a string with a NUL inside, or trailing "
+                "bytes)");
+  }
   tandem::lcmt_team_task r;
   // LCM's decoder throws length_error on a zero or negative length field
   // (as for lcmt_gains, gains/lcm_codec.cpp): a malformed body, not a crash.
@@ -79,8 +92,14 @@ TeamVerdict TeamGate::check(const void* data, std::size_t size, std::int64_t now
   } catch (const std::exception& e) {
     return no("internal", std::string("the sequence number could not be kept: ") + e.what());
   }
-  if (now_us - r.stamp_us > config_.max_age_us || r.stamp_us - now_us > config_.max_ahead_us)
-    return no("stale", "sent " + std::to_string((now_us - r.stamp_us) / 1000) + " ms ago");
+  // Compared without subtracting the stamp (INT64_MIN would overflow).
+  if (r.stamp_us < now_us - config_.max_age_us || r.stamp_us > now_us + config_.max_ahead_us)
+    return no(
+        "stale",
+        "sent " +
+            std::to_string(static_cast<long long>(std::clamp(
+                (static_cast<double>(now_us) - static_cast<double>(r.stamp_us)) / 1000.0, -9e15, 9e15))) +
+            " ms ago");
   if (v.op == TeamOp::kStop) return v;
   try {
     v.team = team::load_team_text(sent_team_name(r.team), r.toml);

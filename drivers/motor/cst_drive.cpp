@@ -1,11 +1,17 @@
 #include "drivers/motor/cst_drive.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tandem::drivers {
 namespace {
 std::int64_t to_counts(double v, double per_count) noexcept {
-  return std::isfinite(v) ? static_cast<std::int64_t>(std::llround(v / per_count)) : 0;
+  if (!std::isfinite(v)) return 0;
+  // Clamped before llround: beyond int64 (or +inf from a huge finite v) it
+  // returns LLONG_MIN, which the PDO encoder saturated to full force the
+  // other way (found by fuzz_base_drive). The encoder saturates to the
+  // object's range from here.
+  return static_cast<std::int64_t>(std::llround(std::clamp(v / per_count, -1e15, 1e15)));
 }
 }  // namespace
 

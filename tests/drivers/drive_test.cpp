@@ -306,6 +306,20 @@ TEST_F(DriveOverSimBus, SdoClientConfiguresTheDriveAtStartUp) {
   }
 }
 
+// Found by fuzz_base_drive (issue 16): a wrench beyond int64 counts (or +inf
+// from a huge finite value) went through llround to LLONG_MIN and was sent
+// as full force the other way. Now it saturates on its own side.
+TEST(BaseDrive, AHugeWrenchSaturatesOnItsOwnSide) {
+  BaseDrive base(default_base_drive_config(10));
+  const CanFrame cmd = base.command({1e18, -1e18, 1e308});
+  const auto i16 = [&](std::size_t at) {
+    return static_cast<std::int16_t>(cmd.data[at] | (cmd.data[at + 1] << 8));
+  };
+  EXPECT_EQ(i16(2), 32767) << "force x";
+  EXPECT_EQ(i16(4), -32768) << "force y";
+  EXPECT_EQ(i16(6), 32767) << "moment z";
+}
+
 TEST(BaseDrive, WrenchAndOdometryUnits) {
   const Cia402NodeConfig c = default_base_drive_config(10);
   BaseDrive base(c);

@@ -321,6 +321,36 @@ TEST_F(GainsGateTest, CorruptedBytesNeverCrashTheDecoder) {
   EXPECT_GE(refused, 2990);
 }
 
+// Found by fuzz_gains_request (issue 16). (1) A string length of INT32_MIN
+// passed lcm-gen's bounds check and overflowed; (2) a name with a NUL inside
+// was echoed in the ack, which LCM encodes only up to the NUL while
+// counting its whole size: tandem-side published uninitialized heap bytes,
+// before any authentication; (3) a stamp of INT64_MIN overflowed the age.
+TEST_F(GainsGateTest, MalformedStringsAndExtremeStampsAreRefusedCleanly) {
+  gains::GainsGate gate = make_gate();
+  std::vector<std::uint8_t> b = bytes_of(signed_request({"force_kf"}, {0.25}));
+  // The vehicle string's length field follows hash, stamp and seq.
+  std::vector<std::uint8_t> neg = b;
+  neg[24] = 0x80;
+  neg[25] = neg[26] = neg[27] = 0x00;
+  EXPECT_EQ(handle(gate, neg).reason, gains::GainsReason::kTruncated);
+  gains::GainsRequest nul = request({std::string("force_kf\0BBBB", 13)}, {0.25});
+  gains::sign_request(nul, key_);
+  const gains::GainsVerdict v = handle(gate, bytes_of(nul));
+  EXPECT_EQ(v.reason, gains::GainsReason::kTruncated);
+  EXPECT_EQ(v.field.find('\0'), std::string::npos);
+  gains::GainsRequest far = request({"force_kf"}, {0.25});
+  far.stamp_us = std::numeric_limits<std::int64_t>::min();
+  gains::sign_request(far, key_);
+  const gains::GainsVerdict old = handle(gate, bytes_of(far));  // UBSan in the debug build, before
+  EXPECT_EQ(old.reason, gains::GainsReason::kStale);
+  // make_ack's MAC fields are set (LCM types have no initializers): an
+  // unsigned ack encodes to exactly its declared size.
+  tandem::lcmt_gains_ack a = gains::make_ack(gate, 1, v, running_);
+  EXPECT_EQ(a.mac_len, 0);
+  EXPECT_EQ(gains::encode_lcm(a).size(), static_cast<std::size_t>(a.getEncodedSize()));
+}
+
 TEST(GainsKeyFile, RoundTripPermissionsAndGarbage) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("tandem_gains_key_" + std::to_string(::getpid()));
