@@ -17,6 +17,10 @@ option(TANDEM_TSAN "Build with ThreadSanitizer (for the lock-free code)" OFF)
 option(TANDEM_PURE_ONLY "Build only the pure libraries (dynamics, control, rt, drivers), e.g. for a cross build" OFF)
 option(TANDEM_BUILD_TESTS "Build the tests" ON)
 option(TANDEM_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer targets of tests/fuzz (clang only, with TANDEM_SANITIZE; preset fuzz,
+# target fuzz_targets, scripts/fuzz). Off: the same harnesses replay their corpus
+# as ctest tests fuzz.replay.<name> (docs/fuzzing.md).
+option(TANDEM_FUZZ "Build the libFuzzer targets (clang)" OFF)
 # The largest joint count with its own fixed-size operational-space
 # instantiation (dynamics/detail/task_fixed.hpp); larger n take the
 # fixed-maximum-size path, with the same results, slower. 16 (= kMaxDof) for

@@ -3,9 +3,12 @@
 # One joint count per file (detail/task_fixed_decl.hpp), up to
 # TANDEM_FIXED_DOF_MAX (top-level CMakeLists.txt).
 set(_fixed op_space_fixed_3_8.cpp)
-foreach(n RANGE 9 ${TANDEM_FIXED_DOF_MAX})
-  list(APPEND _fixed op_space_fixed_${n}.cpp)
-endforeach()
+# (RANGE 9 8 would count down and name op_space_fixed_8.cpp, which is in 3_8.)
+if(TANDEM_FIXED_DOF_MAX GREATER_EQUAL 9)
+  foreach(n RANGE 9 ${TANDEM_FIXED_DOF_MAX})
+    list(APPEND _fixed op_space_fixed_${n}.cpp)
+  endforeach()
+endif()
 tandem_library(dynamics
   SOURCES spatial/skew.cpp model.cpp workspace.cpp kinematics.cpp rnea.cpp crba.cpp jacobian.cpp
           op_space.cpp sigma.cpp lambda_inv_recursive.cpp ${_fixed}

@@ -1,5 +1,7 @@
 #include "side/side_core.hpp"
 
+#include "gains/lcm_wire.hpp"
+
 #include <algorithm>
 #include <climits>
 #include <cmath>
@@ -249,6 +251,10 @@ void SideCore::publish_faults(std::int64_t bits, std::int64_t cycle, std::int64_
 }
 
 void SideCore::on_peer_fault(const void* data, std::size_t size) {
+  // The wire first (gains/lcm_wire.hpp: lcm-gen trusts string lengths):
+  // hash, stamp, cycle, code, fault_bits, vehicle, detail.
+  gains::LcmWire w(data, size);
+  if (!(w.skip(8 + 8 + 8 + 4 + 8) && w.string() && w.string() && w.at_end())) return;
   tandem::lcmt_fault f;
   try {  // a bad length field throws in LCM's decoder: ignored like any garbage
     if (size > static_cast<std::size_t>(INT32_MAX) || f.decode(data, 0, static_cast<int>(size)) < 0) return;

@@ -11,7 +11,7 @@ add_test(NAME deps.checker_catches_violations
   COMMAND ${TANDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/deps/check_deps.py --self-test)
 set_tests_properties(deps.include_direction deps.checker_catches_violations PROPERTIES LABELS unit)
 
-foreach(sub rt drivers dynamics control cooperation sim msgs apps team robot integration vm)
+foreach(sub rt drivers dynamics control cooperation sim msgs apps team robot integration vm fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
