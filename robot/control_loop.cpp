@@ -45,6 +45,14 @@ ControlLoop::ControlLoop(const vehicle::VehicleConfig& vehicle, Bus& bus, Contro
 
 Command ControlLoop::safe_command(const RobotState& s) noexcept {
   Command c;
+  // Damping needs the drives enabled (write() enables them for a command
+  // without brakes): never for a drive that dropped out, faulted, went
+  // silent or a bus that is off (it would walk a quick-stopped drive back
+  // up), nor after a torque or dynamics fault; such a cause, at the start
+  // or during the phase, goes straight to brakes.
+  constexpr std::uint32_t kNoDamping = shm::kFaultDriveDropout | shm::kFaultDrive | shm::kFaultDriveSilent |
+                                       shm::kFaultBusOff | shm::kFaultTorque | shm::kFaultDynamics;
+  if ((faults_ & kNoDamping) != 0) damping_ = false;
   if (damping_) {
     double fastest = 0.0;
     bool finite_state = true;  // a damping torque from NaN would not be finite: brakes at once

@@ -197,12 +197,18 @@ int main(int argc, char** argv) {
           break;
         }
       }
-      // What is left in the ring, all of it (the fault and the safe stop
-      // are its last seconds), paced like any backlog: max_per_step per ms.
-      for (int ms = 0; ms < 20'000 && core.step(side::realtime_us(), side::monotonic_us()) > 0; ++ms) {
-        if (::poll(&pfd, 1, 1) > 0 && (pfd.revents & POLLIN) != 0) lcm.handle();
+      // tandem-rt gone: what is left in the ring, all of it (the fault and
+      // the safe stop are its last seconds), paced like any backlog:
+      // max_per_step per ms. Stopped ourselves while it runs: one last step
+      // (the ring would refill as fast as it drains).
+      if (rt_gone) {
+        for (int ms = 0; ms < 20'000 && core.step(side::realtime_us(), side::monotonic_us()) > 0; ++ms) {
+          if (::poll(&pfd, 1, 1) > 0 && (pfd.revents & POLLIN) != 0) lcm.handle();
+        }
+        core.publish_last();
+      } else {
+        (void)core.step(side::realtime_us(), side::monotonic_us());
       }
-      core.publish_last();
       lcm.unsubscribe(sub);
       lcm.unsubscribe(team_sub);
       for (lcm::Subscription* p : peer_subs) lcm.unsubscribe(p);

@@ -402,8 +402,14 @@ class ConfirmingBus final : public robot::Bus {
   [[nodiscard]] robot::IoStatus read(robot::RobotState& s) noexcept override {
     s.ready = true;
     for (std::size_t i = 0; i < s.n_joints; ++i) s.dq_rad_s[i] = dq_;
+    if (fault_after > 0 && ++reads >= fault_after) {  // a drive drops out (its quick stop)
+      s.fault_bits = shm::kFaultDriveDropout;
+      return robot::IoStatus::kFault;
+    }
     return robot::IoStatus::kOk;
   }
+  int fault_after = 0;  ///< reads before the drop-out (0: never)
+  int reads = 0;
   [[nodiscard]] robot::IoStatus write(const robot::Command& cmd) noexcept override {
     if (cmd.brakes) {
       ++brake_writes;
@@ -506,6 +512,21 @@ TEST(ControlLoop, JointDampingDampsThenDisables) {
     EXPECT_EQ(bus.brake_writes.load(), robot::ControlLoop::kSafeCycles);
     EXPECT_EQ(r.safe_cycles, static_cast<std::uint64_t>(robot::ControlLoop::kDampingMax_ns / v.rt.period_ns +
                                                         robot::ControlLoop::kSafeCycles));
+  }
+  {
+    // A stop caused by a drive (here: it dropped out) is never damped:
+    // damping enables the drives, which would walk that drive back up.
+    v.limits.safe_damping_Nms_rad = 10.0;
+    ConfirmingBus bus(1, 0.5);
+    bus.fault_after = 50;
+    robot::ZeroTorqueController controller;
+    Harness h(v, controller, &bus);
+    h.start();
+    h.wait_finished();
+    EXPECT_EQ(h.loop.end(), robot::LoopEnd::kFault);
+    EXPECT_EQ(bus.damping_writes.load(), 0);
+    EXPECT_EQ(bus.released_after_brakes.load(), 0);
+    EXPECT_EQ(bus.brake_writes.load(), robot::ControlLoop::kSafeCycles) << "brakes from the fault's cycle on";
   }
 }
 
