@@ -57,6 +57,8 @@ bool finite(const Pose& p) noexcept {
 void check_spec(const TaskSpec& spec) {
   if (!(spec.final_hold_s >= 0.0) || !std::isfinite(spec.final_hold_s))
     throw std::invalid_argument("task: the final hold must be >= 0 s");
+  if (spec.repeat && spec.kind != TaskSpec::Kind::kWipe)
+    throw std::invalid_argument("task: only a wipe can repeat");
   switch (spec.kind) {
     case TaskSpec::Kind::kHold:
       break;
@@ -126,7 +128,11 @@ bool TaskPlan::rebuild(const Pose& start) noexcept {
       settle_s_ = w.settle_s;
       if (ok && w.settle_s > 0.0) ok = contact_.append(contact_.end_pose(), w.settle_s);
       const WipePattern pat = wipe_pattern(w);
-      ok = ok && append_wipe(contact_, pat, spec.limits) && hold(contact_, spec.final_hold_s);
+      ok = ok && append_wipe(contact_, pat, spec.limits);
+      // A round ends where it began, at rest, so going round again is
+      // continuous in pose and velocity.
+      ok = ok && (spec.repeat ? contact_.append(Pose{w.R_world_tool, w.contact_point_m}, spec.limits)
+                              : hold(contact_, spec.final_hold_s));
       R_task_ = pat.R_world_task;
       axes_ = Vec6::Ones();
       axes_(5) = 0.0;
@@ -146,10 +152,14 @@ TaskStep TaskPlan::evaluate(double t_s) const noexcept {
     s.phase = t_s >= duration_s() ? TaskPhase::kDone : TaskPhase::kFree;
     return s;
   }
-  const double tc = t_s - t_press;
+  double tc = t_s - t_press;
+  const double round_s = contact_.duration_s() - settle_s_;
+  const bool again = repeats() && tc >= contact_.duration_s() && round_s > 0.0;
+  if (again) tc = settle_s_ + std::fmod(tc - settle_s_, round_s);
   s.target = to_target(contact_.evaluate(tc));
   s.force = true;
-  s.phase = t_s >= duration_s() ? TaskPhase::kDone : (tc < settle_s_ ? TaskPhase::kPress : TaskPhase::kWipe);
+  s.phase = t_s >= duration_s() && !again ? TaskPhase::kDone
+                                          : (tc < settle_s_ ? TaskPhase::kPress : TaskPhase::kWipe);
   return s;
 }
 

@@ -45,6 +45,11 @@ struct TaskSpec {
   bool waypoints_relative = false;
   WipeSpec wipe;              ///< kWipe
   double final_hold_s = 1.0;  ///< at rest at the end before the task reports done (0: none)
+  /// kWipe only: after the last stroke the tool slides back along the
+  /// surface to the first stroke's start and the strokes begin again, for
+  /// ever (a soak run, scripts/soak): the task is never done, final_hold_s
+  /// is not used.
+  bool repeat = false;
 };
 
 enum class TaskPhase : std::uint8_t { kFree, kPress, kWipe, kDone };
@@ -76,7 +81,12 @@ class TaskPlan {
   /// The command at t (s since the task start). RT-safe.
   [[nodiscard]] TaskStep evaluate(double t_s) const noexcept;
 
+  /// The task's length; a repeating wipe: its first round (approach,
+  /// settle, strokes and the slide back), after which evaluate() goes round
+  /// the strokes again.
   [[nodiscard]] double duration_s() const noexcept { return free_.duration_s() + contact_.duration_s(); }
+  /// A repeating wipe: never done.
+  [[nodiscard]] bool repeats() const noexcept { return spec_.kind == TaskSpec::Kind::kWipe && spec_.repeat; }
   /// When the force task starts (duration_s() if it never does).
   [[nodiscard]] double press_start_s() const noexcept { return free_.duration_s(); }
   /// When the strokes start (after the press has settled).

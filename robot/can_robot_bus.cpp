@@ -171,8 +171,13 @@ bool CanRobotBus::dispatch(std::size_t port, const drivers::CanFrame& f, std::in
   const std::uint8_t to = ports_[port]->route[f.id];
   if (to == kRouteNone) return false;
   if (to == kRouteFt) return ft_->on_frame(f);
-  if (to == kRouteBase) return base_->node().on_frame(f, now_ns);
-  return arms_[to - kRouteArm0].drive.node().on_frame(f, now_ns);
+  // The frame's own stamp (bus delivery or kernel receive, CLOCK_MONOTONIC)
+  // where it is on this clock: after a stall the frames that queued are
+  // as old as they are, not as fresh as the drain.
+  const std::int64_t at =
+      feedback_timeout_ns_ > 0 && f.stamp_ns > 0 && f.stamp_ns <= now_ns ? f.stamp_ns : now_ns;
+  if (to == kRouteBase) return base_->node().on_frame(f, at);
+  return arms_[to - kRouteArm0].drive.node().on_frame(f, at);
 }
 
 void CanRobotBus::begin_feedback() noexcept {
@@ -253,14 +258,15 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
       complete = false;
     }
     if (missed > stats_.max_missed_cycles) stats_.max_missed_cycles = missed;
-    const bool silent = node.heartbeat_expired(now) || missed >= timeout_cycles_;
+    const bool stale = feedback_timeout_ns_ > 0 && node.last_feedback_ns() > 0 &&
+                       now - node.last_feedback_ns() >= feedback_timeout_ns_;
+    const bool silent = node.heartbeat_expired(now) || missed >= timeout_cycles_ || stale;
     if (silent) {
       faults |= shm::kFaultDriveSilent;
       if (silent_index_ == -2) silent_index_ = index;
     }
     if (node.state() == drivers::Cia402State::kFault ||
-        node.state() == drivers::Cia402State::kFaultReactionActive ||
-        (node.emcy_count() > 0 && node.last_emcy().error_code != 0))
+        node.state() == drivers::Cia402State::kFaultReactionActive || node.emcy_error_seen())
       faults |= shm::kFaultDrive;
     if (node.dropped_out()) {
       faults |= shm::kFaultDriveDropout;

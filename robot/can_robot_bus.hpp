@@ -55,6 +55,13 @@ class CanRobotBus final : public Bus {
   CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedback_timeout_cycles,
               const PortOpener& open = default_opener());
   [[nodiscard]] static PortOpener default_opener();
+  /// The time-based feedback watchdog: a drive whose newest feedback frame
+  /// is this old (by the frame's own stamp, so a controller held for longer
+  /// sees the age of what queued meanwhile) is silent, however few cycles
+  /// ran. Frame stamps are then also what the heartbeat consumer ages. 0
+  /// (default) = off, the cycle count alone: on the plant clock a cycle is
+  /// the time and the simulated wire's stamps are on another clock.
+  void set_feedback_timeout_ns(std::int64_t ns) noexcept { feedback_timeout_ns_ = ns; }
   CanRobotBus(const CanRobotBus&) = delete;
   CanRobotBus& operator=(const CanRobotBus&) = delete;
   ~CanRobotBus() override;
@@ -104,6 +111,7 @@ class CanRobotBus final : public Bus {
   std::optional<drivers::FtSensor> ft_;
   std::size_t ft_port_ = 0;
   std::uint32_t timeout_cycles_ = 20;
+  std::int64_t feedback_timeout_ns_ = 0;
   double cos_theta_ = 1.0,
          sin_theta_ = 0.0;  ///< base heading from the last odometry (write() rotates with it)
   CanIoStats stats_;

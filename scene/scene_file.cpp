@@ -147,6 +147,11 @@ const std::vector<schema::FieldSpec> kTask{
     {.key = "dw_max_rad_s2", .type = Type::kFloat, .unit = "rad/s^2", .def = 1.0, .min = 0.01, .max = 10.0},
     {.key = "min_move_s", .type = Type::kFloat, .unit = "s", .def = 0.2, .min = 0.01, .max = 60},
     {.key = "final_hold_s", .type = Type::kFloat, .unit = "s", .def = 1.0, .min = 0, .max = 600},
+    {.key = "repeat",
+     .type = Type::kBool,
+     .def = false,
+     .description = "wipe only: after the last stroke slide back to the first and wipe again, for ever "
+                    "(scripts/soak); final_hold_s is then not used"},
 };
 
 const std::vector<schema::FieldSpec> kWaypoint{
@@ -264,6 +269,8 @@ SceneFile load_scene(const std::string& path) {
   } else if (wipe != nullptr) {
     ctx.issues->add(path, schema::line_of(*wipe), "task.wipe", "only allowed with kind = \"wipe\"");
   }
+  if (kind != "wipe" && v.boolean("task.repeat"))
+    ctx.issues->add(path, v.line("task.repeat"), "task.repeat", "only allowed with kind = \"wipe\"");
   control::TaskSpec probe;
   if (kind == "reach" && (waypoints.empty() || waypoints.size() > probe.waypoints.size())) {
     ctx.issues->add(
@@ -324,6 +331,7 @@ SceneFile load_scene(const std::string& path) {
       control::MoveLimits{v.real("task.v_max_m_s"), v.real("task.a_max_m_s2"), v.real("task.w_max_rad_s"),
                           v.real("task.dw_max_rad_s2"), v.real("task.min_move_s")};
   t.final_hold_s = v.real("task.final_hold_s");
+  t.repeat = v.boolean("task.repeat");
   t.waypoints_relative = true;
   t.waypoint_count = std::min(waypoints.size(), t.waypoints.size());
   for (std::size_t i = 0; i < t.waypoint_count; ++i) {

@@ -221,6 +221,8 @@ int run(const Options& opt) {
       if (team && opt.team_start_s) wbc->set_team_start_s(*opt.team_start_s);
       controller = std::move(w);
       auto c = std::make_unique<robot::CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
+      if (opt.clock != "plant")
+        c->set_feedback_timeout_ns(std::int64_t{vehicle.rt.feedback_timeout_ms} * 1'000'000);
       can = c.get();
       bus = std::move(c);
     }

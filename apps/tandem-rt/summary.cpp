@@ -59,6 +59,15 @@ std::string timing_json(const RunFacts& run, const shm::TelemetryRegion& t, cons
     j["phases"][std::string(rt::phase_name(static_cast<rt::Phase>(i)))] = {
         {"count", p.count},           {"p50_us", p.p50_ns / 1e3}, {"p99_us", p.p99_ns / 1e3},
         {"p999_us", p.p999_ns / 1e3}, {"max_us", p.max_ns / 1e3}, {"mean_us", p.mean_ns / 1e3}};
+    // The histogram itself (non-empty bins as [bin, count]), for plots
+    // (scripts/timing-budget): the last bin holds everything beyond the range.
+    const rt::Histogram& h = t.timing.hist[i];
+    nlohmann::json bins = nlohmann::json::array();
+    for (std::size_t b = 0; b < rt::kHistogramBins; ++b) {
+      if (h.bin(b) != 0) bins.push_back({b, h.bin(b)});
+    }
+    j["histograms"][std::string(rt::phase_name(static_cast<rt::Phase>(i)))] = {
+        {"bin_width_ns", h.bin_width_ns()}, {"bins", std::move(bins)}};
   }
   const rt::GuardCounts g = loop.rt_counts();
   j["overruns"] = loop.clock().overruns();

@@ -240,6 +240,14 @@ int main(int argc, char** argv) {
           static_cast<unsigned long long>(t.samples), t.rms_pos_m() * 1e3, t.max_pos_m * 1e3,
           t.rms_ang_rad() * kDeg, t.rms_force_err_N(), t.max_force_err_N, t.mean_force_N());
     }
+    for (const tandem::sim::BusTiming& b : r.buses) {
+      std::printf(
+          "tandem-sim: bus %s on its clock: first frame of a cycle to its SYNC p50 %.1f us, p99 %.1f us, max "
+          "%.1f "
+          "us; SYNC to SYNC p50 %.1f us, max %.1f us\n",
+          b.bus.c_str(), b.command_window.p50_ns / 1e3, b.command_window.p99_ns / 1e3,
+          b.command_window.max_ns / 1e3, b.sync_interval.p50_ns / 1e3, b.sync_interval.max_ns / 1e3);
+    }
     if (r.silenced_at_s >= 0.0)
       std::printf("tandem-sim: %s silenced at %.3f s; safe stop (drives disabled) seen at %.3f s\n",
                   opt.silence_node.c_str(), r.silenced_at_s, r.safe_stop_seen_s);
@@ -266,6 +274,19 @@ int main(int argc, char** argv) {
                        {"base_travel_m", r.base_travel_m},
                        {"max_joint_speed_rad_s", r.max_joint_speed}};
       tandem::apps::put_loop_gaps(r.gaps, j);
+      j["buses"] = nlohmann::json::array();
+      for (const tandem::sim::BusTiming& b : r.buses) {
+        const auto us = [](const tandem::rt::Percentiles& p) {
+          return nlohmann::json{{"count", p.count},         {"p50_us", p.p50_ns / 1e3},
+                                {"p99_us", p.p99_ns / 1e3}, {"p999_us", p.p999_ns / 1e3},
+                                {"max_us", p.max_ns / 1e3}, {"mean_us", p.mean_ns / 1e3}};
+        };
+        j["buses"].push_back({{"bus", b.bus},
+                              {"command_window", us(b.command_window)},
+                              {"sync_interval", us(b.sync_interval)},
+                              {"syncs", b.syncs},
+                              {"answers", b.answers}});
+      }
       j["truth"] = {{"samples", t.samples}};
       tandem::scene::put_task_errors(t, j["truth"]);
       std::ofstream(report_json) << j.dump(2) << "\n";

@@ -6,6 +6,7 @@ bool Cia402Node::on_frame(const CanFrame& f, std::int64_t now_ns) noexcept {
   for (std::uint8_t i = 0; i < config_.tpdo_count; ++i) {
     if (decode_pdo(config_.tpdo[i], f, feedback_)) {
       fresh_mask_ |= 1U << i;
+      if (now_ns > last_feedback_ns_) last_feedback_ns_ = now_ns;
       // On the statusword as it arrives, not on the controller's next write:
       // the master would answer a drop to switch-on-disabled by walking the
       // drive back up, with the law's torque, before anyone noticed.
@@ -26,11 +27,12 @@ bool Cia402Node::on_frame(const CanFrame& f, std::int64_t now_ns) noexcept {
     if (node != config_.node_id) return false;
     nmt_ = st;
     heartbeat_seen_ = true;
-    last_heartbeat_ns_ = now_ns;
+    if (now_ns > last_heartbeat_ns_) last_heartbeat_ns_ = now_ns;
     return true;
   }
   if (decode_emcy(f, config_.node_id, last_emcy_)) {
     ++emcy_count_;
+    if (last_emcy_.error_code != 0) emcy_error_seen_ = true;
     return true;
   }
   return false;

@@ -29,7 +29,10 @@ class Cia402Node {
  public:
   explicit Cia402Node(const Cia402NodeConfig& config) noexcept : config_(config) {}
 
-  /// Feeds one received frame; false if it is not this node's. RT-safe.
+  /// Feeds one received frame; false if it is not this node's. `now_ns` is
+  /// when it arrived: the caller passes the frame's own stamp where that is
+  /// on the cycle's clock, so frames queued while the controller was held
+  /// keep their age (heartbeat and feedback watchdogs). RT-safe.
   bool on_frame(const CanFrame& f, std::int64_t now_ns) noexcept;
   /// Starts a cycle: feedback received from now on counts as fresh. RT-safe.
   void begin_cycle() noexcept { fresh_mask_ = 0; }
@@ -52,6 +55,11 @@ class Cia402Node {
   /// Last EMCY and how many arrived; error_code 0 is "error reset".
   [[nodiscard]] const Emcy& last_emcy() const noexcept { return last_emcy_; }
   [[nodiscard]] std::uint64_t emcy_count() const noexcept { return emcy_count_; }
+  /// An EMCY with an error code arrived, latched: its reset (error code 0)
+  /// in the same cycle must not hide it (the last EMCY alone would). RT-safe.
+  [[nodiscard]] bool emcy_error_seen() const noexcept { return emcy_error_seen_; }
+  /// Arrival time (on_frame's now_ns) of the newest TPDO, 0 before the first. RT-safe.
+  [[nodiscard]] std::int64_t last_feedback_ns() const noexcept { return last_feedback_ns_; }
   [[nodiscard]] const Cia402NodeConfig& config() const noexcept { return config_; }
   /// The drive left operation-enabled while the master wanted it enabled,
   /// into a state that is not a fault (quick stop, STO, a local disable):
@@ -71,6 +79,8 @@ class Cia402Node {
   std::int64_t watch_since_ns_ = 0;
   Emcy last_emcy_;
   std::uint64_t emcy_count_ = 0;
+  bool emcy_error_seen_ = false;
+  std::int64_t last_feedback_ns_ = 0;
   bool reached_enabled_ = false;  ///< operation-enabled seen while the master wanted it
   bool dropped_out_ = false;
 };

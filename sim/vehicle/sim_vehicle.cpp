@@ -40,10 +40,17 @@ struct SimVehicle::Bus {
   std::unique_ptr<drivers::SimBusPort> port;
   std::uint32_t sync_cob_id = drivers::kSyncCobId;
   bool sync_seen = false;  ///< a SYNC was consumed and not yet answered
+  bool synced = false;     ///< real-time clock: a SYNC was consumed this pass
+  std::uint64_t syncs_in = 0;
+  std::uint64_t answers = 0;
   std::array<CanFrame, 256> rx{};
   std::vector<CanFrame> queue;  ///< received, in bus order
   std::size_t next = 0;         ///< first unconsumed frame of queue
   std::vector<CanFrame> out;
+  std::int64_t cycle_first_ns = -1;  ///< stamp of the first frame since the last SYNC
+  std::int64_t last_sync_ns = -1;
+  rt::Histogram command_window;  ///< first frame of a cycle -> its SYNC (bus clock)
+  rt::Histogram sync_interval;   ///< SYNC -> SYNC
 };
 
 struct SimVehicle::Drive {
@@ -153,9 +160,12 @@ void SimVehicle::init_buses(const drivers::BusLayout& layout, const Eigen::Vecto
       d->hold[0] = q0(static_cast<Eigen::Index>(d->joint));
     }
   }
-  // Feedback for the first SYNC.
+  // Feedback for the first SYNC (prepared, not sent: no answer).
   answer_syncs();
-  for (auto& b : buses_) b->out.clear();
+  for (auto& b : buses_) {
+    b->out.clear();
+    b->answers = 0;
+  }
 }
 
 SimVehicle::~SimVehicle() = default;
@@ -188,8 +198,14 @@ bool SimVehicle::consume_to_sync(std::size_t bi) {
     const CanFrame f = b.queue[b.next++];
     if (f.id == b.sync_cob_id && f.len == 0) {
       b.sync_seen = true;
+      ++b.syncs_in;
+      if (b.cycle_first_ns >= 0) b.command_window.record(f.stamp_ns - b.cycle_first_ns);
+      if (b.last_sync_ns >= 0) b.sync_interval.record(f.stamp_ns - b.last_sync_ns);
+      b.last_sync_ns = f.stamp_ns;
+      b.cycle_first_ns = -1;
       break;
     }
+    if (b.cycle_first_ns < 0) b.cycle_first_ns = f.stamp_ns;
     for (auto& d : drives_) {
       if (d->bus != bi) continue;
       CanFrame reply[4];
@@ -373,7 +389,7 @@ void SimVehicle::stepped() {
 void SimVehicle::measure_truth(const Eigen::Vector3d& f_contact_world) {
   if (report_.first_enabled_s < 0.0) return;
   const double t = report_.sim_time_s - report_.first_enabled_s;
-  if (t < 0.0 || t >= plan_->duration_s()) return;
+  if (t < 0.0 || (t >= plan_->duration_s() && !plan_->repeats())) return;
   const control::TaskStep step = plan_->evaluate(t);
   const Eigen::Isometry3d T = plant_->T_world_tool();
   const Eigen::Vector3d e = T.translation() - step.target.p_world_m;
@@ -383,7 +399,7 @@ void SimVehicle::measure_truth(const Eigen::Vector3d& f_contact_world) {
   truth_->add(step, e, e_ang, f_contact_world);
 }
 
-void SimVehicle::answer_syncs() {
+void SimVehicle::answer_syncs(bool only_synced) {
   report_.last_sync_s = report_.sim_time_s;
   // Feedback of the current plant state, in drive units (quantized).
   const Eigen::VectorXd q = plant_->q();
@@ -408,6 +424,9 @@ void SimVehicle::answer_syncs() {
   }
   for (std::size_t bi = 0; bi < buses_.size(); ++bi) {
     Bus& b = *buses_[bi];
+    if (only_synced && !b.synced) continue;
+    b.synced = false;
+    ++b.answers;
     const CanFrame sync = drivers::encode_sync(b.sync_cob_id);
     for (auto& d : drives_) {
       if (d->bus != bi) continue;
@@ -513,7 +532,7 @@ bool SimVehicle::serve(std::int64_t now_ns) {
     if (any_sync) {
       answered = true;
       ++report_.syncs;
-      answer_syncs();
+      answer_syncs(true);
     }
   }
   flush();
@@ -526,6 +545,7 @@ bool SimVehicle::take_syncs() {
     while (consume_to_sync(bi)) {
       any_sync = true;
       buses_[bi]->sync_seen = false;
+      buses_[bi]->synced = true;
     }
   }
   return any_sync;
@@ -579,6 +599,11 @@ SimReport SimVehicle::report() const {
   SimReport r = report_;
   r.joints = plant_->dof();
   if (truth_) r.truth = truth_->stats();
+  for (const auto& b : buses_) {
+    if (b->sync_interval.count() == 0) continue;
+    r.buses.push_back(BusTiming{b->name, rt::percentiles(b->command_window),
+                                rt::percentiles(b->sync_interval), b->syncs_in, b->answers});
+  }
   for (const auto& d : drives_) {
     ++r.drives;
     const drivers::SimulatedCia402Node::OdEntry* option = d->node.object(0x6007, 0);

@@ -27,6 +27,7 @@
 #include "drivers/can/sim_bus.hpp"
 #include "drivers/ft_sensor/ft_codec.hpp"
 #include "drivers/motor/sim_drive.hpp"
+#include "rt/histogram.hpp"
 #include "scene/scene_file.hpp"
 #include "sim/plant.hpp"
 #include "sim/vehicle/vehicle_plant.hpp"
@@ -80,6 +81,23 @@ struct LoopGaps {
 void serve_until(const volatile bool& stop, double idle_timeout_s, LoopGaps& gaps,
                  const std::function<bool(std::int64_t)>& serve, const std::function<double()>& sim_time_s);
 
+/// One bus's cycle as the drives see it, on the bus clock (end-of-frame
+/// stamps of the wall-clock wire): each cycle the controller sends its
+/// torque frames and then the SYNC on which the drives apply them.
+struct BusTiming {
+  std::string bus;
+  /// First frame of a cycle to the end of its SYNC: how long the bus took to
+  /// carry the cycle's commands (bit times, arbitration, the controller's
+  /// send phase). The torques must be on the wire before the SYNC; this is
+  /// the part of the period the bus used for it.
+  rt::Percentiles command_window;
+  /// SYNC to SYNC: the drives' own period (the controller's jitter as the
+  /// drives see it).
+  rt::Percentiles sync_interval;
+  std::uint64_t syncs = 0;    ///< SYNCs the plant received on this bus
+  std::uint64_t answers = 0;  ///< times its drives answered one (never more than syncs)
+};
+
 /// Ground truth of a run (the plant's own view).
 struct SimReport {
   int joints = 0;  ///< MuJoCo's joint count of the vehicle
@@ -104,6 +122,7 @@ struct SimReport {
   double base_travel_m = 0.0;
   double max_joint_speed = 0.0;
   LoopGaps gaps;
+  std::vector<BusTiming> buses;  ///< per bus, once SYNCs flowed
   // Ground truth against the scene's task, replayed on the plant's clock
   // from when every drive came up (the controller's task clock starts there
   // too, within a cycle): MuJoCo's tool pose and contact force, not what the
@@ -183,7 +202,10 @@ class SimVehicle {
   struct Drive;
   void receive_frames();
   [[nodiscard]] bool consume_to_sync(std::size_t bus);
-  void answer_syncs();
+  /// Answers the SYNC of every bus, or (`only_synced`, the real-time
+  /// clock) of the buses whose SYNC this pass consumed: a drive answers the
+  /// SYNCs it received, not another bus's.
+  void answer_syncs(bool only_synced = false);
   void stepped();
   void step_alone();
   void send_heartbeats(std::int64_t now_ns);

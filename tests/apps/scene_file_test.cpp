@@ -31,7 +31,7 @@ bool has(const std::string& s, const std::string& part) {
 }
 
 TEST(SceneFile, ShippedScenesLoad) {
-  for (const char* name : {"whiteboard", "desk", "reach", "reach_payload"}) {
+  for (const char* name : {"whiteboard", "desk", "reach", "reach_payload", "soak"}) {
     const scene::SceneFile s = scene::load_scene(std::string("config/scenes/") + name + ".toml");
     EXPECT_EQ(s.name, name);
   }
@@ -69,6 +69,14 @@ TEST(SceneFile, WipeNeedsItsTableAndUnitDirections) {
       "name = \"s\"\n[task]\nkind = \"wipe\"\n[task.wipe]\ncontact_point_m = [0.8, 0, 1.5]\n"
       "push_dir = [1.0, 1.0, 0.0]\n");
   EXPECT_TRUE(has(e, "scene.toml:6: task.wipe.push_dir: not a unit vector")) << e;
+}
+
+TEST(SceneFile, OnlyAWipeRepeats) {
+  const std::string e = error_of("name = \"s\"\n[task]\nkind = \"hold\"\nrepeat = true\n");
+  EXPECT_TRUE(has(e, "scene.toml:4: task.repeat: only allowed with kind = \"wipe\"")) << e;
+  const scene::SceneFile soak = scene::load_scene("config/scenes/soak.toml");
+  EXPECT_TRUE(soak.task.repeat);
+  EXPECT_EQ(soak.task.kind, control::TaskSpec::Kind::kWipe);
 }
 
 TEST(SceneFile, ReachNeedsWaypointsAndOnlyReachTakesThem) {

@@ -117,6 +117,41 @@ TEST(TaskPlan, ZeroFinalHoldMeansNoHold) {
   EXPECT_THROW(TaskPlan(s, start_pose()), std::invalid_argument);
 }
 
+TEST(TaskPlan, ARepeatingWipeGoesRoundAgainContinuouslyAndIsNeverDone) {
+  TaskSpec s;
+  s.kind = TaskSpec::Kind::kWipe;
+  s.wipe.contact_point_m = {0.79, -0.75, 1.55};
+  s.wipe.R_world_tool = Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitY()).toRotationMatrix();
+  s.wipe.strokes = 3;
+  s.repeat = true;
+  const TaskPlan plan(s, start_pose());
+  ASSERT_TRUE(plan.repeats());
+  const double round_s = plan.duration_s() - plan.wipe_start_s();
+  ASSERT_GT(round_s, 3.0);
+  // A round ends at the first stroke's start, at rest: where the next begins.
+  const TaskStep end = plan.evaluate(plan.duration_s() - 1e-9);
+  const TaskStep again = plan.evaluate(plan.duration_s() + 1e-9);
+  EXPECT_LT((end.target.p_world_m - s.wipe.contact_point_m).norm(), 1e-6);
+  EXPECT_LT((again.target.p_world_m - end.target.p_world_m).norm(), 1e-6);
+  EXPECT_LT(again.target.xdot.norm(), 1e-6);
+  // Many rounds on, the command is the first round's at the same place in it.
+  for (const double into : {0.1, 0.37 * round_s, 0.9 * round_s}) {
+    const TaskStep first = plan.evaluate(plan.wipe_start_s() + into);
+    const TaskStep later = plan.evaluate(plan.wipe_start_s() + 25.0 * round_s + into);
+    EXPECT_EQ(later.phase, TaskPhase::kWipe);
+    EXPECT_TRUE(later.force);
+    EXPECT_LT((later.target.p_world_m - first.target.p_world_m).norm(), 1e-6) << into;
+  }
+  // Without repeat the same spec ends.
+  s.repeat = false;
+  const TaskPlan once(s, start_pose());
+  EXPECT_EQ(once.evaluate(once.duration_s() + 1.0).phase, TaskPhase::kDone);
+  // Only a wipe repeats.
+  TaskSpec r = reach_spec();
+  r.repeat = true;
+  EXPECT_THROW(TaskPlan(r, start_pose()), std::invalid_argument);
+}
+
 TEST(TaskPlan, MalformedSpecsAreRefused) {
   TaskSpec s;
   s.kind = TaskSpec::Kind::kReach;  // no waypoints

@@ -252,6 +252,57 @@ TEST_F(DriveOverSimBus, HeartbeatConsumerExpires) {
   EXPECT_EQ(node.nmt_state(), NmtState::kPreOperational);
 }
 
+// Issue 16: an EMCY and its reset (error code 0) in one cycle left only the
+// reset as the last EMCY, and the fault was missed. The error is latched.
+TEST_F(DriveOverSimBus, AnEmcyResetInTheSameCycleDoesNotHideTheError) {
+  Cia402Node node(node_cfg_);
+  send_one(*drv_port_, encode_emcy(2, Emcy{0x2310, 0x01, {}}));
+  send_one(*drv_port_, encode_emcy(2, Emcy{0x0000, 0x00, {}}));
+  t_ += 1'000'000;
+  bus_->set_time_ns(t_);
+  for (const CanFrame& f : drain(*ctl_port_)) (void)node.on_frame(f, t_);
+  EXPECT_EQ(node.emcy_count(), 2U);
+  EXPECT_EQ(node.last_emcy().error_code, 0) << "the reset came last";
+  EXPECT_TRUE(node.emcy_error_seen());
+  Cia402Node other(node_cfg_);
+  send_one(*drv_port_, encode_emcy(2, Emcy{0x0000, 0x00, {}}));
+  t_ += 1'000'000;
+  bus_->set_time_ns(t_);
+  for (const CanFrame& f : drain(*ctl_port_)) (void)other.on_frame(f, t_);
+  EXPECT_FALSE(other.emcy_error_seen()) << "a reset alone is no error";
+}
+
+// Issue 16: the heartbeat and feedback times are what the caller passes
+// (CanRobotBus passes the frame's stamp), and never go back: a frame that
+// queued keeps its age.
+TEST_F(DriveOverSimBus, FeedbackAndHeartbeatTimesAreTheFramesNotTheDrains) {
+  node_cfg_.heartbeat_timeout_ns = 50'000'000;
+  CstDrive drive(node_cfg_, scaling_);
+  SimulatedCia402Node dev(node_cfg_);
+  send_one(*ctl_port_, encode_nmt(NmtCommand::kStart, 2));
+  drive.node().start_heartbeat_watch(t_);
+  for (int i = 0; i < 3; ++i) cycle(drive, dev, 0.0);
+  send_one(*drv_port_, dev.heartbeat());
+  t_ += 1'000'000;
+  bus_->set_time_ns(t_);
+  const std::vector<CanFrame> queued = drain(*ctl_port_);
+  ASSERT_FALSE(queued.empty());
+  const std::int64_t sent_ns = queued.back().stamp_ns;
+  // Processed 60 ms later with the frame's own stamp: 60 ms old.
+  for (const CanFrame& f : queued) (void)drive.node().on_frame(f, f.stamp_ns);
+  EXPECT_TRUE(drive.node().heartbeat_expired(sent_ns + 60'000'000)) << "its stamp, not the drain, is its age";
+  EXPECT_FALSE(drive.node().heartbeat_expired(sent_ns + 40'000'000));
+  const std::int64_t fb = drive.node().last_feedback_ns();
+  EXPECT_GT(fb, 0);
+  EXPECT_LE(fb, t_);
+  // An older stamp arriving later does not make the node younger or older.
+  CanFrame old = queued.back();
+  old.stamp_ns = sent_ns - 10'000'000;
+  (void)drive.node().on_frame(old, old.stamp_ns);
+  EXPECT_TRUE(drive.node().heartbeat_expired(sent_ns + 60'000'000));
+  EXPECT_FALSE(drive.node().heartbeat_expired(sent_ns + 40'000'000));
+}
+
 TEST_F(DriveOverSimBus, SdoReadWriteAndAbort) {
   SimulatedCia402Node dev(node_cfg_);
   auto transfer = [&](const SdoRequest& rq) {

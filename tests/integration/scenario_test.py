@@ -146,6 +146,19 @@ def reach_realtime():
           f"{task.get('rms_ang_deg')} deg")
     check("the plant stepped on its own clock", sim.get("steps", 0) > 0 and sim.get("base_travel_m", 1e9) < 5.0,
           f"{sim.get('steps')} steps, base travel {sim.get('base_travel_m')} m")
+    # The drives answer the SYNCs they received on their own bus, once each:
+    # on this clock every bus used to be answered whenever any bus's SYNC
+    # came in, up to 1.6x the frames the bus-load proof counts (found by
+    # scripts/timing-budget: arm_b measured 62 % against a 54 % proof).
+    buses = sim.get("buses", [])
+    check("every bus's SYNCs reached the plant", len(buses) == 3 and all(b["syncs"] > 1000 for b in buses),
+          ", ".join(f"{b['bus']} {b['syncs']}" for b in buses))
+    check("no bus answered more SYNCs than it carried", buses and all(b["answers"] <= b["syncs"] for b in buses),
+          ", ".join(f"{b['bus']} {b['answers']} answers / {b['syncs']} SYNCs" for b in buses))
+    # On the bus clock: SYNC to SYNC is the controller's period.
+    check("SYNC to SYNC median is the 1 ms period on every bus",
+          buses and all(abs(b["sync_interval"]["p50_us"] - 1000.0) <= 20.0 for b in buses),
+          ", ".join(f"{b['bus']} {b['sync_interval']['p50_us']} us" for b in buses))
 
 
 def payload():
@@ -259,17 +272,13 @@ def stuck_drive():
           f"first drive off at {first} s, all off at {off} s ({(off - first) * 1e3:.0f} ms)")
 
 
-def rt_killed():
-    """Issue 16: tandem-rt SIGKILLed 3 s into the reach scene on tandem-sim's
-    real-time clock (the plant steps on without it). Every drive's own
-    SYNC-loss watchdog (sync_timeout_ms, 200 ms) takes its abort-connection
-    reaction (0x6007 = 1, which tandem-rt wrote at start-up): all disabled within 250 ms of the last SYNC, and the brakes
-    hold: no joint moves more than 0.05 rad (or m) after. Before, all 7
-    drives stayed enabled on their last torques; q2 fell 1.3 rad."""
-    import signal
+def realtime_pair(tag, rt_extra):
+    """tandem-sim on its real-time clock (the reach scene) and tandem-rt
+    driving it, as processes (the plant steps on whatever tandem-rt does);
+    returns (out_dir, sim, rt) once both run."""
     import time
-    out = tempfile.mkdtemp(prefix="tandem-scenario-killed-")
-    name = f"{VEHICLE}_killed{os.getpid()}"
+    out = tempfile.mkdtemp(prefix=f"tandem-scenario-{tag}-")
+    name = f"{VEHICLE}_{tag}{os.getpid()}"
     ready = os.path.join(out, "sim.ready")
     sim = subprocess.Popen([os.path.join(BUILD, "apps/tandem-sim/tandem-sim"), "--vehicle", VEHICLE_FILE, "--name",
                             name, "--scene", scene_path("reach"), "--clock", "realtime", "--rt-priority", "70",
@@ -279,23 +288,42 @@ def rt_killed():
     t0 = time.time()
     while not os.path.exists(ready) and sim.poll() is None and time.time() - t0 < 30:
         time.sleep(0.05)
-    limit = host_noise.host_policy(BUILD, "overrun-limit", "1000", "scenario_test")
     rt_cmd = [os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", VEHICLE_FILE, "--name", name, "--scene",
-              scene_path("reach"), "--rights", "best_effort"]
-    if limit != "strict":
-        rt_cmd += ["--overrun-limit", limit]
+              scene_path("reach"), "--rights", "best_effort", *rt_extra]
     rt = subprocess.Popen(rt_cmd, cwd=SRC, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    return out, sim, rt
+
+
+def finish_pair(sim, rt):
+    """Both processes' output once they ended (each stopped if it does not)."""
+    import signal
+    outs = []
+    for p in (rt, sim):
+        try:
+            outs.append(p.communicate(timeout=30)[0])
+        except subprocess.TimeoutExpired:
+            p.send_signal(signal.SIGINT)
+            outs.append(p.communicate(timeout=10)[0])
+    print(outs[0][-3000:])
+    print(outs[1][-2000:])
+    return outs
+
+
+def rt_killed():
+    """Issue 16: tandem-rt SIGKILLed 3 s into the reach scene on tandem-sim's
+    real-time clock (the plant steps on without it). Every drive's own
+    SYNC-loss watchdog (sync_timeout_ms, 200 ms) takes its abort-connection
+    reaction (0x6007 = 1, which tandem-rt wrote at start-up): all disabled within 250 ms of the last SYNC, and the brakes
+    hold: no joint moves more than 0.05 rad (or m) after. Before, all 7
+    drives stayed enabled on their last torques; q2 fell 1.3 rad."""
+    import signal
+    import time
+    limit = host_noise.host_policy(BUILD, "overrun-limit", "1000", "scenario_test")
+    out, sim, rt = realtime_pair("killed", [] if limit == "strict" else ["--overrun-limit", limit])
     time.sleep(3.0)
     alive = rt.poll() is None
     rt.send_signal(signal.SIGKILL)
-    rt_out = rt.communicate(timeout=10)[0]
-    try:
-        sim_out = sim.communicate(timeout=30)[0]
-    except subprocess.TimeoutExpired:
-        sim.send_signal(signal.SIGINT)
-        sim_out = sim.communicate(timeout=10)[0]
-    print(rt_out[-2000:])
-    print(sim_out[-3000:])
+    finish_pair(sim, rt)
     check("tandem-rt was running when killed", alive, "after 3 s")
     r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
     last = r.get("last_sync_s", -1.0)
@@ -312,6 +340,40 @@ def rt_killed():
           f"{r.get('sync_watchdog_node')} at {fired:.3f} s, {(fired - last) * 1e3:.0f} ms after the last SYNC")
     check("every drive disabled within 250 ms of the last SYNC", off >= 0 and off - last <= 0.25,
           f"at {off:.3f} s ({(off - last) * 1e3:.0f} ms)")
+    check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+          f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+
+
+def rt_stalled():
+    """Issue 16: tandem-rt held (SIGSTOP) for 150 ms, 3 s into the reach
+    scene on tandem-sim's real-time clock, then let go. The stall is longer
+    than the feedback timeout (rt.feedback_timeout_ms) and shorter than the
+    drives' own SYNC watchdog (200 ms), so it is tandem-rt that must stop
+    the robot: its feedback watchdog ages the feedback by the frames' own
+    stamps, and what queued during the stall is 150 ms old. Before, one
+    stall was one overrun and the run went on."""
+    import signal
+    import time
+    # Overruns never stop this run (limit 100000): what stops it must be the watchdog.
+    out, sim, rt = realtime_pair("stalled", ["--overrun-limit", "100000", "--seconds", "20"])
+    time.sleep(3.0)
+    alive = rt.poll() is None
+    rt.send_signal(signal.SIGSTOP)
+    time.sleep(0.15)
+    rt.send_signal(signal.SIGCONT)
+    rt_out, _ = finish_pair(sim, rt)
+    r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
+    check("tandem-rt was running when held", alive, "after 3 s")
+    check("exit 7: stopped on a fault", rt.returncode == 7, f"rc {rt.returncode}")
+    check("the fault is drive-silent (the feedback watchdog)", "drive-silent" in rt_out, "")
+    check("the safe stop was confirmed by every drive", "safe state reached" in rt_out, "")
+    check("the drives' own SYNC watchdog did not have to fire", r.get("sync_watchdog_s", 0.0) < 0,
+          f"{r.get('sync_watchdog_node')} at {r.get('sync_watchdog_s')}")
+    # The hold began ~3 s after the drives came up; before the fix they were
+    # disabled only when the run ended (20 s).
+    on, off = r.get("first_enabled_s", -1.0), r.get("all_disabled_s", -1.0)
+    check("every drive disabled right after the hold (MuJoCo's drives)", on >= 0 and on + 2.5 <= off <= on + 5.0,
+          f"enabled at {on:.3f} s, all disabled at {off:.3f} s")
     check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
           f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
 
@@ -356,7 +418,7 @@ def no_sim():
 
 {"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
  "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive, "rt_killed": rt_killed,
- "drive_dropout": drive_dropout, "stuck_drive": stuck_drive}[CASE]()
+ "rt_stalled": rt_stalled, "drive_dropout": drive_dropout, "stuck_drive": stuck_drive}[CASE]()
 if failures and last_run_noisy[0]:
     print(f"scenario {CASE}: SKIPPED (exit 77): every run was stopped by the host; "
           f"{len(failures)} check(s) could not be judged: {', '.join(failures)}")
