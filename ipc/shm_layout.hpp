@@ -45,7 +45,7 @@ enum FaultBit : std::uint32_t {
   kFaultRtAllocation = 1U << 1,  ///< heap allocation or lock seen in the RT section
   kFaultDriveSilent = 1U << 2,   ///< a drive's feedback or heartbeat stopped (watchdog)
   kFaultDrive = 1U << 3,         ///< a drive reported a fault (EMCY or CiA 402 fault state)
-  kFaultBusOff = 1U << 4,        ///< a bus went bus-off
+  kFaultBusOff = 1U << 4,        ///< a bus went bus-off, or its interface went down
   kFaultFtSensor = 1U << 5,      ///< the F/T sensor is stale, saturated or faulty during a force task
   kFaultDynamics = 1U << 6,      ///< the dynamics failed (non-finite state, singular A)
   kFaultLimits = 1U << 7,        ///< a hard joint position or velocity limit was crossed

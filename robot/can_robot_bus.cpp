@@ -1,5 +1,8 @@
 #include "robot/can_robot_bus.hpp"
 
+#include <algorithm>
+#include <optional>
+
 #include <cmath>
 #include <ctime>
 #include <stdexcept>
@@ -40,6 +43,7 @@ struct CanRobotBus::Port {
   std::array<drivers::CanFrame, kRxBatchFrames> rx{};
   std::array<drivers::CanFrame, kTxFramesPerCycle> tx{};
   std::size_t tx_count = 0;
+  bool send_failed = false;  ///< the last send found the bus off or its interface down
 };
 
 CanRobotBus::PortOpener CanRobotBus::default_opener() {
@@ -145,7 +149,24 @@ void CanRobotBus::start(std::uint32_t cycle_period_us) {
       drivers::sdo_write(bus, id, 0x1006, 0, cycle_period_us, 4, timing);    // communication cycle period
       drivers::sdo_write(bus, id, 0x6007, 0, 1, 2, timing);                  // abort connection: fault
     } catch (const std::exception& e) {
-      throw IoError("node " + name + " on bus " + ports_[port]->name + ": start-up SDO failed: " + e.what());
+      // Why a node does not answer, from its heartbeat (up to 2.5 periods).
+      drivers::SdoTiming listen = timing;
+      listen.timeout_ns = std::max<std::int64_t>(250'000'000, std::int64_t{heartbeat_ms} * 2'500'000);
+      const std::optional<drivers::NmtState> st = drivers::heartbeat_state(bus, id, listen);
+      std::string why;
+      if (!st) {
+        why = "; no heartbeat from it either within " + std::to_string(listen.timeout_ns / 1'000'000) +
+              " ms: is it powered, on this bus, with node id " + std::to_string(id) + "?";
+      } else if (*st == drivers::NmtState::kStopped) {
+        why =
+            "; its heartbeat says NMT stopped, and a stopped node answers no SDO. A safe stop that no "
+            "statusword confirmed ends with NMT stop to every node (tandem-rt exit 7, docs/safety.md): "
+            "find why, then reset the drives (NMT reset node, or power-cycle) before starting again";
+      } else {
+        why = "; its heartbeat says " + drivers::nmt_state_name(*st);
+      }
+      throw IoError("node " + name + " on bus " + ports_[port]->name + ": start-up SDO failed: " + e.what() +
+                    why);
     }
   };
   for (auto& a : arms_) configure(a.drive.node(), a.port, a.heartbeat_ms, true, a.name);
@@ -201,7 +222,8 @@ std::size_t CanRobotBus::drain(std::int64_t now, std::uint32_t& faults) noexcept
       total += n;
       if (n < p.rx.size()) break;
     }
-    if (p.bus.port->health().state == drivers::BusState::kBusOff) faults |= shm::kFaultBusOff;
+    const drivers::BusHealth h = p.bus.port->health();
+    if (h.state == drivers::BusState::kBusOff || h.link_down || p.send_failed) faults |= shm::kFaultBusOff;
   }
   return total;
 }
@@ -349,7 +371,9 @@ IoStatus CanRobotBus::write(const Command& cmd) noexcept {
     const drivers::CanStatus st = p->bus.port->send({p->tx.data(), p->tx_count}, sent);
     stats_.frames_tx += sent;
     stats_.tx_refused += p->tx_count - sent;
-    if (st == drivers::CanStatus::kBusOff) status = IoStatus::kFault;
+    // Bus-off or the interface down (ENETDOWN): the next read() reports it.
+    p->send_failed = st == drivers::CanStatus::kBusOff;
+    if (p->send_failed) status = IoStatus::kFault;
   }
   return status;
 }

@@ -147,6 +147,7 @@ int cmd_inject(const InjectArgs& a) {
   drivers::FaultSpec f;
   f.node = slot;
   f.count = a.count;
+  f.every = a.every;
   f.babble_len = static_cast<std::uint8_t>(a.len);
   if (!a.id.empty()) {
     f.id = parse_id(a.id, "--id");
@@ -167,9 +168,11 @@ int cmd_inject(const InjectArgs& a) {
     f.kind = drivers::FaultKind::kErrorPassive;
   else if (a.kind == "bus-off")
     f.kind = drivers::FaultKind::kBusOff;
+  else if (a.kind == "link-down")
+    f.kind = drivers::FaultKind::kLinkDown;
   const bool needs_node = f.kind == drivers::FaultKind::kSilence || f.kind == drivers::FaultKind::kBabble ||
                           f.kind == drivers::FaultKind::kErrorPassive ||
-                          f.kind == drivers::FaultKind::kBusOff;
+                          f.kind == drivers::FaultKind::kBusOff || f.kind == drivers::FaultKind::kLinkDown;
   if (needs_node && slot < 0) throw std::runtime_error(a.kind + " needs --node");
   if (f.kind == drivers::FaultKind::kBabble && a.id.empty()) throw std::runtime_error("babble needs --id");
   if (f.kind == drivers::FaultKind::kDelay && f.delay_ns <= 0)

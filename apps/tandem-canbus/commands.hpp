@@ -20,6 +20,7 @@ struct InjectArgs {
   std::string mask;  ///< default: exact id when id is given
   double delay_us = 0.0;
   std::int32_t count = drivers::kForever;
+  std::int32_t every = 1;
   int len = 8;
 };
 int cmd_inject(const InjectArgs& a);

@@ -3,7 +3,7 @@
 //   dump BUS            frames in candump log format
 //   stats BUS           load, frame and error counters per node
 //   inject BUS KIND     fault injection (drop, corrupt, delay, silence, babble, error-passive, bus-off,
-//                       clear, recover)
+//                       link-down, clear, recover)
 //   create BUS          create a simulated bus and hold it (for trying the tools)
 #include <CLI/CLI.hpp>
 
@@ -34,15 +34,18 @@ int main(int argc, char** argv) {
   CLI::App* inject = app.add_subcommand("inject", "inject a fault into a simulated bus");
   inject->add_option("BUS", inj.bus, "simulated bus name")->required();
   inject
-      ->add_option("KIND", inj.kind, "drop|corrupt|delay|silence|babble|error-passive|bus-off|clear|recover")
+      ->add_option("KIND", inj.kind,
+                   "drop|corrupt|delay|silence|babble|error-passive|bus-off|link-down|clear|recover")
       ->required()
-      ->check(CLI::IsMember(
-          {"drop", "corrupt", "delay", "silence", "babble", "error-passive", "bus-off", "clear", "recover"}));
+      ->check(CLI::IsMember({"drop", "corrupt", "delay", "silence", "babble", "error-passive", "bus-off",
+                             "link-down", "clear", "recover"}));
   inject->add_option("--node", inj.node, "node name (default: any node)");
   inject->add_option("--id", inj.id, "frame id to match (babble: the id sent), e.g. 0x181");
   inject->add_option("--mask", inj.mask, "id mask (default: exact id)");
   inject->add_option("--delay-us", inj.delay_us, "delay for KIND=delay, microseconds");
   inject->add_option("--count", inj.count, "frames to hit (default: until cleared)");
+  inject->add_option("--every", inj.every, "drop, corrupt: hit one matching frame in N (100: 1 %)")
+      ->check(CLI::Range(1, 1'000'000));
   inject->add_option("--len", inj.len, "babble payload length")->check(CLI::Range(0, 8));
   CLI::App* create = app.add_subcommand("create", "create a simulated bus and hold it until killed");
   create->add_option("BUS", bus, "simulated bus name")->required();

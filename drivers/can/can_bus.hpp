@@ -41,6 +41,9 @@ struct BusHealth {
   std::uint64_t tx_queue_full = 0;   ///< frames refused because the tx queue was full
   std::uint64_t rx_overruns = 0;     ///< frames lost because the rx queue was full
   std::uint64_t bus_off_count = 0;   ///< times the node went bus-off
+  /// The interface is down (SocketCAN: ENETDOWN on a send or a receive;
+  /// clears with the next frame sent): nothing goes out, nothing comes in.
+  bool link_down = false;
 };
 
 class CanBus {

@@ -39,6 +39,8 @@ const char* to_string(FaultKind k) noexcept {
       return "error-passive";
     case FaultKind::kBusOff:
       return "bus-off";
+    case FaultKind::kLinkDown:
+      return "link-down";
   }
   return "?";
 }
@@ -46,7 +48,7 @@ const char* to_string(FaultKind k) noexcept {
 namespace simbus_detail {
 
 constexpr std::uint64_t kMagic = 0x42434d45444e4154ULL;  // "TANDEMCB"
-constexpr std::uint32_t kLayoutVersion = 2;
+constexpr std::uint32_t kLayoutVersion = 3;
 
 using U32 = std::atomic<std::uint32_t>;
 using U64 = std::atomic<std::uint64_t>;
@@ -83,6 +85,7 @@ struct Node {
 struct Fault {
   FaultSpec spec;
   std::uint32_t active;
+  std::uint32_t seen;  ///< matching frames so far (FaultSpec::every)
 };
 
 struct Region {
@@ -167,6 +170,7 @@ bool take_fault(Region& r, FaultKind kind, int slot, const CanFrame& frame, std:
       *delay_ns = f.spec.delay_ns;
       return true;  // delay is consumed when the frame is sent, see start_flight
     }
+    if (f.spec.every > 1 && ++f.seen % static_cast<std::uint32_t>(f.spec.every) != 0) continue;
     if (f.spec.count > 0 && --f.spec.count == 0) f.active = 0;
     return true;
   }
@@ -186,6 +190,13 @@ const Fault* babble_of(const Region& r, int slot) noexcept {
     if (f.active != 0 && f.spec.kind == FaultKind::kBabble && f.spec.node == slot) return &f;
   }
   return nullptr;
+}
+
+bool link_down(const Region& r, int slot) noexcept {
+  for (const Fault& f : r.faults) {
+    if (f.active != 0 && f.spec.kind == FaultKind::kLinkDown && f.spec.node == slot) return true;
+  }
+  return false;
 }
 
 bool silenced(const Region& r, int slot) noexcept {
@@ -617,6 +628,7 @@ int SimBus::inject(const FaultSpec& fault) {
     for (std::size_t i = 0; i < kMaxFaults; ++i) {
       if (r.faults[i].active == 0) {
         r.faults[i].spec = fault;
+        r.faults[i].seen = 0;
         r.faults[i].active = 1;
         result = static_cast<int>(i);
         break;
@@ -706,7 +718,8 @@ CanStatus SimBusPort::send(std::span<const CanFrame> frames, std::size_t& sent) 
   Region& r = *bus_.region_;
   Node& n = r.nodes[slot_];
   sent = 0;
-  if (static_cast<BusState>(n.state.load(std::memory_order_acquire)) == BusState::kBusOff) {
+  if (static_cast<BusState>(n.state.load(std::memory_order_acquire)) == BusState::kBusOff ||
+      simbus_detail::link_down(r, slot_)) {
     return CanStatus::kBusOff;
   }
   const std::int64_t now = simbus_detail::bus_now(r);
@@ -734,6 +747,10 @@ CanStatus SimBusPort::receive(std::span<CanFrame> out, std::size_t& received) no
   received = 0;
   std::uint32_t head = n.rx_head.load(std::memory_order_relaxed);
   const std::uint32_t tail = n.rx_tail.load(std::memory_order_acquire);
+  if (simbus_detail::link_down(r, slot_)) {  // what arrived is lost with the link
+    n.rx_head.store(tail, std::memory_order_release);
+    return CanStatus::kBusOff;
+  }
   while (head != tail && received < out.size()) {
     out[received++] = n.rx[head % SimBus::kRxDepth];
     ++head;
@@ -752,6 +769,7 @@ BusHealth SimBusPort::health() const noexcept {
   h.tx_queue_full = n.tx_queue_full.load(std::memory_order_relaxed);
   h.rx_overruns = n.rx_overruns.load(std::memory_order_relaxed);
   h.bus_off_count = n.bus_off_count.load(std::memory_order_relaxed);
+  h.link_down = simbus_detail::link_down(*bus_.region_, slot_);
   return h;
 }
 

@@ -15,6 +15,10 @@ enum class FaultKind : std::uint8_t {
   kBabble,        ///< the node floods the bus with frames of `id` (len `babble_len`) back to back
   kErrorPassive,  ///< one-shot: the node's TEC is set to 128 (error-passive)
   kBusOff,        ///< one-shot: the node goes bus-off (TEC 256)
+  /// The node's interface is down (ip link set ... down): its sends fail
+  /// (kBusOff, as SocketCAN's ENETDOWN), it receives nothing, and its
+  /// health says link_down; until cleared.
+  kLinkDown,
 };
 
 [[nodiscard]] const char* to_string(FaultKind k) noexcept;
@@ -29,7 +33,10 @@ struct FaultSpec {
   std::uint32_t id_mask = 0;      ///< 0: match every id; 0x7FF/0x1FFFFFFF: exact id
   std::int64_t delay_ns = 0;      ///< kDelay
   std::int32_t count = kForever;  ///< frames to hit before the fault expires
-  std::uint8_t babble_len = 8;    ///< kBabble payload length
+  /// Drop, corrupt: hit one matching frame in every `every` (100: 1 % of
+  /// them, the others pass); 1 = each one.
+  std::int32_t every = 1;
+  std::uint8_t babble_len = 8;  ///< kBabble payload length
 };
 
 }  // namespace tandem::drivers

@@ -198,8 +198,10 @@ CanStatus SocketCanBus::send(std::span<const CanFrame> frames, std::size_t& sent
       last_errno_ = errno;
       const CanStatus s = classify_send_errno(last_errno_);
       if (s == CanStatus::kTxQueueFull) health_.tx_queue_full += frames.size() - sent;
+      if (last_errno_ == ENETDOWN) health_.link_down = true;
       return s;
     }
+    health_.link_down = false;
     sent += static_cast<std::size_t>(rc);
     if (static_cast<std::size_t>(rc) < n) {  // the queue filled part-way
       health_.tx_queue_full += frames.size() - sent;
@@ -226,6 +228,10 @@ CanStatus SocketCanBus::receive(std::span<CanFrame> out, std::size_t& received) 
     if (rc < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) return CanStatus::kOk;
       last_errno_ = errno;
+      if (last_errno_ == ENETDOWN) {
+        health_.link_down = true;
+        return CanStatus::kBusOff;
+      }
       return CanStatus::kIoError;
     }
     // Kernel stamps are CLOCK_REALTIME; the cycle works on CLOCK_MONOTONIC.

@@ -64,4 +64,36 @@ void sdo_write(CanBus& bus, std::uint8_t node_id, std::uint16_t index, std::uint
   if (!r.write_ack) throw IoError(where(node_id, index, subindex) + ": read data in reply to a write");
 }
 
+std::optional<NmtState> heartbeat_state(CanBus& bus, std::uint8_t node_id, const SdoTiming& timing) {
+  const std::int64_t deadline = rt::monotonic_ns() + timing.timeout_ns;
+  for (long polls = 0; rt::monotonic_ns() < deadline && polls < 1'000'000; ++polls) {
+    CanFrame buf[16];
+    std::size_t n = 0;
+    (void)bus.receive(buf, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint8_t id = 0;
+      NmtState st{};
+      if (decode_heartbeat(buf[i], id, st) && id == node_id) return st;
+    }
+    if (timing.idle) timing.idle();
+  }
+  return std::nullopt;
+}
+
+std::string nmt_state_name(NmtState s) {
+  switch (s) {
+    case NmtState::kBootUp:
+      return "boot-up";
+    case NmtState::kStopped:
+      return "stopped";
+    case NmtState::kOperational:
+      return "operational";
+    case NmtState::kPreOperational:
+      return "pre-operational";
+  }
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "0x%02X", static_cast<unsigned>(s));
+  return buf;
+}
+
 }  // namespace tandem::drivers

@@ -180,6 +180,56 @@ TEST_F(SimFaultTest, ForcedErrorPassiveAndBusOffAreVisible) {
   EXPECT_EQ(sent, 0U);
 }
 
+// Issue 16 (1 % corrupted frames): `every` hits one matching frame in N;
+// the others and every retransmission pass, and the sender stays
+// error-active (TEC +8 per error, -1 per frame sent).
+TEST_F(SimFaultTest, EveryHundredthFrameCorruptedIsOnePercentAndRetransmitted) {
+  FaultSpec f;
+  f.kind = FaultKind::kCorrupt;
+  f.node = drive_->slot();
+  f.every = 100;
+  ASSERT_GE(bus_->inject(f), 0);
+  std::size_t got = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const CanFrame fr = make_frame(0x181, 8);
+    std::size_t sent = 0;
+    ASSERT_EQ(drive_->send({&fr, 1}, sent), CanStatus::kOk);
+    got += count_data(step_and_drain(), 0x181);
+  }
+  EXPECT_EQ(got, 1000U) << "every corrupted frame was sent again";
+  const SimNodeStats d = bus_->stats().nodes[static_cast<std::size_t>(drive_->slot())];
+  EXPECT_EQ(ctl_->health().error_frames, 10U) << "1 % of 1000 frames";
+  EXPECT_EQ(d.state, BusState::kErrorActive);
+  EXPECT_LT(d.tec, 8U);
+}
+
+// Issue 16: an interface going down was not reflected in bus health. The
+// simulated node's link goes down as SocketCAN's does (ENETDOWN): sends
+// fail as bus-off, nothing is received, health says link_down; until cleared.
+TEST_F(SimFaultTest, ALinkDownFailsSendsLosesFramesAndShowsInHealth) {
+  const CanFrame fr = make_frame(0x181, 8);
+  std::size_t sent = 0;
+  FaultSpec f;
+  f.kind = FaultKind::kLinkDown;
+  f.node = ctl_->slot();
+  ASSERT_GE(bus_->inject(f), 0);
+  EXPECT_TRUE(ctl_->health().link_down);
+  EXPECT_FALSE(drive_->health().link_down) << "only that node's link";
+  EXPECT_EQ(ctl_->send({&fr, 1}, sent), CanStatus::kBusOff);
+  EXPECT_EQ(sent, 0U);
+  ASSERT_EQ(drive_->send({&fr, 1}, sent), CanStatus::kOk);
+  t_ += 1'000'000;
+  bus_->set_time_ns(t_);
+  CanFrame got[4];
+  std::size_t n = 0;
+  EXPECT_EQ(ctl_->receive(got, n), CanStatus::kBusOff);
+  EXPECT_EQ(n, 0U);
+  bus_->clear_faults();
+  EXPECT_FALSE(ctl_->health().link_down);
+  EXPECT_TRUE(step_and_drain().empty()) << "what arrived while the link was down is lost";
+  EXPECT_EQ(ctl_->send({&fr, 1}, sent), CanStatus::kOk);
+}
+
 class SimFaultAutoRestart : public SimFaultTest {
  protected:
   SimBusConfig config() const override {

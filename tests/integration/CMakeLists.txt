@@ -56,7 +56,8 @@ if(TARGET tandem-rt AND TARGET tandem-sim)
   # case@vehicle: the case with config/vehicles/<vehicle>.toml (default romeo,
   # 9 joints); mercutio carries a 7-joint arm (10 joints, issue 14).
   foreach(case no_sim reach reach_realtime whiteboard desk payload beyond_reach silent_drive rt_killed
-          rt_stalled drive_dropout stuck_drive reach@mercutio whiteboard@mercutio)
+          rt_stalled restart_after_nmt_stop iface_down corrupt_1pct
+          drive_dropout stuck_drive reach@mercutio whiteboard@mercutio)
     add_test(NAME scenario.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
     # 77: every run stopped by the host (scenario_test.py says how), never a failure.

@@ -272,7 +272,7 @@ def stuck_drive():
           f"first drive off at {first} s, all off at {off} s ({(off - first) * 1e3:.0f} ms)")
 
 
-def realtime_pair(tag, rt_extra):
+def realtime_pair(tag, rt_extra, sim_extra=(), idle_exit_s=2.0):
     """tandem-sim on its real-time clock (the reach scene) and tandem-rt
     driving it, as processes (the plant steps on whatever tandem-rt does);
     returns (out_dir, sim, rt) once both run."""
@@ -282,9 +282,9 @@ def realtime_pair(tag, rt_extra):
     ready = os.path.join(out, "sim.ready")
     sim = subprocess.Popen([os.path.join(BUILD, "apps/tandem-sim/tandem-sim"), "--vehicle", VEHICLE_FILE, "--name",
                             name, "--scene", scene_path("reach"), "--clock", "realtime", "--rt-priority", "70",
-                            "--core", "0", "--ready-file", ready, "--idle-exit", "2.0", "--report-json",
-                            os.path.join(out, "sim.json")], cwd=SRC, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                           text=True)
+                            "--core", "0", "--ready-file", ready, "--idle-exit", str(idle_exit_s), "--report-json",
+                            os.path.join(out, "sim.json"), *sim_extra], cwd=SRC, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True)
     t0 = time.time()
     while not os.path.exists(ready) and sim.poll() is None and time.time() - t0 < 30:
         time.sleep(0.05)
@@ -378,6 +378,95 @@ def rt_stalled():
           f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
 
 
+def corrupt_1pct():
+    """Issue 16: 1 % of the frames on every bus destroyed at the CRC check
+    (tandem-canbus inject corrupt --every 100, from 1 s into the reach scene
+    on tandem-sim's real-time clock): CAN's own error handling retransmits
+    each one, the error counters stay error-active, and the task ends as
+    without them: no fault, no stop."""
+    import re
+    import time
+    task_json = tempfile.mktemp(prefix="tandem-corrupt-task-", suffix=".json")
+    out, sim, rt = realtime_pair("corrupt", ["--exit-when-done", "--seconds", "60", "--task-json", task_json])
+    time.sleep(1.0)
+    name = f"{VEHICLE}_corrupt{os.getpid()}"
+    canbus = os.path.join(BUILD, "apps/tandem-canbus/tandem-canbus")
+    buses = sorted(vehicle_toml.load(VEHICLE_FILE)["buses"])
+    injected = [subprocess.run([canbus, "inject", f"{name}_{b}", "corrupt", "--every", "100"], capture_output=True,
+                               text=True).returncode for b in buses]
+    time.sleep(3.0)
+    errors = {}
+    for b in buses:
+        st = subprocess.run([canbus, "stats", f"{name}_{b}"], capture_output=True, text=True).stdout
+        m = re.search(r"error frames (\d+)", st)
+        errors[b] = int(m.group(1)) if m else -1
+        print(st[-800:])
+    rt_out, _ = finish_pair(sim, rt)
+    task = json.load(open(task_json)) if os.path.exists(task_json) else {}
+    check("the corruption was injected on every bus", injected == [0] * len(buses), f"{injected}")
+    check("error frames on every bus (the frames were destroyed and sent again)",
+          all(n > 0 for n in errors.values()), f"{errors}")
+    check("exit 0 and task done: no fault, no stop", rt.returncode == 0 and task.get("done") is True,
+          f"rc {rt.returncode}, done {task.get('done')}")
+    check("position RMS after settling <= 2 mm", task.get("rms_pos_mm", 1e9) <= 2.0, f"{task.get('rms_pos_mm')} mm")
+
+
+def iface_down():
+    """Issue 16: the controller's interface of bus arm_a goes down 3 s into
+    the reach scene on tandem-sim's real-time clock (tandem-canbus inject
+    link-down: sends fail as SocketCAN's ENETDOWN, nothing comes in). It is
+    a bus fault at once (bus health link_down, kFaultBusOff: "bus-off"), not
+    20 ms later as silent drives. Nothing reaches arm_a's drives any more,
+    so no statusword there can confirm the stop: NMT stop after 200 ms
+    (exit 7) and those drives' own SYNC-loss watchdog (0x6007) disables
+    them; the other buses' drives are disabled by the controller."""
+    import time
+    out, sim, rt = realtime_pair("ifdown", ["--seconds", "20"])
+    time.sleep(3.0)
+    alive = rt.poll() is None
+    name = f"{VEHICLE}_ifdown{os.getpid()}"
+    inj = subprocess.run([os.path.join(BUILD, "apps/tandem-canbus/tandem-canbus"), "inject", f"{name}_arm_a",
+                          "link-down", "--node", "controller"], capture_output=True, text=True)
+    print(inj.stdout, inj.stderr)
+    rt_out, _ = finish_pair(sim, rt)
+    r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
+    check("tandem-rt was running when the link went down", alive and inj.returncode == 0,
+          f"inject rc {inj.returncode}")
+    check("exit 7: stopped on a fault", rt.returncode == 7, f"rc {rt.returncode}")
+    check("the fault is the bus (bus-off: its interface is down), not only silent drives", "bus-off" in rt_out, "")
+    check("the stop could not be confirmed on that bus: NMT stop", "safe stop NOT confirmed" in rt_out, "")
+    on, off = r.get("first_enabled_s", -1.0), r.get("all_disabled_s", -1.0)
+    check("every MuJoCo drive disabled within 0.5 s of the link going down", on >= 0 and on + 2.5 <= off <= on + 4.0,
+          f"enabled at {on:.3f} s, all disabled at {off:.3f} s; {r.get('sync_watchdog_node')} watchdog at "
+          f"{r.get('sync_watchdog_s')}")
+    check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+          f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+
+
+def restart_after_nmt_stop():
+    """Issue 16: a safe stop that no statusword confirmed ends with NMT stop
+    to every node (exit 7); a stopped node answers no SDO, so the next
+    tandem-rt cannot configure it (exit 8). Deliberately an operator's
+    action; the message must say that this is the cause and what to do,
+    from the node's own heartbeat. It used to say only "no response"."""
+    import signal
+    out, sim, rt = realtime_pair("restart", ["--seconds", "3"],
+                                 ["--drive-event", "j2@1.0:ignore-disable"], idle_exit_s=30.0)
+    first = rt.communicate(timeout=30)[0]
+    print(first[-1500:])
+    check("the first run ends unconfirmed: exit 7", rt.returncode == 7, f"rc {rt.returncode}")
+    r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", VEHICLE_FILE, "--name",
+                        f"{VEHICLE}_restart{os.getpid()}", "--scene", scene_path("reach"), "--rights", "best_effort",
+                        "--seconds", "1"], cwd=SRC, capture_output=True, text=True, timeout=60)
+    print(r.stderr[-1500:])
+    sim.send_signal(signal.SIGINT)
+    sim.communicate(timeout=30)
+    check("the next start is refused: exit 8 (bus / node not available)", r.returncode == 8, f"rc {r.returncode}")
+    check("it names the node and says it is NMT stopped", "node j1" in r.stderr and "NMT stopped" in r.stderr,
+          r.stderr.strip().splitlines()[-1][:300] if r.stderr.strip() else "")
+    check("it says what to do", "reset the drives" in r.stderr, "")
+
+
 def no_sim():
     # --io can with nothing serving the simulated buses: refused before the
     # RT thread starts, naming the bus and what to do.
@@ -418,7 +507,7 @@ def no_sim():
 
 {"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
  "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive, "rt_killed": rt_killed,
- "rt_stalled": rt_stalled, "drive_dropout": drive_dropout, "stuck_drive": stuck_drive}[CASE]()
+ "rt_stalled": rt_stalled, "restart_after_nmt_stop": restart_after_nmt_stop, "iface_down": iface_down, "corrupt_1pct": corrupt_1pct, "drive_dropout": drive_dropout, "stuck_drive": stuck_drive}[CASE]()
 if failures and last_run_noisy[0]:
     print(f"scenario {CASE}: SKIPPED (exit 77): every run was stopped by the host; "
           f"{len(failures)} check(s) could not be judged: {', '.join(failures)}")
