@@ -18,6 +18,24 @@ std::string where(std::uint8_t node, std::uint16_t index, std::uint8_t sub) {
   return buf;
 }
 
+// Polls `bus` until `take` accepts a frame (true) or timing.timeout_ns has
+// passed (false). Simulated buses in lock-step have no wall-clock relation:
+// the number of polls bounds the wait there as well.
+template <class Take>
+bool poll_frames(CanBus& bus, const SdoTiming& timing, Take&& take) {
+  const std::int64_t deadline = rt::monotonic_ns() + timing.timeout_ns;
+  for (long polls = 0; rt::monotonic_ns() < deadline && polls < 1'000'000; ++polls) {
+    CanFrame buf[16];
+    std::size_t n = 0;
+    (void)bus.receive(buf, n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (take(buf[i])) return true;
+    }
+    if (timing.idle) timing.idle();
+  }
+  return false;
+}
+
 SdoResponse transfer(CanBus& bus, std::uint8_t node, const SdoRequest& rq, const SdoTiming& timing) {
   const CanFrame f = encode_sdo_request(node, rq);
   std::size_t sent = 0;
@@ -25,26 +43,19 @@ SdoResponse transfer(CanBus& bus, std::uint8_t node, const SdoRequest& rq, const
   if (s != CanStatus::kOk || sent != 1) {
     throw IoError(where(node, rq.index, rq.subindex) + ": request not sent: " + to_string(s));
   }
-  // Simulated buses in lock-step have no wall-clock relation: the number of
-  // polls bounds the wait there as well.
-  const std::int64_t deadline = rt::monotonic_ns() + timing.timeout_ns;
-  for (long polls = 0; rt::monotonic_ns() < deadline && polls < 1'000'000; ++polls) {
-    CanFrame buf[16];
-    std::size_t n = 0;
-    (void)bus.receive(buf, n);
-    for (std::size_t i = 0; i < n; ++i) {
-      SdoResponse r;
-      if (decode_sdo_response(buf[i], node, r) && r.index == rq.index && r.subindex == rq.subindex) {
-        if (r.abort) {
-          char code[16];
-          std::snprintf(code, sizeof code, "0x%08X", r.value);
-          throw IoError(where(node, rq.index, rq.subindex) + ": aborted by the node, code " + code);
-        }
-        return r;
-      }
+  SdoResponse got;
+  const bool answered = poll_frames(bus, timing, [&](const CanFrame& in) {
+    SdoResponse r;
+    if (!decode_sdo_response(in, node, r) || r.index != rq.index || r.subindex != rq.subindex) return false;
+    if (r.abort) {
+      char code[16];
+      std::snprintf(code, sizeof code, "0x%08X", r.value);
+      throw IoError(where(node, rq.index, rq.subindex) + ": aborted by the node, code " + code);
     }
-    if (timing.idle) timing.idle();
-  }
+    got = r;
+    return true;
+  });
+  if (answered) return got;
   throw IoError(where(node, rq.index, rq.subindex) + ": no response within " +
                 std::to_string(timing.timeout_ns / 1'000'000) + " ms");
 }
@@ -65,19 +76,15 @@ void sdo_write(CanBus& bus, std::uint8_t node_id, std::uint16_t index, std::uint
 }
 
 std::optional<NmtState> heartbeat_state(CanBus& bus, std::uint8_t node_id, const SdoTiming& timing) {
-  const std::int64_t deadline = rt::monotonic_ns() + timing.timeout_ns;
-  for (long polls = 0; rt::monotonic_ns() < deadline && polls < 1'000'000; ++polls) {
-    CanFrame buf[16];
-    std::size_t n = 0;
-    (void)bus.receive(buf, n);
-    for (std::size_t i = 0; i < n; ++i) {
-      std::uint8_t id = 0;
-      NmtState st{};
-      if (decode_heartbeat(buf[i], id, st) && id == node_id) return st;
-    }
-    if (timing.idle) timing.idle();
-  }
-  return std::nullopt;
+  std::optional<NmtState> state;
+  (void)poll_frames(bus, timing, [&](const CanFrame& f) {
+    std::uint8_t id = 0;
+    NmtState st{};
+    if (!decode_heartbeat(f, id, st) || id != node_id) return false;
+    state = st;
+    return true;
+  });
+  return state;
 }
 
 std::string nmt_state_name(NmtState s) {
