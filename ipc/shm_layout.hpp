@@ -150,8 +150,10 @@ struct TeamResult {
 };
 static_assert(std::is_trivially_copyable_v<TeamResult>);
 
+/// tandem-side maps all of it read-only but the ring's consumer index (its
+/// own page): it cannot write tandem-rt's timing, status or bin widths.
 struct TelemetryRegion {
-  rt::SpscRing<TelemetrySample, kTelemetryCapacity> ring;
+  rt::SpscRing<TelemetrySample, kTelemetryCapacity, rt::kPageSize> ring;
   rt::PhaseStats timing;
   RtStatus status;
   /// tandem-rt's main thread -> tandem-side: the answer to the last team task.
@@ -197,8 +199,9 @@ struct GainsRegion {
   rt::SeqlockMailbox<TeamMessage> team;
 };
 
-// 3: gains_applied; 4: any joint count (n_joints, kMaxJoints arrays); 5: team_result
-inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 5, sizeof(TelemetryRegion)};
+// 3: gains_applied; 4: any joint count (n_joints, kMaxJoints arrays); 5: team_result; 6: the ring's
+// consumer index on its own page
+inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 6, sizeof(TelemetryRegion)};
 // 2: coop_kf removed; 3: stop_request; 4: team
 inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 4, sizeof(GainsRegion)};
 

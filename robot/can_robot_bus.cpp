@@ -149,6 +149,10 @@ void CanRobotBus::start(std::uint32_t cycle_period_us) {
       drivers::sdo_write(bus, id, 0x1006, 0, cycle_period_us, 4, timing);    // communication cycle period
       drivers::sdo_write(bus, id, 0x6007, 0, 1, 2, timing);                  // abort connection: fault
     } catch (const std::exception& e) {
+      const std::string what = e.what();
+      // A node that aborted answered: its abort code is the reason.
+      if (what.find("no response") == std::string::npos)
+        throw IoError("node " + name + " on bus " + ports_[port]->name + ": start-up SDO failed: " + what);
       // Why a node does not answer, from its heartbeat (up to 2.5 periods).
       drivers::SdoTiming listen = timing;
       listen.timeout_ns = std::max<std::int64_t>(250'000'000, std::int64_t{heartbeat_ms} * 2'500'000);
@@ -165,7 +169,7 @@ void CanRobotBus::start(std::uint32_t cycle_period_us) {
       } else {
         why = "; its heartbeat says " + drivers::nmt_state_name(*st);
       }
-      throw IoError("node " + name + " on bus " + ports_[port]->name + ": start-up SDO failed: " + e.what() +
+      throw IoError("node " + name + " on bus " + ports_[port]->name + ": start-up SDO failed: " + what +
                     why);
     }
   };
@@ -192,11 +196,17 @@ bool CanRobotBus::dispatch(std::size_t port, const drivers::CanFrame& f, std::in
   const std::uint8_t to = ports_[port]->route[f.id];
   if (to == kRouteNone) return false;
   if (to == kRouteFt) return ft_->on_frame(f);
-  // The frame's own stamp (bus delivery or kernel receive, CLOCK_MONOTONIC)
-  // where it is on this clock: after a stall the frames that queued are
-  // as old as they are, not as fresh as the drain.
-  const std::int64_t at =
-      feedback_timeout_ns_ > 0 && f.stamp_ns > 0 && f.stamp_ns <= now_ns ? f.stamp_ns : now_ns;
+  // The frame's own stamp (bus delivery or kernel receive), so that after a
+  // stall what queued is as old as it is, not as fresh as the drain; kept
+  // within [the previous read, now]: a stamp on another clock (the fast
+  // simulated wire of a team run), one taken before a step of the wall
+  // clock, or a frame from before the first cycle can look at most one
+  // cycle plus the stall old, never older.
+  std::int64_t at = now_ns;
+  if (feedback_timeout_ns_ > 0) {
+    const std::int64_t floor = prev_read_ns_ > 0 ? prev_read_ns_ : now_ns;
+    at = std::clamp(f.stamp_ns, floor, now_ns);
+  }
   if (to == kRouteBase) return base_->node().on_frame(f, at);
   return arms_[to - kRouteArm0].drive.node().on_frame(f, at);
 }
@@ -267,6 +277,7 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
   feedback_begun_ = false;
   std::uint32_t faults = 0;
   (void)drain(now, faults);
+  prev_read_ns_ = now;
   if (ft_) ft_->end_cycle();
 
   bool ready = true;

@@ -112,6 +112,7 @@ class CanRobotBus final : public Bus {
   std::size_t ft_port_ = 0;
   std::uint32_t timeout_cycles_ = 20;
   std::int64_t feedback_timeout_ns_ = 0;
+  std::int64_t prev_read_ns_ = 0;  ///< `now` of the last read(): the oldest a frame's stamp counts as
   double cos_theta_ = 1.0,
          sin_theta_ = 0.0;  ///< base heading from the last odometry (write() rotates with it)
   CanIoStats stats_;

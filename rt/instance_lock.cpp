@@ -31,7 +31,12 @@ std::string holder_pid(int fd) {
 
 }  // namespace
 
-InstanceLock::InstanceLock(const std::string& name) : path_(lock_dir() + "/tandem-" + name + ".lock") {
+InstanceLock::InstanceLock(const std::string& name)
+    : InstanceLock(name, "vehicle " + name + " is already run",
+                   "one tandem-rt per vehicle name (--name runs another instance)") {}
+
+InstanceLock::InstanceLock(const std::string& name, const std::string& busy, const std::string& rule)
+    : path_(lock_dir() + "/tandem-" + name + ".lock") {
   // 0644: other users may read who holds it; only the owner's uid may lock it for writing.
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
@@ -43,8 +48,7 @@ InstanceLock::InstanceLock(const std::string& name) : path_(lock_dir() + "/tande
     ::close(fd_);
     fd_ = -1;
     if (e == EWOULDBLOCK)
-      throw Error(ErrorKind::kShm, "vehicle " + name + " is already run by pid " + pid + " (lock " + path_ +
-                                       "): one tandem-rt per vehicle name (--name runs another instance)");
+      throw Error(ErrorKind::kShm, busy + " by pid " + pid + " (lock " + path_ + "): " + rule);
     throw Error(ErrorKind::kShm, "instance lock " + path_ + ": flock: " + std::strerror(e));
   }
   const std::string pid = std::to_string(::getpid()) + "\n";

@@ -19,6 +19,10 @@ class InstanceLock {
   /// naming the running owner's pid when another process holds it, or the
   /// file and errno when it cannot be opened.
   explicit InstanceLock(const std::string& name);
+  /// The same lock for another kind of owner: a refusal reads
+  /// "<busy> by pid N (lock PATH): <rule>", e.g. "CAN interface can0 is
+  /// already driven" / "one controller per CAN interface".
+  InstanceLock(const std::string& name, const std::string& busy, const std::string& rule);
   ~InstanceLock();
   InstanceLock(const InstanceLock&) = delete;
   InstanceLock& operator=(const InstanceLock&) = delete;

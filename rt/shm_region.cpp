@@ -8,7 +8,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 
@@ -200,6 +202,20 @@ ShmRegion::~ShmRegion() {
     ::shm_unlink(name_.c_str());
   }
   ::munmap(base_, size_);
+}
+
+void ShmRegion::make_read_only_except(const void* writable, std::size_t bytes) {
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto base = reinterpret_cast<std::uintptr_t>(base_);
+  const auto from = reinterpret_cast<std::uintptr_t>(writable);
+  if (base_ == nullptr || from < base || from + bytes > base + size_ || bytes == 0)
+    throw ShmError(ShmErrorKind::kSystem, str_cat({"shm ", name_, ": writable range outside the region"}));
+  const std::uintptr_t lo = from / page * page;
+  const std::uintptr_t hi = (from + bytes + page - 1) / page * page;
+  if (::mprotect(base_, size_, PROT_READ) != 0 ||
+      ::mprotect(reinterpret_cast<void*>(lo), std::min<std::uintptr_t>(hi, base + size_) - lo,
+                 PROT_READ | PROT_WRITE) != 0)
+    throw ShmError(ShmErrorKind::kSystem, sys_error("mprotect", name_));
 }
 
 void* ShmRegion::payload() noexcept {

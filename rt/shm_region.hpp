@@ -105,6 +105,11 @@ class ShmRegion {
   [[nodiscard]] int stale_pid() const noexcept { return stale_pid_; }
   /// Whether the writer recorded in the header is still running.
   [[nodiscard]] bool writer_alive() noexcept;
+  /// Peer: maps the whole region read-only but the pages of
+  /// [writable, writable + bytes), which must lie in it: a peer that only
+  /// reads a region (most of it) cannot write it, by mistake or otherwise.
+  /// @throws ShmError kSystem (mprotect failed, or the range is outside).
+  void make_read_only_except(const void* writable, std::size_t bytes);
 
  private:
   ShmRegion(std::string name, void* base, std::size_t size, bool owner, int stale_pid) noexcept
@@ -117,9 +122,10 @@ class ShmRegion {
   int stale_pid_ = 0;
 };
 
-/// Header size rounded to a cache line; the payload starts there.
+/// Header size rounded to a page; the payload starts there, page-aligned
+/// (layouts align parts of it to pages: make_read_only_except).
 [[nodiscard]] constexpr std::size_t shm_header_size() noexcept {
-  return (sizeof(ShmHeader) + 63) / 64 * 64;
+  return (sizeof(ShmHeader) + 4095) / 4096 * 4096;
 }
 
 }  // namespace tandem::rt

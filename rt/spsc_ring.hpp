@@ -15,14 +15,21 @@
 namespace tandem::rt {
 
 inline constexpr std::size_t kCacheLine = 64;
+/// The page size the shared-memory layouts are aligned to (x86-64 and the
+/// arm64 Debian kernel): what ShmRegion::make_read_only_except protects by.
+inline constexpr std::size_t kPageSize = 4096;
 
 enum class PushResult { kOk, kFull };
 
-template <typename T, std::size_t Capacity>
+/// `ConsumerAlign` = kPageSize puts the consumer's index alone on its own
+/// page, so a consumer in another process can map everything else of the
+/// ring read-only (ShmRegion::make_read_only_except).
+template <typename T, std::size_t Capacity, std::size_t ConsumerAlign = kCacheLine>
 class SpscRing {
   static_assert(std::is_trivially_copyable_v<T>, "ring items are copied as bytes and may live in shm");
   static_assert(Capacity >= 2 && (Capacity & (Capacity - 1)) == 0, "capacity must be a power of two");
   static_assert(std::atomic<std::uint64_t>::is_always_lock_free);
+  static_assert(ConsumerAlign >= kCacheLine && (ConsumerAlign & (ConsumerAlign - 1)) == 0);
 
  public:
   static constexpr std::size_t kCapacity = Capacity;
@@ -57,16 +64,19 @@ class SpscRing {
   /// Items dropped because the ring was full.
   [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
   /// Items waiting (either side; approximate while running).
+  /// The one word the consumer writes (its index), alone on its
+  /// ConsumerAlign-aligned block.
+  [[nodiscard]] const void* consumer_index() const noexcept { return &tail_; }
   [[nodiscard]] std::size_t size() const noexcept {
     return static_cast<std::size_t>(head_.load(std::memory_order_acquire) -
                                     tail_.load(std::memory_order_acquire));
   }
 
  private:
-  alignas(kCacheLine) std::atomic<std::uint64_t> head_{0};  // written by the producer only
-  std::atomic<std::uint64_t> dropped_{0};                   // written by the producer only
-  alignas(kCacheLine) std::atomic<std::uint64_t> tail_{0};  // written by the consumer only
-  alignas(kCacheLine) T slots_[Capacity];
+  alignas(kCacheLine) std::atomic<std::uint64_t> head_{0};     // written by the producer only
+  std::atomic<std::uint64_t> dropped_{0};                      // written by the producer only
+  alignas(ConsumerAlign) std::atomic<std::uint64_t> tail_{0};  // written by the consumer only
+  alignas(ConsumerAlign) T slots_[Capacity];
 };
 
 }  // namespace tandem::rt

@@ -26,8 +26,9 @@ import vehicle_toml  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# DESIGN.md "Timing budget (1 kHz)", in µs; None = host-dependent (compared
-# with cyclictest instead). The dynamics budget is for 9 joints.
+# The design's per-phase budgets at 1 kHz (restated in docs/performance.md
+# "Timing budget"), in µs; None = host-dependent (compared with cyclictest
+# instead). The dynamics budget is for 9 joints.
 BUDGET_US = {"wakeup": None, "receive": 20.0, "dynamics": 5.0, "control": 5.0, "send": 20.0, "ipc": 2.0,
              "cycle": None}
 
@@ -158,12 +159,39 @@ class Scene:
         self.log.close()
         return rc
 
+    def stop(self):
+        """Stops the run early (Ctrl-C, SIGTERM, a failure): SIGINT to
+        run-scene's process group, whose own cleanup stops tandem-rt (safe
+        stop), tandem-side and tandem-sim; SIGKILL after 20 s."""
+        import signal
+        if self.proc.poll() is not None:
+            return
+        try:
+            os.killpg(self.proc.pid, signal.SIGINT)
+            self.proc.wait(20)
+        except subprocess.TimeoutExpired:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+            self.proc.wait()
+        except OSError:
+            pass
+
+
     def load(self, name):
         p = os.path.join(self.out, name)
         try:
             return json.load(open(p))
         except (OSError, ValueError):
             return {}
+
+
+def sigterm_is_interrupt():
+    """SIGTERM (systemd, a CI timeout) ends a run like Ctrl-C: cleanup runs."""
+    import signal
+
+    def raise_interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, raise_interrupt)
 
 
 def hogs(other_core, run_name, key, vehicle_file, build, bus_names):
@@ -191,9 +219,20 @@ def hogs(other_core, run_name, key, vehicle_file, build, bus_names):
     what.append("a flood of signed gains requests (tandem-gains set in a loop, each one verified and acked)")
     canbus = os.path.join(build, "apps/tandem-canbus/tandem-canbus")
     for b in bus_names:
-        r = subprocess.run([canbus, "inject", f"{run_name}_{b}", "babble", "--node", "plant", "--id", "0x7FF"],
-                           capture_output=True, text=True)
-        what.append(f"babbling node on bus {b} (id 0x7FF, back to back): "
+        # A node of its own (a candump attached to the bus): babbling from a
+        # drive's node would starve that node's own TPDOs in its queue.
+        dump = subprocess.Popen(["taskset", "-c", str(other_core), canbus, "dump", f"{run_name}_{b}"],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        procs.append(dump)
+        node = f"dump-{dump.pid}"
+        r = None
+        for _ in range(50):  # until the dump has attached
+            time.sleep(0.05)
+            r = subprocess.run([canbus, "inject", f"{run_name}_{b}", "babble", "--node", node, "--id", "0x7FF"],
+                               capture_output=True, text=True)
+            if r.returncode == 0:
+                break
+        what.append(f"babbling node on bus {b} (id 0x7FF, back to back, from its own node): "
                     + (r.stdout.strip() or r.stderr.strip()))
     return procs, what
 

@@ -21,7 +21,12 @@ ShmRtLink::ShmRtLink(const std::string& vehicle, const gains::GainValues& file_g
       gains_shm_(rt::ShmRegion::attach(shm::gains_shm_name(vehicle), shm::kGainsLayout)),
       tele_(tele_shm_.as<shm::TelemetryRegion>()),
       gains_(gains_shm_.as<shm::GainsRegion>()),
-      file_gains_(file_gains) {}
+      file_gains_(file_gains) {
+  // Everything of tandem-rt's telemetry but the ring index this side pops
+  // with is read-only here (its timing, status and histogram bin widths
+  // once were writable: a zero width raised SIGFPE in the control thread).
+  tele_shm_.make_read_only_except(tele_->ring.consumer_index(), sizeof(std::uint64_t));
+}
 
 bool ShmRtLink::pop_state(tandem::lcmt_state& out) {
   shm::TelemetrySample x;

@@ -38,6 +38,7 @@ int SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
   // side's telemetry backlog to stop.
   publish_faults(rt_.current_faults(), rt_.current_cycle(), now_us);
   tandem::lcmt_state& s = sample_;
+  const std::int64_t rt_cycle = rt_.current_cycle();
   int taken = 0;
   for (; taken < config_.max_per_step && rt_.pop_state(s); ++taken) {
     last_cycle_ = s.cycle;
@@ -46,7 +47,7 @@ int SideCore::step(std::int64_t now_us, std::int64_t mono_us) {
     for (const double dq : s.dq_rad_s) {
       dq_max = std::fmax(dq_max, std::fabs(dq));
     }
-    moving_ = dq_max > config_.moving_threshold;
+    if (rt_cycle - s.cycle <= config_.fresh_cycles) moving_ = dq_max > config_.moving_threshold;
     while (!pending_.empty() && s.gains_version >= pending_.front().version) {
       PendingAck& p = pending_.front();
       p.ack.cycle_applied = s.cycle;
@@ -165,6 +166,9 @@ void SideCore::send_team_ack(tandem::lcmt_team_ack& ack, std::int64_t now_us) {
     ++counters_.team_rejected;
   }
   ack.stamp_us = now_us;
+  ack.mac_len = 0;
+  ack.mac.clear();
+  if (team_gate_ && team_gate_->config().key) sign_team_ack(ack, *team_gate_->config().key);
   if (lcm_.publish(ch_team_ack_, &ack) != 0) ++counters_.lcm_errors;
 }
 

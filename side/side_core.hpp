@@ -29,6 +29,10 @@ struct SideConfig {
   std::int64_t timing_period_us = 100'000;  ///< _TIMING at 10 Hz
   std::int64_t ack_timeout_us = 200'000;    ///< RT must adopt gains within this, else not_applied
   double moving_threshold = 0.01;           ///< max |dq| (rad/s, m/s) above which the robot moves
+  /// A sample judges "moving" only if it is at most this many cycles older
+  /// than tandem-rt's current cycle: the backlog a restarted tandem-side
+  /// drains is up to 4 s old and says nothing about now.
+  std::int64_t fresh_cycles = 20;
   /// Samples published per step at most. step() runs about every 1 ms, so a
   /// backlog (after a restart the ring holds 4 s) drains at ~3 kHz instead of
   /// one burst of thousands of datagrams that overflows subscribers' socket
@@ -117,7 +121,9 @@ class SideCore {
   std::int64_t last_fault_bits_ = 0;
   std::int64_t prev_sample_faults_ = 0;  ///< fault bits of the sample taken before
   bool last_published_ = true;           ///< the last sample taken was published
-  bool moving_ = false;
+  /// Until a fresh sample says otherwise (a restarted tandem-side knows
+  /// nothing yet): gains allowed only at rest are refused.
+  bool moving_ = true;
   std::int64_t next_timing_mono_us_ = 0;
   float cpu_percent_ = 0.0F;
   std::deque<PendingAck> pending_;

@@ -28,6 +28,32 @@ void sign_team_request(tandem::lcmt_team_task& req, const gains::GainsKey& key) 
   req.mac_len = static_cast<std::int16_t>(req.mac.size());
 }
 
+std::vector<std::uint8_t> canonical_bytes(const tandem::lcmt_team_ack& a) {
+  gains::CanonicalWriter w("tandem-team-ack-v1");
+  w.u64(static_cast<std::uint64_t>(a.stamp_us));
+  w.u64(static_cast<std::uint64_t>(a.seq));
+  w.str(a.vehicle);
+  w.byte(a.accepted ? 1 : 0);
+  w.str(a.reason);
+  w.str(a.detail);
+  w.u64(static_cast<std::uint64_t>(static_cast<std::int64_t>(a.grasp)));
+  w.u64(static_cast<std::uint64_t>(a.cycle_received));
+  return w.bytes();
+}
+
+void sign_team_ack(tandem::lcmt_team_ack& ack, const gains::GainsKey& key) {
+  ack.mac = gains::compute_mac(canonical_bytes(ack), key);
+  ack.mac_len = static_cast<std::int16_t>(ack.mac.size());
+}
+
+bool verify_team_ack(const tandem::lcmt_team_ack& ack, const gains::GainsKey& key) noexcept {
+  try {
+    return !ack.mac.empty() && gains::check_mac(canonical_bytes(ack), ack.mac, key);
+  } catch (...) {  // allocation failure: not authentic
+    return false;
+  }
+}
+
 std::string sent_team_name(const std::string& team) {
   return team + " (sent by tandem-team)";
 }

@@ -14,6 +14,7 @@
 
 #include "gains/auth.hpp"
 #include "ipc/shm_layout.hpp"
+#include "tandem/lcmt_team_ack.hpp"
 #include "tandem/lcmt_team_task.hpp"
 #include "team/team_file.hpp"
 
@@ -27,6 +28,13 @@ inline constexpr std::size_t kMaxTeamToml = shm::kTeamTomlCapacity;  ///< bytes 
 [[nodiscard]] std::vector<std::uint8_t> canonical_bytes(const tandem::lcmt_team_task& req);
 /// Sets req.mac to crypto_auth(canonical_bytes(req), key).
 void sign_team_request(tandem::lcmt_team_task& req, const gains::GainsKey& key);
+
+/// Deterministic bytes an ack's MAC covers: every field but the MAC.
+[[nodiscard]] std::vector<std::uint8_t> canonical_bytes(const tandem::lcmt_team_ack& ack);
+/// Signs a team ack with the vehicle's key (tandem-side).
+void sign_team_ack(tandem::lcmt_team_ack& ack, const gains::GainsKey& key);
+/// True if the ack carries a MAC of `key` over its fields (tandem-team).
+[[nodiscard]] bool verify_team_ack(const tandem::lcmt_team_ack& ack, const gains::GainsKey& key) noexcept;
 
 struct TeamGateConfig {
   std::string vehicle;  ///< the name this vehicle runs under (the addressee)

@@ -57,8 +57,9 @@ const std::vector<schema::FieldSpec> kRt{
      .def = std::int64_t{20},
      .min = 2,
      .max = 1000,
-     .description =
-         "a drive whose feedback is missing this long (consecutive cycles) fires the watchdog: safe stop"},
+     .description = "a drive whose feedback is missing this long (consecutive cycles), or whose newest "
+                    "feedback frame is "
+                    "this old by its stamp (at least two periods), fires the watchdog: safe stop"},
     {.key = "rights",
      .type = Type::kEnum,
      .def = std::string_view("enforce"),

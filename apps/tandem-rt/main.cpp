@@ -5,13 +5,17 @@
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "apps/tandem-rt/exit_codes.hpp"
 #include "apps/tandem-rt/summary.hpp"
@@ -177,6 +181,7 @@ int run(const Options& opt) {
   // Everything the loop touches exists before the thread starts. First the
   // per-vehicle lock: one owner of the vehicle's regions and buses.
   std::optional<rt::InstanceLock> instance;
+  std::vector<std::unique_ptr<rt::InstanceLock>> bus_locks;  ///< one per CAN interface, held to the end
   std::optional<rt::ShmRegion> tele_shm;
   std::optional<rt::ShmRegion> gains_shm;
   try {
@@ -199,6 +204,14 @@ int run(const Options& opt) {
   gains->mailbox.write(shm::GainsMessage{0, vehicle.gains});  // version 1 = the vehicle file's gains
   tele_shm->publish();
   gains_shm->publish();
+  // tandem-rt only reads the gains region from now on (tandem-side writes
+  // it): its payload read-only here, the header (ready, heartbeat) not.
+  try {
+    gains_shm->make_read_only_except(&gains_shm->header(), sizeof(rt::ShmHeader));
+  } catch (const Error& e) {
+    std::cerr << "tandem-rt: " << e.what() << "\n";
+    return rt_exit::exit_code(e);
+  }
 
   // --io null: the executive alone (no drives, zero torque). --io can: the
   // vehicle's buses (SocketCAN or tandem-sim's simulated buses) and the
@@ -220,9 +233,22 @@ int run(const Options& opt) {
       if (!team && !scene) wbc->await_team();  // holds until tandem-team's task
       if (team && opt.team_start_s) wbc->set_team_start_s(*opt.team_start_s);
       controller = std::move(w);
+      // One controller per CAN interface, for the life of the process: two
+      // vehicle names (or --name) must not drive one bus.
+      for (const auto& b : layout.buses) {
+        std::string id = b.interface;
+        for (char& ch : id)
+          if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_') ch = '_';
+        bus_locks.push_back(std::make_unique<rt::InstanceLock>(
+            "bus-" + id, "CAN interface " + b.interface + " (bus " + b.name + ") is already driven",
+            "one controller per CAN interface"));
+      }
       auto c = std::make_unique<robot::CanRobotBus>(layout, vehicle.rt.feedback_timeout_cycles());
       if (opt.clock != "plant")
-        c->set_feedback_timeout_ns(std::int64_t{vehicle.rt.feedback_timeout_ms} * 1'000'000);
+        // At least two periods: a slow loop (the schema allows 100 ms) must
+        // not be silent every cycle by the clock alone.
+        c->set_feedback_timeout_ns(
+            std::max(std::int64_t{vehicle.rt.feedback_timeout_ms} * 1'000'000, 2 * vehicle.rt.period_ns));
       can = c.get();
       bus = std::move(c);
     }

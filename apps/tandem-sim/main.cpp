@@ -274,19 +274,7 @@ int main(int argc, char** argv) {
                        {"base_travel_m", r.base_travel_m},
                        {"max_joint_speed_rad_s", r.max_joint_speed}};
       tandem::apps::put_loop_gaps(r.gaps, j);
-      j["buses"] = nlohmann::json::array();
-      for (const tandem::sim::BusTiming& b : r.buses) {
-        const auto us = [](const tandem::rt::Percentiles& p) {
-          return nlohmann::json{{"count", p.count},         {"p50_us", p.p50_ns / 1e3},
-                                {"p99_us", p.p99_ns / 1e3}, {"p999_us", p.p999_ns / 1e3},
-                                {"max_us", p.max_ns / 1e3}, {"mean_us", p.mean_ns / 1e3}};
-        };
-        j["buses"].push_back({{"bus", b.bus},
-                              {"command_window", us(b.command_window)},
-                              {"sync_interval", us(b.sync_interval)},
-                              {"syncs", b.syncs},
-                              {"answers", b.answers}});
-      }
+      tandem::apps::put_bus_timing(r.buses, j);
       j["truth"] = {{"samples", t.samples}};
       tandem::scene::put_task_errors(t, j["truth"]);
       std::ofstream(report_json) << j.dump(2) << "\n";

@@ -21,13 +21,15 @@ namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 nlohmann::json member_json(const sim::SimReport& r) {
-  return {{"steps", r.steps},
-          {"syncs", r.syncs},
-          {"first_enabled_s", r.first_enabled_s},
-          {"silenced_at_s", r.silenced_at_s},
-          {"safe_stop_seen_s", r.safe_stop_seen_s},
-          {"base_travel_m", r.base_travel_m},
-          {"max_joint_speed_rad_s", r.max_joint_speed}};
+  nlohmann::json j{{"steps", r.steps},
+                   {"syncs", r.syncs},
+                   {"first_enabled_s", r.first_enabled_s},
+                   {"silenced_at_s", r.silenced_at_s},
+                   {"safe_stop_seen_s", r.safe_stop_seen_s},
+                   {"base_travel_m", r.base_travel_m},
+                   {"max_joint_speed_rad_s", r.max_joint_speed}};
+  put_bus_timing(r.buses, j);
+  return j;
 }
 
 nlohmann::json report_json(const sim::TeamReport& r, const std::vector<std::string>& names,
@@ -102,6 +104,22 @@ void print_truth(const sim::TeamReport& r, const std::vector<std::string>& names
 }
 
 }  // namespace
+
+void put_bus_timing(const std::vector<sim::BusTiming>& buses, nlohmann::json& j) {
+  const auto us = [](const rt::Percentiles& p) {
+    return nlohmann::json{{"count", p.count},         {"p50_us", p.p50_ns / 1e3},
+                          {"p99_us", p.p99_ns / 1e3}, {"p999_us", p.p999_ns / 1e3},
+                          {"max_us", p.max_ns / 1e3}, {"mean_us", p.mean_ns / 1e3}};
+  };
+  j["buses"] = nlohmann::json::array();
+  for (const sim::BusTiming& b : buses) {
+    j["buses"].push_back({{"bus", b.bus},
+                          {"command_window", us(b.command_window)},
+                          {"sync_interval", us(b.sync_interval)},
+                          {"syncs", b.syncs},
+                          {"answers", b.answers}});
+  }
+}
 
 void put_loop_gaps(const sim::LoopGaps& g, nlohmann::json& j) {
   j["max_loop_gap_ms"] = g.max_loop_gap_ms;

@@ -30,6 +30,8 @@ struct TeamRunOptions {
 
 /// The plant loop's gaps into a report (one vehicle's or a team's).
 void put_loop_gaps(const sim::LoopGaps& g, nlohmann::json& j);
+/// j["buses"]: each bus's timing on its clock and its SYNCs and answers.
+void put_bus_timing(const std::vector<sim::BusTiming>& buses, nlohmann::json& j);
 
 /// Runs until SIGINT/SIGTERM or idle; returns the exit code (0 ok, 2 usage, 3 configuration).
 int run_team(const TeamRunOptions& options, const volatile bool& stop);

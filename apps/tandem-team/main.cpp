@@ -54,6 +54,7 @@ struct Member {
   double skew_s = 0.0;                ///< its stamp_us − this machine's CLOCK_REALTIME on arrival
   std::optional<tandem::lcmt_team_ack> ack;
   std::int64_t seq = 0;
+  int forged = 0;  ///< acks for this request that did not verify with its key
 };
 
 struct Inbox {
@@ -67,7 +68,15 @@ struct Inbox {
   }
   void ack(const lcm::ReceiveBuffer*, const std::string& ch, const tandem::lcmt_team_ack* a) {
     for (Member& m : *members)
-      if (ch == side::channel(m.instance, "TEAM_ACK") && a->seq == m.seq) m.ack = *a;
+      if (ch == side::channel(m.instance, "TEAM_ACK") && a->seq == m.seq) {
+        // Signed by the vehicle's tandem-side: anyone on the group could
+        // answer "accepted" for it.
+        if (side::verify_team_ack(*a, m.key)) {
+          m.ack = *a;
+        } else {
+          ++m.forged;
+        }
+      }
   }
 };
 
@@ -95,6 +104,7 @@ void send(lcm::LCM& lcm, std::vector<Member>& members, const team::TeamFile& tea
     side::sign_team_request(r, m.key);
     m.seq = r.seq;
     m.ack.reset();
+    m.forged = 0;
     lcm.publish(side::channel(m.instance, "TEAM"), &r);
   }
 }
@@ -187,6 +197,9 @@ int main(int argc, char** argv) {
                 stop ? "" : (", common start at " + std::to_string(start) + " s on the team clock").c_str());
     bool refused = false;
     for (const Member& m : members) {
+      if (m.forged > 0)
+        std::printf("  %-16s ignored %d ack(s) that did not verify with its key (forged, or another key)\n",
+                    m.instance.c_str(), m.forged);
       if (!m.ack) {
         std::printf("  %-16s no answer within %d ms\n", m.instance.c_str(), timeout_ms);
         continue;

@@ -205,7 +205,10 @@ bool SimVehicle::consume_to_sync(std::size_t bi) {
       b.cycle_first_ns = -1;
       break;
     }
-    if (b.cycle_first_ns < 0) b.cycle_first_ns = f.stamp_ns;
+    // The cycle's command frames (RPDOs, COB-IDs 0x200-0x57F) from the first
+    // SYNC on: not start-up SDO/NMT, and not a babbling node's frames.
+    if (b.cycle_first_ns < 0 && b.last_sync_ns >= 0 && f.id >= 0x200 && f.id < 0x580 && !f.extended)
+      b.cycle_first_ns = f.stamp_ns;
     for (auto& d : drives_) {
       if (d->bus != bi) continue;
       CanFrame reply[4];
@@ -553,7 +556,7 @@ bool SimVehicle::take_syncs() {
 
 void SimVehicle::answer() {
   ++report_.syncs;
-  answer_syncs();
+  answer_syncs(true);  // the buses whose SYNC take_syncs() consumed, as serve() on this clock
 }
 
 void SimVehicle::stepped_and_answer() {

@@ -86,10 +86,10 @@ void serve_until(const volatile bool& stop, double idle_timeout_s, LoopGaps& gap
 /// torque frames and then the SYNC on which the drives apply them.
 struct BusTiming {
   std::string bus;
-  /// First frame of a cycle to the end of its SYNC: how long the bus took to
-  /// carry the cycle's commands (bit times, arbitration, the controller's
-  /// send phase). The torques must be on the wire before the SYNC; this is
-  /// the part of the period the bus used for it.
+  /// First command frame (RPDO) of a cycle to the end of its SYNC: how long
+  /// the bus took to carry the cycle's commands (bit times, arbitration
+  /// against other traffic, the controller's send phase). The torques must be on the wire before the SYNC;
+  /// this is the part of the period the bus used for it.
   rt::Percentiles command_window;
   /// SYNC to SYNC: the drives' own period (the controller's jitter as the
   /// drives see it).
@@ -180,7 +180,8 @@ class SimVehicle {
   [[nodiscard]] bool take_syncs();
   /// After a world step on the world's own clock: the report only.
   void stepped_only() { stepped(); }
-  /// The SYNC answers of the current state (a SYNC taken by take_syncs()).
+  /// The SYNC answers of the current state on each bus whose SYNC
+  /// take_syncs() consumed.
   void answer();
   /// Hands the queued frames to the buses (fast_wire: and delivers them).
   void flush();

@@ -300,7 +300,7 @@ TEST_F(DriveOverSimBus, FeedbackAndHeartbeatTimesAreTheFramesNotTheDrains) {
   old.stamp_ns = sent_ns - 10'000'000;
   (void)drive.node().on_frame(old, old.stamp_ns);
   EXPECT_TRUE(drive.node().heartbeat_expired(sent_ns + 60'000'000));
-  EXPECT_FALSE(drive.node().heartbeat_expired(sent_ns + 40'000'000));
+  EXPECT_FALSE(drive.node().heartbeat_expired(sent_ns + 45'000'000)) << "the older frame did not age it";
 }
 
 TEST_F(DriveOverSimBus, SdoReadWriteAndAbort) {

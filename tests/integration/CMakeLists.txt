@@ -57,6 +57,8 @@ if(TARGET tandem-rt AND TARGET tandem-sim)
   # 9 joints); mercutio carries a 7-joint arm (10 joints, issue 14).
   foreach(case no_sim reach reach_realtime whiteboard desk payload beyond_reach silent_drive rt_killed
           rt_stalled restart_after_nmt_stop iface_down corrupt_1pct
+          late_feedback busoff_recovers rt_crashed ft_saturated
+          second_controller_on_a_bus
           drive_dropout stuck_drive reach@mercutio whiteboard@mercutio)
     add_test(NAME scenario.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})

@@ -121,6 +121,16 @@ bool contains(const std::string& s, const std::string& what) {
   return s.find(what) != std::string::npos;
 }
 
+/// True if a tandem-rt's telemetry region of `vehicle` can be attached now.
+bool attach_telemetry_once(const std::string& vehicle) {
+  try {
+    (void)rt::ShmRegion::attach(shm::telemetry_shm_name(vehicle), shm::kTelemetryLayout);
+    return true;
+  } catch (const rt::ShmError&) {
+    return false;
+  }
+}
+
 /// Attaches to a running tandem-rt's telemetry (retrying while it starts).
 std::optional<rt::ShmRegion> attach_telemetry(const std::string& vehicle) {
   for (int i = 0; i < 200; ++i) {
@@ -268,6 +278,24 @@ TEST(TandemRt, ASecondInstanceIsRefusedWithTheFirstsRegionsRemoved) {
   (void)first.wait();
   const Result again = run({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "0.3"});
   EXPECT_EQ(again.code, ex::kOk) << again.err;
+}
+
+// Issue 16 (the shm removed): unlinking a running controller's regions
+// changes nothing for it: it keeps its mappings, runs to its end through the
+// safe stop and exits 0; only a new tandem-side cannot attach until it
+// restarts (docs/safety.md).
+TEST(TandemRt, RemovingTheRegionsOfARunningControllerChangesNothingForIt) {
+  const TestVehicle v("rm_running");
+  Proc first({"--vehicle", v.path, "--rights", "best_effort", "--seconds", "1.5"}, false);
+  ASSERT_TRUE(attach_telemetry(v.name).has_value());
+  for (const char* r : {"telemetry", "gains"}) {
+    const std::string shm = "/dev/shm/tandem-" + v.name + "-" + r;
+    ASSERT_EQ(::unlink(shm.c_str()), 0) << shm;
+  }
+  const Result r = first.wait();
+  EXPECT_EQ(r.code, ex::kOk) << r.err;
+  EXPECT_TRUE(contains(r.out + r.err, "safe state reached")) << r.out << r.err;
+  EXPECT_FALSE(attach_telemetry_once(v.name)) << "nothing left to attach to";
 }
 
 TEST(TandemRt, StaleRegionOfADeadInstanceIsReplaced) {

@@ -289,9 +289,36 @@ def realtime_pair(tag, rt_extra, sim_extra=(), idle_exit_s=2.0):
     while not os.path.exists(ready) and sim.poll() is None and time.time() - t0 < 30:
         time.sleep(0.05)
     rt_cmd = [os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", VEHICLE_FILE, "--name", name, "--scene",
-              scene_path("reach"), "--rights", "best_effort", *rt_extra]
+              scene_path("reach"), "--rights", "best_effort", "--timing-json", os.path.join(out, "rt-timing.json"),
+              *rt_extra]
     rt = subprocess.Popen(rt_cmd, cwd=SRC, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    return out, sim, rt
+    return out, sim, rt, t0
+
+
+def host_limit():
+    """The host's overrun policy as tandem-rt options (docs/rt.md)."""
+    limit = host_noise.host_policy(BUILD, "overrun-limit", "1000", "scenario_test")
+    return [] if limit == "strict" else ["--overrun-limit", limit]
+
+
+def retried_on_host(attempt_fn):
+    """Runs attempt_fn(tag) (it makes its checks and returns why the host
+    stopped the run, or None) up to MAX_TRIES times while a run with failed
+    checks was the host's doing; such a run's failures are dropped. The last
+    verdict sets last_run_noisy (exit 77 when it failed that way)."""
+    for attempt in range(1, MAX_TRIES + 1):
+        before = len(failures)
+        why = attempt_fn(str(attempt))
+        last_run_noisy[0] = why is not None and len(failures) > before
+        if not last_run_noisy[0]:
+            return
+        print(f"host too noisy: {why} (run {attempt} of {MAX_TRIES})")
+        if attempt < MAX_TRIES:
+            del failures[before:]
+
+
+def load_sim(out):
+    return host_noise.run_figures(out)
 
 
 def finish_pair(sim, rt):
@@ -303,13 +330,17 @@ def finish_pair(sim, rt):
             outs.append(p.communicate(timeout=30)[0])
         except subprocess.TimeoutExpired:
             p.send_signal(signal.SIGINT)
-            outs.append(p.communicate(timeout=10)[0])
+            try:
+                outs.append(p.communicate(timeout=10)[0])
+            except subprocess.TimeoutExpired:
+                p.kill()
+                outs.append(p.communicate()[0])
     print(outs[0][-3000:])
     print(outs[1][-2000:])
     return outs
 
 
-def rt_killed():
+def rt_killed(sig=None):
     """Issue 16: tandem-rt SIGKILLed 3 s into the reach scene on tandem-sim's
     real-time clock (the plant steps on without it). Every drive's own
     SYNC-loss watchdog (sync_timeout_ms, 200 ms) takes its abort-connection
@@ -318,13 +349,14 @@ def rt_killed():
     drives stayed enabled on their last torques; q2 fell 1.3 rad."""
     import signal
     import time
-    limit = host_noise.host_policy(BUILD, "overrun-limit", "1000", "scenario_test")
-    out, sim, rt = realtime_pair("killed", [] if limit == "strict" else ["--overrun-limit", limit])
+    sig = sig or signal.SIGKILL
+    out, sim, rt, _ = realtime_pair("killed" if sig == signal.SIGKILL else "crashed", host_limit())
     time.sleep(3.0)
     alive = rt.poll() is None
-    rt.send_signal(signal.SIGKILL)
+    rt.send_signal(sig)  # SIGSEGV: a crash, which nothing in tandem-rt catches
     finish_pair(sim, rt)
     check("tandem-rt was running when killed", alive, "after 3 s")
+    check(f"it died of the signal ({signal.Signals(sig).name})", rt.returncode == -sig, f"rc {rt.returncode}")
     r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
     last = r.get("last_sync_s", -1.0)
     check("every drive was enabled", r.get("first_enabled_s", -1.0) >= 0, f"at {r.get('first_enabled_s')} s")
@@ -345,37 +377,48 @@ def rt_killed():
 
 
 def rt_stalled():
-    """Issue 16: tandem-rt held (SIGSTOP) for 150 ms, 3 s into the reach
-    scene on tandem-sim's real-time clock, then let go. The stall is longer
-    than the feedback timeout (rt.feedback_timeout_ms) and shorter than the
+    """Issue 16: tandem-rt held (SIGSTOP) for 100 ms, 3 s into the reach
+    scene on tandem-sim's real-time clock, then let go. The hold is twice
+    the feedback timeout (rt.feedback_timeout_ms, 50 ms) and half the
     drives' own SYNC watchdog (200 ms), so it is tandem-rt that must stop
     the robot: its feedback watchdog ages the feedback by the frames' own
-    stamps, and what queued during the stall is 150 ms old. Before, one
+    stamps, and what queued during the hold is 100 ms old. Before, one
     stall was one overrun and the run went on."""
     import signal
     import time
-    # Overruns never stop this run (limit 100000): what stops it must be the watchdog.
-    out, sim, rt = realtime_pair("stalled", ["--overrun-limit", "100000", "--seconds", "20"])
-    time.sleep(3.0)
-    alive = rt.poll() is None
-    rt.send_signal(signal.SIGSTOP)
-    time.sleep(0.15)
-    rt.send_signal(signal.SIGCONT)
-    rt_out, _ = finish_pair(sim, rt)
-    r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
-    check("tandem-rt was running when held", alive, "after 3 s")
-    check("exit 7: stopped on a fault", rt.returncode == 7, f"rc {rt.returncode}")
-    check("the fault is drive-silent (the feedback watchdog)", "drive-silent" in rt_out, "")
-    check("the safe stop was confirmed by every drive", "safe state reached" in rt_out, "")
-    check("the drives' own SYNC watchdog did not have to fire", r.get("sync_watchdog_s", 0.0) < 0,
-          f"{r.get('sync_watchdog_node')} at {r.get('sync_watchdog_s')}")
-    # The hold began ~3 s after the drives came up; before the fix they were
-    # disabled only when the run ended (20 s).
-    on, off = r.get("first_enabled_s", -1.0), r.get("all_disabled_s", -1.0)
-    check("every drive disabled right after the hold (MuJoCo's drives)", on >= 0 and on + 2.5 <= off <= on + 5.0,
-          f"enabled at {on:.3f} s, all disabled at {off:.3f} s")
-    check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
-          f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+
+    def attempt(tag):
+        # Overruns never stop this run (limit 100000): what stops it must be the watchdog.
+        out, sim, rt, t0 = realtime_pair(f"stalled{tag}", ["--overrun-limit", "100000", "--seconds", "20"])
+        time.sleep(3.0)
+        alive = rt.poll() is None
+        t_hold = time.time() - t0
+        rt.send_signal(signal.SIGSTOP)
+        time.sleep(0.1)
+        rt.send_signal(signal.SIGCONT)
+        t_go = time.time() - t0
+        rt_out, _ = finish_pair(sim, rt)
+        r = load_sim(out)
+        if not alive:  # stopped before the hold: by the host, never by this test
+            check("tandem-rt was running when held", False, f"it had ended with {rt.returncode}")
+            # The host's doing if host_noise says so; otherwise a failure.
+            return host_noise.stopped_by_host(rt.returncode, r, rt_out, VEHICLE_FILE)
+        check("exit 7: stopped on a fault", rt.returncode == 7, f"rc {rt.returncode}")
+        check("the fault is drive-silent (the feedback watchdog)", "drive-silent" in rt_out, "")
+        check("the safe stop was confirmed by every drive", "safe state reached" in rt_out, "")
+        check("the drives' own SYNC watchdog did not have to fire", r.get("sync_watchdog_s", 0.0) < 0,
+              f"{r.get('sync_watchdog_node')} at {r.get('sync_watchdog_s')}")
+        # Plant time never runs ahead of the wall time since tandem-sim started:
+        # disabled after the hold began, and within 0.5 s of its end. Before
+        # the fix they were disabled only when the run ended (20 s).
+        off = r.get("all_disabled_s", -1.0)
+        check("every drive disabled right after the hold (MuJoCo's drives)", t_hold - 1.0 <= off <= t_go + 0.5,
+              f"hold {t_hold:.3f}..{t_go:.3f} s after tandem-sim started, all disabled at {off:.3f} s of plant time")
+        check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+              f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+        return None
+
+    retried_on_host(attempt)
 
 
 def corrupt_1pct():
@@ -386,29 +429,158 @@ def corrupt_1pct():
     without them: no fault, no stop."""
     import re
     import time
-    task_json = tempfile.mktemp(prefix="tandem-corrupt-task-", suffix=".json")
-    out, sim, rt = realtime_pair("corrupt", ["--exit-when-done", "--seconds", "60", "--task-json", task_json])
-    time.sleep(1.0)
-    name = f"{VEHICLE}_corrupt{os.getpid()}"
-    canbus = os.path.join(BUILD, "apps/tandem-canbus/tandem-canbus")
-    buses = sorted(vehicle_toml.load(VEHICLE_FILE)["buses"])
-    injected = [subprocess.run([canbus, "inject", f"{name}_{b}", "corrupt", "--every", "100"], capture_output=True,
-                               text=True).returncode for b in buses]
-    time.sleep(3.0)
-    errors = {}
-    for b in buses:
-        st = subprocess.run([canbus, "stats", f"{name}_{b}"], capture_output=True, text=True).stdout
-        m = re.search(r"error frames (\d+)", st)
-        errors[b] = int(m.group(1)) if m else -1
-        print(st[-800:])
-    rt_out, _ = finish_pair(sim, rt)
-    task = json.load(open(task_json)) if os.path.exists(task_json) else {}
-    check("the corruption was injected on every bus", injected == [0] * len(buses), f"{injected}")
-    check("error frames on every bus (the frames were destroyed and sent again)",
-          all(n > 0 for n in errors.values()), f"{errors}")
-    check("exit 0 and task done: no fault, no stop", rt.returncode == 0 and task.get("done") is True,
-          f"rc {rt.returncode}, done {task.get('done')}")
-    check("position RMS after settling <= 2 mm", task.get("rms_pos_mm", 1e9) <= 2.0, f"{task.get('rms_pos_mm')} mm")
+
+    def attempt(tag):
+        out, sim, rt, _ = realtime_pair(f"corrupt{tag}", ["--exit-when-done", "--seconds", "60", "--task-json",
+                                                          os.path.join("/tmp", f"corrupt-{os.getpid()}-{tag}.json"),
+                                                          *host_limit()])
+        task_json = os.path.join("/tmp", f"corrupt-{os.getpid()}-{tag}.json")
+        time.sleep(1.0)
+        name = f"{VEHICLE}_corrupt{tag}{os.getpid()}"
+        canbus = os.path.join(BUILD, "apps/tandem-canbus/tandem-canbus")
+        buses = sorted(vehicle_toml.load(VEHICLE_FILE)["buses"])
+        injected = [subprocess.run([canbus, "inject", f"{name}_{b}", "corrupt", "--every", "100"],
+                                   capture_output=True, text=True).returncode for b in buses]
+        time.sleep(3.0)
+        errors = {}
+        for b in buses:
+            st = subprocess.run([canbus, "stats", f"{name}_{b}"], capture_output=True, text=True).stdout
+            m = re.search(r"error frames (\d+)", st)
+            errors[b] = int(m.group(1)) if m else -1
+            print(st[-800:])
+        rt_out, _ = finish_pair(sim, rt)
+        task = json.load(open(task_json)) if os.path.exists(task_json) else {}
+        check("the corruption was injected on every bus", injected == [0] * len(buses), f"{injected}")
+        check("error frames on every bus (the frames were destroyed and sent again)",
+              all(n > 0 for n in errors.values()), f"{errors}")
+        check("exit 0 and task done: no fault, no stop", rt.returncode == 0 and task.get("done") is True,
+              f"rc {rt.returncode}, done {task.get('done')}")
+        check("position RMS after settling <= 2 mm", task.get("rms_pos_mm", 1e9) <= 2.0, f"{task.get('rms_pos_mm')} mm")
+        return host_noise.stopped_by_host(rt.returncode, load_sim(out), rt_out, VEHICLE_FILE)
+
+    retried_on_host(attempt)
+
+
+def ft_saturated():
+    """Issue 16: a wrist F/T sensor that saturates (a romeo whose wrist_ft
+    saturates at 5 N or 5 N m: the tool's own weight at the sensor already
+    exceeds it). A saturated sample is a fault at once (CanRobotBus::read:
+    kFaultFtSensor), before any force task (the stale-sample fault counts
+    only during one): exit 7, ft-sensor, every MuJoCo drive disabled, the
+    brakes hold. The same scene with the vehicle's own range is
+    scenario.whiteboard (no fault)."""
+    romeo = vehicle_toml.load(VEHICLE_FILE)
+    ft = romeo["nodes"]["wrist_ft"]
+    with tempfile.TemporaryDirectory() as tmp:
+        variant = os.path.join(tmp, "ft_saturates.toml")
+        nodes = {**romeo["nodes"], "wrist_ft": {**ft, "saturation_counts": int(5.0 * ft["counts_per_N"])}}
+        vehicle_toml.write(variant, {**romeo, "nodes": nodes})
+        rc, task, sim, text = run_on_host(scene_path("whiteboard"), "ftsat", ["--vehicle", variant])
+    check("exit 7: stopped on a fault", rc == 7, run_detail(rc, task, sim))
+    check("the fault is the F/T sensor", "ft-sensor" in text, "")
+    check("before any contact (so not the force task's stale-sample fault)", sim.get("max_contact_N", 1.0) == 0.0,
+          f"max contact {sim.get('max_contact_N')} N")
+    check("every MuJoCo drive disabled", sim.get("all_disabled_s", -1.0) >= 0, f"at {sim.get('all_disabled_s')} s")
+    check("the brakes hold: no joint moves more than 0.05 after", sim.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+          f"{sim.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+
+
+def second_controller_on_a_bus():
+    """Issue 16: one controller per CAN interface. A second tandem-rt under
+    another vehicle name whose file names the same interfaces (a copied
+    vehicle file, or --name on one of them) is refused before it opens a
+    bus: exit 5, naming the interface and the pid driving it; the first
+    runs on."""
+    import time
+
+    def attempt(tag):
+        out, sim, rt, _ = realtime_pair(f"twice{tag}", ["--seconds", "5", *host_limit()])
+        running = f"{VEHICLE}_twice{tag}{os.getpid()}"
+        time.sleep(1.5)
+        romeo = vehicle_toml.load(VEHICLE_FILE)
+        with tempfile.TemporaryDirectory() as tmp:
+            intruder = os.path.join(tmp, "intruder.toml")
+            buses = {b: {**c, "interface": f"sim:{running}_{b}"} for b, c in romeo["buses"].items()}
+            vehicle_toml.write(intruder, {**romeo, "name": f"intruder{os.getpid()}", "buses": buses})
+            r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", intruder,
+                                "--rights", "best_effort", "--seconds", "1"], cwd=SRC, capture_output=True,
+                               text=True, timeout=60)
+        print(r.stderr[-1500:])
+        rt_out, _ = finish_pair(sim, rt)
+        check("the second controller is refused: exit 5", r.returncode == 5, f"rc {r.returncode}")
+        check("it names the interface and the pid driving it",
+              f"CAN interface sim:{running}_arm_a (bus arm_a) is already driven by pid {rt.pid}" in r.stderr,
+              r.stderr.strip().splitlines()[-1][:300] if r.stderr.strip() else "")
+        check("the first runs on to its end: exit 0", rt.returncode == 0, f"rc {rt.returncode}")
+        return host_noise.stopped_by_host(rt.returncode, load_sim(out), rt_out, VEHICLE_FILE)
+
+    retried_on_host(attempt)
+
+
+def late_feedback():
+    """Issue 16: every TPDO of j3 a full cycle late (tandem-canbus inject
+    delay --delay-us 1500 on its id, from 1 s into the reach on tandem-sim's
+    real-time clock). Each cycle still gets a command, from the last state;
+    late is not silent: no fault, the task ends within its bounds."""
+    import time
+
+    def attempt(tag):
+        task_json = os.path.join("/tmp", f"late-{os.getpid()}-{tag}.json")
+        out, sim, rt, _ = realtime_pair(f"late{tag}", ["--exit-when-done", "--seconds", "60", "--task-json",
+                                                       task_json, *host_limit()])
+        time.sleep(1.0)
+        name = f"{VEHICLE}_late{tag}{os.getpid()}"
+        inj = subprocess.run([os.path.join(BUILD, "apps/tandem-canbus/tandem-canbus"), "inject", f"{name}_arm_a",
+                              "delay", "--id", "0x183", "--delay-us", "1500"], capture_output=True, text=True)
+        print(inj.stdout, inj.stderr)
+        rt_out, _ = finish_pair(sim, rt)
+        task = json.load(open(task_json)) if os.path.exists(task_json) else {}
+        can = task.get("can", {})
+        check("the delay was injected", inj.returncode == 0, inj.stderr.strip())
+        check("exit 0 and task done: late feedback is no fault", rt.returncode == 0 and task.get("done") is True,
+              f"rc {rt.returncode}, done {task.get('done')}")
+        check("the late cycles were counted", can.get("incomplete_cycles", 0) > 0,
+              f"{can.get('incomplete_cycles')} with feedback missing, longest {can.get('max_missed_cycles')}")
+        check("position RMS after settling <= 2 mm", task.get("rms_pos_mm", 1e9) <= 2.0, f"{task.get('rms_pos_mm')} mm")
+        return host_noise.stopped_by_host(rt.returncode, load_sim(out), rt_out, VEHICLE_FILE)
+
+    retried_on_host(attempt)
+
+
+def busoff_recovers():
+    """Issue 16: the controller goes bus-off on arm_a 3 s into the reach
+    (tandem-canbus inject bus-off), and its bus recovers 50 ms later
+    (recover: restart-ms on a real interface). The fault stops the robot;
+    the disabling command, repeated every cycle, goes out once the bus is
+    back, so every drive confirms the stop by its statusword: "safe state
+    reached", no NMT stop."""
+    import time
+
+    def attempt(tag):
+        out, sim, rt, _ = realtime_pair(f"busoff{tag}", ["--seconds", "20", *host_limit()])
+        time.sleep(3.0)
+        alive = rt.poll() is None
+        name = f"{VEHICLE}_busoff{tag}{os.getpid()}"
+        canbus = os.path.join(BUILD, "apps/tandem-canbus/tandem-canbus")
+        off = subprocess.run([canbus, "inject", f"{name}_arm_a", "bus-off", "--node", "controller"],
+                             capture_output=True, text=True)
+        time.sleep(0.05)
+        back = subprocess.run([canbus, "inject", f"{name}_arm_a", "recover", "--node", "controller"],
+                              capture_output=True, text=True)
+        rt_out, _ = finish_pair(sim, rt)
+        r = load_sim(out)
+        check("tandem-rt was running, the bus went off and came back", alive and off.returncode == 0 and
+              back.returncode == 0, f"{off.stderr.strip()} {back.stderr.strip()}")
+        check("exit 7 on bus-off", rt.returncode == 7 and "bus-off" in rt_out, f"rc {rt.returncode}")
+        check("the stop was confirmed by every drive once the bus was back (no NMT stop)",
+              "safe state reached" in rt_out and "NOT confirmed" not in rt_out, "")
+        check("the drives' own SYNC watchdog did not have to fire", r.get("sync_watchdog_s", 0.0) < 0,
+              f"{r.get('sync_watchdog_node')} at {r.get('sync_watchdog_s')}")
+        check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+              f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+        return None if alive else host_noise.stopped_by_host(rt.returncode, r, rt_out, VEHICLE_FILE)
+
+    retried_on_host(attempt)
 
 
 def iface_down():
@@ -416,31 +588,40 @@ def iface_down():
     the reach scene on tandem-sim's real-time clock (tandem-canbus inject
     link-down: sends fail as SocketCAN's ENETDOWN, nothing comes in). It is
     a bus fault at once (bus health link_down, kFaultBusOff: "bus-off"), not
-    20 ms later as silent drives. Nothing reaches arm_a's drives any more,
+    50 ms later as silent drives. Nothing reaches arm_a's drives any more,
     so no statusword there can confirm the stop: NMT stop after 200 ms
     (exit 7) and those drives' own SYNC-loss watchdog (0x6007) disables
     them; the other buses' drives are disabled by the controller."""
     import time
-    out, sim, rt = realtime_pair("ifdown", ["--seconds", "20"])
-    time.sleep(3.0)
-    alive = rt.poll() is None
-    name = f"{VEHICLE}_ifdown{os.getpid()}"
-    inj = subprocess.run([os.path.join(BUILD, "apps/tandem-canbus/tandem-canbus"), "inject", f"{name}_arm_a",
-                          "link-down", "--node", "controller"], capture_output=True, text=True)
-    print(inj.stdout, inj.stderr)
-    rt_out, _ = finish_pair(sim, rt)
-    r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
-    check("tandem-rt was running when the link went down", alive and inj.returncode == 0,
-          f"inject rc {inj.returncode}")
-    check("exit 7: stopped on a fault", rt.returncode == 7, f"rc {rt.returncode}")
-    check("the fault is the bus (bus-off: its interface is down), not only silent drives", "bus-off" in rt_out, "")
-    check("the stop could not be confirmed on that bus: NMT stop", "safe stop NOT confirmed" in rt_out, "")
-    on, off = r.get("first_enabled_s", -1.0), r.get("all_disabled_s", -1.0)
-    check("every MuJoCo drive disabled within 0.5 s of the link going down", on >= 0 and on + 2.5 <= off <= on + 4.0,
-          f"enabled at {on:.3f} s, all disabled at {off:.3f} s; {r.get('sync_watchdog_node')} watchdog at "
-          f"{r.get('sync_watchdog_s')}")
-    check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
-          f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+
+    def attempt(tag):
+        out, sim, rt, t0 = realtime_pair(f"ifdown{tag}", ["--seconds", "20", *host_limit()])
+        time.sleep(3.0)
+        alive = rt.poll() is None
+        name = f"{VEHICLE}_ifdown{tag}{os.getpid()}"
+        t_down = time.time() - t0
+        inj = subprocess.run([os.path.join(BUILD, "apps/tandem-canbus/tandem-canbus"), "inject", f"{name}_arm_a",
+                              "link-down", "--node", "controller"], capture_output=True, text=True)
+        t_done = time.time() - t0
+        print(inj.stdout, inj.stderr)
+        rt_out, _ = finish_pair(sim, rt)
+        r = load_sim(out)
+        check("tandem-rt was running when the link went down", alive and inj.returncode == 0,
+              f"inject rc {inj.returncode}")
+        check("exit 7: stopped on a fault", rt.returncode == 7, f"rc {rt.returncode}")
+        check("the fault is the bus (bus-off: its interface is down), not only silent drives", "bus-off" in rt_out,
+              "")
+        check("the stop could not be confirmed on that bus: NMT stop", "safe stop NOT confirmed" in rt_out, "")
+        # Plant time never runs ahead of the wall time since tandem-sim started.
+        off = r.get("all_disabled_s", -1.0)
+        check("every MuJoCo drive disabled within 0.5 s of the link going down", t_down - 1.0 <= off <= t_done + 0.5,
+              f"link down {t_down:.3f}..{t_done:.3f} s after tandem-sim started, all disabled at {off:.3f} s of "
+              f"plant time; {r.get('sync_watchdog_node')}'s own watchdog at {r.get('sync_watchdog_s')}")
+        check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+              f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+        return None if alive else host_noise.stopped_by_host(rt.returncode, r, rt_out, VEHICLE_FILE)
+
+    retried_on_host(attempt)
 
 
 def restart_after_nmt_stop():
@@ -450,21 +631,31 @@ def restart_after_nmt_stop():
     action; the message must say that this is the cause and what to do,
     from the node's own heartbeat. It used to say only "no response"."""
     import signal
-    out, sim, rt = realtime_pair("restart", ["--seconds", "3"],
-                                 ["--drive-event", "j2@1.0:ignore-disable"], idle_exit_s=30.0)
-    first = rt.communicate(timeout=30)[0]
-    print(first[-1500:])
-    check("the first run ends unconfirmed: exit 7", rt.returncode == 7, f"rc {rt.returncode}")
-    r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", VEHICLE_FILE, "--name",
-                        f"{VEHICLE}_restart{os.getpid()}", "--scene", scene_path("reach"), "--rights", "best_effort",
-                        "--seconds", "1"], cwd=SRC, capture_output=True, text=True, timeout=60)
-    print(r.stderr[-1500:])
-    sim.send_signal(signal.SIGINT)
-    sim.communicate(timeout=30)
-    check("the next start is refused: exit 8 (bus / node not available)", r.returncode == 8, f"rc {r.returncode}")
-    check("it names the node and says it is NMT stopped", "node j1" in r.stderr and "NMT stopped" in r.stderr,
-          r.stderr.strip().splitlines()[-1][:300] if r.stderr.strip() else "")
-    check("it says what to do", "reset the drives" in r.stderr, "")
+
+    def attempt(tag):
+        out, sim, rt, _ = realtime_pair(f"restart{tag}", ["--seconds", "3", *host_limit()],
+                                        ["--drive-event", "j2@1.0:ignore-disable"], idle_exit_s=30.0)
+        try:
+            first = rt.communicate(timeout=30)[0]
+            print(first[-1500:])
+            r = subprocess.run([os.path.join(BUILD, "apps/tandem-rt/tandem-rt"), "--vehicle", VEHICLE_FILE, "--name",
+                                f"{VEHICLE}_restart{tag}{os.getpid()}", "--scene", scene_path("reach"), "--rights",
+                                "best_effort", "--seconds", "1"], cwd=SRC, capture_output=True, text=True, timeout=60)
+            print(r.stderr[-1500:])
+        finally:
+            for p in (rt, sim):
+                if p.poll() is None:
+                    p.send_signal(signal.SIGINT)
+            sim.communicate(timeout=30)
+        check("the first run ends unconfirmed: exit 7", rt.returncode == 7 and "NOT confirmed" in first,
+              f"rc {rt.returncode}")
+        check("the next start is refused: exit 8 (bus / node not available)", r.returncode == 8, f"rc {r.returncode}")
+        check("it names the node and says it is NMT stopped", "node j1" in r.stderr and "NMT stopped" in r.stderr,
+              r.stderr.strip().splitlines()[-1][:300] if r.stderr.strip() else "")
+        check("it says what to do", "reset the drives" in r.stderr, "")
+        return host_noise.stopped_by_host(rt.returncode, load_sim(out), first, VEHICLE_FILE)
+
+    retried_on_host(attempt)
 
 
 def no_sim():
@@ -507,7 +698,8 @@ def no_sim():
 
 {"no_sim": no_sim, "reach_realtime": reach_realtime, "whiteboard": lambda: wipe("whiteboard"), "desk": lambda: wipe("desk"), "reach": reach,
  "payload": payload, "beyond_reach": beyond_reach, "silent_drive": silent_drive, "rt_killed": rt_killed,
- "rt_stalled": rt_stalled, "restart_after_nmt_stop": restart_after_nmt_stop, "iface_down": iface_down, "corrupt_1pct": corrupt_1pct, "drive_dropout": drive_dropout, "stuck_drive": stuck_drive}[CASE]()
+ "rt_stalled": rt_stalled, "restart_after_nmt_stop": restart_after_nmt_stop, "iface_down": iface_down, "late_feedback": late_feedback, "second_controller_on_a_bus": second_controller_on_a_bus, "ft_saturated": ft_saturated, "busoff_recovers": busoff_recovers,
+ "rt_crashed": lambda: rt_killed(__import__("signal").SIGSEGV), "corrupt_1pct": corrupt_1pct, "drive_dropout": drive_dropout, "stuck_drive": stuck_drive}[CASE]()
 if failures and last_run_noisy[0]:
     print(f"scenario {CASE}: SKIPPED (exit 77): every run was stopped by the host; "
           f"{len(failures)} check(s) could not be judged: {', '.join(failures)}")

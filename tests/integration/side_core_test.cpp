@@ -337,6 +337,29 @@ TEST_F(SideCoreTest, AtRestOnlyGainRefusedWhileMoving) {
   EXPECT_TRUE(ok->accepted) << ok->reason;
 }
 
+// Issue 16: right after a tandem-side restart, gains allowed only at rest
+// were accepted while the robot moved: "moving" started false, and the
+// backlog it drains (up to 4 s old) was taken as the present.
+TEST_F(SideCoreTest, AtRestOnlyGainRefusedUntilAFreshSampleShowsRest) {
+  start();
+  const auto unknown = exchange(bytes_of(request({"force_filter_Hz"}, {40.0})));
+  ASSERT_TRUE(unknown);
+  EXPECT_EQ(unknown->reason, "while_moving") << "no sample yet: not known to be at rest";
+  rt_.dq = 0.5;
+  cycle(2);
+  rt_.dq = 0.0;
+  rt_.run_cycles(500);  // a backlog at rest, 500 cycles behind tandem-rt's now
+  core_->step(side::realtime_us(), mono_us_);
+  const auto stale = exchange(bytes_of(request({"force_filter_Hz"}, {40.0})));
+  ASSERT_TRUE(stale);
+  EXPECT_EQ(stale->reason, "while_moving") << "old samples at rest say nothing about now";
+  for (int i = 0; i < 400; ++i) core_->step(side::realtime_us(), mono_us_);  // drains to the present
+  cycle(2);
+  const auto ok = exchange(bytes_of(request({"force_filter_Hz"}, {40.0})));
+  ASSERT_TRUE(ok);
+  EXPECT_TRUE(ok->accepted) << ok->reason;
+}
+
 TEST_F(SideCoreTest, BacklogIsPacedNotBurst) {
   start();
   rt_.run_cycles(30);  // a backlog, as after a restart of tandem-side
@@ -439,6 +462,18 @@ TEST_F(SideCoreTest, TeamTasksAreCheckedThenHandedToTandemRt) {
   EXPECT_EQ(rt_.team.grasp, 0);
   EXPECT_EQ(rt_.team.start_clock_s, 5.0);
   EXPECT_EQ(std::string(rt_.team.toml.data(), rt_.team.toml_len), toml);
+  // Issue 16: the ack is signed with the vehicle's key (anyone on the group
+  // could answer "accepted"); a changed field or another key fails.
+  EXPECT_TRUE(side::verify_team_ack(a, key_));
+  tandem::lcmt_team_ack changed = a;
+  changed.accepted = false;
+  EXPECT_FALSE(side::verify_team_ack(changed, key_));
+  changed = a;
+  changed.grasp = 1;
+  EXPECT_FALSE(side::verify_team_ack(changed, key_));
+  gains::GainsKey other_key = key_;
+  other_key[0] ^= 1;
+  EXPECT_FALSE(side::verify_team_ack(a, other_key));
 
   tandem::lcmt_team_task replay = team_request(toml);
   replay.seq = 1;  // below the one accepted
@@ -446,7 +481,9 @@ TEST_F(SideCoreTest, TeamTasksAreCheckedThenHandedToTandemRt) {
   EXPECT_EQ(team_exchange(replay).reason, "replayed");
   tandem::lcmt_team_task forged = team_request(toml);
   forged.start_clock_s = 0.5;  // changed after signing
-  EXPECT_EQ(team_exchange(forged).reason, "bad_mac");
+  const tandem::lcmt_team_ack refused = team_exchange(forged);
+  EXPECT_EQ(refused.reason, "bad_mac");
+  EXPECT_TRUE(side::verify_team_ack(refused, key_)) << "refusals are signed too";
   EXPECT_EQ(team_exchange(team_request(toml, 1, false)).reason, "unsigned");
   tandem::lcmt_team_task other = team_request(toml);
   other.vehicle = "juliet";

@@ -199,6 +199,14 @@ def realtime():
               f"{truth.get('rms_ang_deg', 99.0):.4f} deg")
         check("worst tension error RMS <= 2 N", truth.get("rms_tension_err_N", 99.0) <= 2.0,
               f"{truth.get('rms_tension_err_N', 99.0):.3f} N")
+        # Each member's drives answer the SYNCs of their own bus, once each
+        # (every bus used to be answered whenever any bus had a SYNC).
+        buses = [(m, b) for m, r in truth.get("members", {}).items() for b in r.get("buses", [])]
+        check("every member's buses carried SYNCs", len(buses) >= 4 and all(b["syncs"] > 1000 for _, b in buses),
+              ", ".join(f"{m}/{b['bus']} {b['syncs']}" for m, b in buses))
+        check("no bus answered more SYNCs than it carried", bool(buses) and all(b["answers"] <= b["syncs"]
+                                                                               for _, b in buses),
+              ", ".join(f"{m}/{b['bus']} {b['answers']}/{b['syncs']}" for m, b in buses))
     for v in ("romeo", "juliet"):
         # On its real-time clock: one grid period per ms of its life (the
         # plant clock runs 2-3x faster), every one a cycle or a counted skip.

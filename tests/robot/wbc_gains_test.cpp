@@ -10,18 +10,13 @@
 #include <vector>
 
 #include "robot/wbc_controller.hpp"
+#include "tests/robot/ready_state.hpp"
 #include "vehicle/vehicle_config.hpp"
 
 namespace tandem {
 namespace {
 
-robot::RobotState ready_state(const vehicle::VehicleConfig& v) {
-  robot::RobotState s;
-  s.n_joints = static_cast<std::uint32_t>(v.n_joints);
-  for (std::size_t i = 0; i < v.n_joints; ++i) s.q_rad[i] = v.robot.q_nominal[i];
-  s.ready = true;
-  return s;
-}
+using testing::ready_state;
 
 /// Torque of the second cycle: the first starts the hold task at the
 /// nominal pose, the second sees the state moved away from it.

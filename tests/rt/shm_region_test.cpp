@@ -9,6 +9,8 @@
 
 #include <string>
 
+#include "rt/spsc_ring.hpp"
+
 namespace tandem::rt {
 namespace {
 
@@ -35,6 +37,38 @@ TEST(ShmRegion, OwnerAndPeerShareThePayload) {
   EXPECT_EQ(peer.header().heartbeat.load(), 1u);
   peer.as<PayloadV1>()->b = 7;
   EXPECT_EQ(owner.as<PayloadV1>()->b, 7u);
+}
+
+// Issue 16: tandem-side mapped tandem-rt's telemetry read-write, headers,
+// timing and histogram bin widths included. A peer that only reads maps it
+// read-only but for the one word it writes (the ring's consumer index, on
+// its own page): a write elsewhere is a SIGSEGV in the peer, not a change
+// the owner sees.
+struct RingPayload {
+  SpscRing<std::uint64_t, 8, kPageSize> ring;
+  std::uint64_t setting;  ///< the owner's, e.g. a bin width
+};
+constexpr ShmLayout kRing{"test.ring", 1, sizeof(RingPayload)};
+
+TEST(ShmRegion, APeerMapsAllButItsOwnWordReadOnly) {
+  const std::string name = unique_name("ro");
+  ShmRegion owner = ShmRegion::create(name, kRing);
+  auto* p = owner.construct<RingPayload>();
+  p->setting = 1000;
+  ASSERT_EQ(p->ring.push(5), PushResult::kOk);
+  owner.publish();
+  ShmRegion peer = ShmRegion::attach(name, kRing);
+  auto* q = peer.as<RingPayload>();
+  peer.make_read_only_except(q->ring.consumer_index(), sizeof(std::uint64_t));
+  std::uint64_t got = 0;
+  ASSERT_TRUE(q->ring.pop(got)) << "the consumer index stays writable";
+  EXPECT_EQ(got, 5u);
+  EXPECT_EQ(p->ring.size(), 0u);
+  EXPECT_EQ(q->setting, 1000u) << "and everything stays readable";
+  EXPECT_DEATH({ q->setting = 0; }, "") << "a write to the owner's part faults in the peer";
+  EXPECT_DEATH({ peer.header().heartbeat.store(9); }, "") << "the header too";
+  EXPECT_EQ(p->setting, 1000u);
+  EXPECT_THROW(peer.make_read_only_except(&got, sizeof got), ShmError) << "a range outside the region";
 }
 
 TEST(ShmRegion, LayoutMismatchNamesBothLayouts) {
