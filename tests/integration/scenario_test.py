@@ -272,6 +272,18 @@ def stuck_drive():
           f"first drive off at {first} s, all off at {off} s ({(off - first) * 1e3:.0f} ms)")
 
 
+def check_brakes_hold(sim):
+    """After the safe stop the brakes hold the robot (MuJoCo's joints)."""
+    check("the brakes hold: no joint moves more than 0.05 after", sim.get("max_joint_travel_after_stop", 1.0) <= 0.05,
+          f"{sim.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+
+
+def check_own_watchdog_not_needed(sim):
+    """tandem-rt disabled the drives itself: no drive's SYNC watchdog fired."""
+    check("the drives' own SYNC watchdog did not have to fire", sim.get("sync_watchdog_s", 0.0) < 0,
+          f"{sim.get('sync_watchdog_node')} at {sim.get('sync_watchdog_s')}")
+
+
 def realtime_pair(tag, rt_extra, sim_extra=(), idle_exit_s=2.0):
     """tandem-sim on its real-time clock (the reach scene) and tandem-rt
     driving it, as processes (the plant steps on whatever tandem-rt does);
@@ -372,8 +384,7 @@ def rt_killed(sig=None):
           f"{r.get('sync_watchdog_node')} at {fired:.3f} s, {(fired - last) * 1e3:.0f} ms after the last SYNC")
     check("every drive disabled within 250 ms of the last SYNC", off >= 0 and off - last <= 0.25,
           f"at {off:.3f} s ({(off - last) * 1e3:.0f} ms)")
-    check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
-          f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+    check_brakes_hold(r)
 
 
 def rt_stalled():
@@ -406,16 +417,14 @@ def rt_stalled():
         check("exit 7: stopped on a fault", rt.returncode == 7, f"rc {rt.returncode}")
         check("the fault is drive-silent (the feedback watchdog)", "drive-silent" in rt_out, "")
         check("the safe stop was confirmed by every drive", "safe state reached" in rt_out, "")
-        check("the drives' own SYNC watchdog did not have to fire", r.get("sync_watchdog_s", 0.0) < 0,
-              f"{r.get('sync_watchdog_node')} at {r.get('sync_watchdog_s')}")
+        check_own_watchdog_not_needed(r)
         # Plant time never runs ahead of the wall time since tandem-sim started:
         # disabled after the hold began, and within 0.5 s of its end. Before
         # the fix they were disabled only when the run ended (20 s).
         off = r.get("all_disabled_s", -1.0)
         check("every drive disabled right after the hold (MuJoCo's drives)", t_hold - 1.0 <= off <= t_go + 0.5,
               f"hold {t_hold:.3f}..{t_go:.3f} s after tandem-sim started, all disabled at {off:.3f} s of plant time")
-        check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
-              f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+        check_brakes_hold(r)
         return None
 
     retried_on_host(attempt)
@@ -481,8 +490,7 @@ def ft_saturated():
     check("before any contact (so not the force task's stale-sample fault)", sim.get("max_contact_N", 1.0) == 0.0,
           f"max contact {sim.get('max_contact_N')} N")
     check("every MuJoCo drive disabled", sim.get("all_disabled_s", -1.0) >= 0, f"at {sim.get('all_disabled_s')} s")
-    check("the brakes hold: no joint moves more than 0.05 after", sim.get("max_joint_travel_after_stop", 1.0) <= 0.05,
-          f"{sim.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+    check_brakes_hold(sim)
 
 
 def second_controller_on_a_bus():
@@ -574,10 +582,8 @@ def busoff_recovers():
         check("exit 7 on bus-off", rt.returncode == 7 and "bus-off" in rt_out, f"rc {rt.returncode}")
         check("the stop was confirmed by every drive once the bus was back (no NMT stop)",
               "safe state reached" in rt_out and "NOT confirmed" not in rt_out, "")
-        check("the drives' own SYNC watchdog did not have to fire", r.get("sync_watchdog_s", 0.0) < 0,
-              f"{r.get('sync_watchdog_node')} at {r.get('sync_watchdog_s')}")
-        check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
-              f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+        check_own_watchdog_not_needed(r)
+        check_brakes_hold(r)
         return None if alive else host_noise.stopped_by_host(rt.returncode, r, rt_out, VEHICLE_FILE)
 
     retried_on_host(attempt)
@@ -617,8 +623,7 @@ def iface_down():
         check("every MuJoCo drive disabled within 0.5 s of the link going down", t_down - 1.0 <= off <= t_done + 0.5,
               f"link down {t_down:.3f}..{t_done:.3f} s after tandem-sim started, all disabled at {off:.3f} s of "
               f"plant time; {r.get('sync_watchdog_node')}'s own watchdog at {r.get('sync_watchdog_s')}")
-        check("the brakes hold: no joint moves more than 0.05 after", r.get("max_joint_travel_after_stop", 1.0) <= 0.05,
-              f"{r.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+        check_brakes_hold(r)
         return None if alive else host_noise.stopped_by_host(rt.returncode, r, rt_out, VEHICLE_FILE)
 
     retried_on_host(attempt)
