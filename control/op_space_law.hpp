@@ -29,8 +29,10 @@ struct MotionGains {
 
 /// Explicit force loop gains, THEORY 4.3 (defaults from its stability bound).
 struct ForceGains {
-  double kf = 0.2;         ///< dimensionless force-error gain
-  double kvf_1_s = 100.0;  ///< damping on force-controlled axes
+  double kf = 0.2;           ///< dimensionless force-error gain
+  double kvf_1_s = 100.0;    ///< damping on force-controlled axes
+  double ki_1_s = 10.0;      ///< integral gain K_fi (contact_compensation.hpp); 0 = off
+  double friction_ff = 1.0;  ///< share of the estimated Coulomb friction fed forward; 0 = off
 };
 
 /// Desired and measured task state (world, at P).

@@ -48,6 +48,7 @@ void WholeBodyController::set_force_task(const Mat3& R_world_task, const Vec6& m
   Omega_bar_ = Mat6::Identity() - Omega_;
   f_desired_ = f_desired_world;
   force_task_ = true;
+  force_integral_.reset();
 }
 
 void WholeBodyController::clear_force_task() noexcept {
@@ -55,6 +56,11 @@ void WholeBodyController::clear_force_task() noexcept {
   Omega_bar_.setZero();
   f_desired_.setZero();
   force_task_ = false;
+  force_integral_.reset();
+  friction_ff_.reset();
+  out_.mu_hat = 0.0;
+  out_.F_friction.setZero();
+  out_.F_force_integral.setZero();
 }
 
 dynamics::Status WholeBodyController::update(const RobotState& s, const TaskTarget& target,
@@ -109,9 +115,19 @@ dynamics::Status WholeBodyController::compute_torque(const RobotState& s, const 
   st.xdot = out_.xdot;
   out_.f_star = motion_command(target, st, g, &out_.pose_error);
   Vec6 F_force = Vec6::Zero();
-  if (force_task_)
+  if (force_task_) {
     F_force = force_command(f_desired_, out_.wrench_at_P, out_.xdot, t.Lambda, Omega_bar_, config_.force);
-  const Vec6 F_task = unified_task_force(t.Lambda, t.mu, t.p, Omega_, Omega_bar_, out_.f_star, F_force);
+    F_force +=
+        force_integral_.update(f_desired_, out_.wrench_at_P, Omega_bar_, config_.force.ki_1_s, config_.dt_s);
+    out_.F_force_integral = force_integral_.value();
+  }
+  Vec6 F_task = unified_task_force(t.Lambda, t.mu, t.p, Omega_, Omega_bar_, out_.f_star, F_force);
+  if (force_task_) {
+    F_task += friction_ff_.update(f_desired_, out_.wrench_at_P, out_.xdot, target.xdot, Omega_,
+                                  config_.force.friction_ff, config_.dt_s);
+    out_.mu_hat = friction_ff_.mu_hat();
+    out_.F_friction = friction_ff_.value();
+  }
   return apply_task_wrench(s, F_task, target.xdot.tail<3>(), target.xddot.tail<3>(), tau);
 }
 

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "control/contact_compensation.hpp"
 #include "control/coordination.hpp"
 #include "control/joint_limits.hpp"
 #include "control/op_space_law.hpp"
@@ -69,9 +70,12 @@ struct ControllerOutput {
   Vec3 p_world_m = Vec3::Zero();
   Mat3 R_world = Mat3::Identity();
   Vec6 xdot = Vec6::Zero();
-  double m_min = 0.0;              ///< task conditioning (1/kg)
-  double gain_scale = 1.0;         ///< singularity response (1 = none)
-  double posture_error_rad = 0.0;  ///< |q_arm - q_arm,nom|
+  double m_min = 0.0;                    ///< task conditioning (1/kg)
+  double gain_scale = 1.0;               ///< singularity response (1 = none)
+  double posture_error_rad = 0.0;        ///< |q_arm - q_arm,nom|
+  double mu_hat = 0.0;                   ///< tool friction estimated while sliding (force task)
+  Vec6 F_friction = Vec6::Zero();        ///< friction feed-forward in F_task, world at P
+  Vec6 F_force_integral = Vec6::Zero();  ///< K_fi ∫ Ω̄ (f_d − f_s) in F_task
   LimitReport limits;
   dynamics::Status status = dynamics::Status::kOk;
 };
@@ -151,6 +155,8 @@ class WholeBodyController {
   Mat6 Omega_bar_ = Mat6::Zero();  ///< I − Ω, set with the force task
   Vec6 f_desired_ = Vec6::Zero();
   bool force_task_ = false;
+  ForceIntegral force_integral_;
+  FrictionFeedForward friction_ff_;
   VecX q0_, qd_ref_, qdd_ref_, phi0_, Gamma0_, A_diag_;
 };
 

@@ -39,6 +39,8 @@ struct GainField {
   X(base_kv_yaw_1_s, "1/s", 0.0, 40.0, 2.0, true, 4.0, "base yaw damping")                                  \
   X(force_kf, "1", 0.0, 2.0, 0.2, true, 0.1, "force error gain K_f (THEORY.md 4.3 bound)")                  \
   X(force_kvf_1_s, "1/s", 0.0, 400.0, 100.0, true, 50.0, "force-space damping K_vf")                        \
+  X(force_ki_1_s, "1/s", 0.0, 100.0, 10.0, true, 10.0, "force error integral K_fi, in contact only")        \
+  X(force_friction_ff, "1", 0.0, 1.0, 1.0, true, 0.5, "share of the sensed tool friction fed forward")      \
   X(force_filter_Hz, "Hz", 1.0, 200.0, 30.0, false, 0.0, "force sensor low-pass cut-off")
 
 /// Index of each gain in kGainFields and GainValues.

@@ -59,6 +59,11 @@ enum FaultBit : std::uint32_t {
   kFaultSafeStop = 1U << 31,  ///< the robot is in (or driving to) its safe state
 };
 
+/// Warning bits of TelemetrySample::warning_bits: worth a look, not a stop.
+enum WarningBit : std::uint32_t {
+  kWarnPostureOutOfBand = 1U << 0,  ///< |q_arm - q_arm,nom| > limits.posture_band_rad (THEORY.md 6.3)
+};
+
 /// The name of one fault bit as tandem-rt's summary and tandem-side's fault
 /// messages print it ("drive-silent"); "" for a bit without a name.
 [[nodiscard]] constexpr std::string_view fault_name(std::uint32_t bit) noexcept {
@@ -113,8 +118,12 @@ struct TelemetrySample {
   double sigma_w = 0.0;      ///< vehicle+arm along the motion
   double sigma_w_arm = 0.0;  ///< arm alone (base locked), same direction
   std::array<double, 6>
-      wrench_at_P_N_Nm{};       ///< filtered, gravity-compensated, robot on environment, world, at P
-  std::int32_t task_phase = 0;  ///< control::TaskPhase
+      wrench_at_P_N_Nm{};          ///< filtered, gravity-compensated, robot on environment, world, at P
+  std::int32_t task_phase = 0;     ///< control::TaskPhase
+  double posture_error_rad = 0.0;  ///< |q_arm - q_arm,nom| (THEORY 6.1)
+  double m_min_1_kg = 0.0;         ///< the task's conditioning (smallest eigenvalue of Λ⁻¹, ℓ-scaled)
+  double friction_mu_hat = 0.0;    ///< tool friction the force law estimated while sliding
+  std::uint32_t warning_bits = 0;  ///< kWarn* (not faults: the robot keeps going)
   std::uint32_t fault_bits = 0;
   std::uint32_t consecutive_overruns = 0;
   std::uint64_t gains_version = 0;  ///< mailbox version the cycle ran with (1 = vehicle-file gains)
@@ -201,7 +210,7 @@ struct GainsRegion {
 
 // 3: gains_applied; 4: any joint count (n_joints, kMaxJoints arrays); 5: team_result; 6: the ring's
 // consumer index on its own page
-inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 6, sizeof(TelemetryRegion)};
+inline constexpr rt::ShmLayout kTelemetryLayout{"tandem.telemetry", 7, sizeof(TelemetryRegion)};
 // 2: coop_kf removed; 3: stop_request; 4: team
 inline constexpr rt::ShmLayout kGainsLayout{"tandem.gains", 4, sizeof(GainsRegion)};
 

@@ -30,6 +30,13 @@ nlohmann::json task_json(const std::string& scene, const WbcController& ctl, con
   j["torque_clamped_cycles"] = m.torque_clamped_cycles;
   j["soft_zone_cycles"] = m.soft_zone_cycles;
   j["min_gain_scale"] = m.min_gain_scale;
+  j["max_posture_rad"] = m.max_posture_rad;
+  j["mean_posture_rad"] = m.cycles ? m.sum_posture_rad / static_cast<double>(m.cycles) : 0.0;
+  j["posture_band_rad"] = ctl.posture_band_rad();
+  j["posture_out_cycles"] = m.posture_out_cycles;
+  j["posture_exits"] = m.posture_exits;
+  j["min_m_min_1_kg"] = m.min_m_min_1_kg;
+  j["friction_mu_hat"] = ctl.mu_hat();
   j["final_pos_err_mm"] = m.final_pos_err_m * 1e3;
   j["final_speed_mm_s"] = m.final_speed_m_s * 1e3;
   j["can"] = {{"cycles", can.cycles},
@@ -43,7 +50,11 @@ nlohmann::json task_json(const std::string& scene, const WbcController& ctl, con
 }
 
 std::string task_summary(const nlohmann::json& j) {
-  char buf[1536];
+  char mu[64] = "";
+  if (j["friction_mu_hat"].get<double>() > 0.0)
+    std::snprintf(mu, sizeof mu, "; tool friction estimated mu %.3f", j["friction_mu_hat"].get<double>());
+  const std::string mu_text = mu;
+  char buf[2048];
   std::snprintf(
       buf, sizeof buf,
       "task %s: %.1f s%s, %llu cycles\n"
@@ -55,6 +66,9 @@ std::string task_summary(const nlohmann::json& j) {
       "%llu/%llu samples above the arm's\n"
       "  limits: %llu cycles with a hard-limit fault, %llu with a torque clamp, %llu in a soft zone; "
       "min singularity gain scale %.2f\n"
+      "  arm posture |q_arm - q_nom|: max %.3f rad, mean %.3f rad, band %.2f rad left %llu times (%llu "
+      "cycles "
+      "outside); smallest m_min %.4g 1/kg%s\n"
       "  CAN: %llu cycles, %llu with feedback missing (longest %llu), %llu frames in, %llu out, "
       "%llu refused%s%s\n",
       j["scene"].get<std::string>().c_str(), j["task_time_s"].get<double>(),
@@ -68,6 +82,9 @@ std::string task_summary(const nlohmann::json& j) {
       j["sigma_violations"].get<unsigned long long>(), j["sigma_samples"].get<unsigned long long>(),
       j["limit_fault_cycles"].get<unsigned long long>(), j["torque_clamped_cycles"].get<unsigned long long>(),
       j["soft_zone_cycles"].get<unsigned long long>(), j["min_gain_scale"].get<double>(),
+      j["max_posture_rad"].get<double>(), j["mean_posture_rad"].get<double>(),
+      j["posture_band_rad"].get<double>(), j["posture_exits"].get<unsigned long long>(),
+      j["posture_out_cycles"].get<unsigned long long>(), j["min_m_min_1_kg"].get<double>(), mu_text.c_str(),
       j["can"]["cycles"].get<unsigned long long>(), j["can"]["incomplete_cycles"].get<unsigned long long>(),
       j["can"]["max_missed_cycles"].get<unsigned long long>(),
       j["can"]["frames_rx"].get<unsigned long long>(), j["can"]["frames_tx"].get<unsigned long long>(),

@@ -89,6 +89,7 @@ WbcController::WbcController(const vehicle::VehicleConfig& vehicle,
                              const std::optional<scene::SceneFile>& scene)
     : model_(load_model(vehicle)), config_(make_config(vehicle, model_)) {
   ft_timeout_cycles_ = vehicle.rt.feedback_timeout_cycles();
+  posture_band_rad_ = vehicle.limits.posture_band_rad;
   try {
     wbc_.emplace(model_, config_);
   } catch (const Error&) {
@@ -135,6 +136,8 @@ void WbcController::set_gains(const gains::Gains& g) noexcept {
   config_.motion = m;
   config_.force.kf = g.force_kf;
   config_.force.kvf_1_s = g.force_kvf_1_s;
+  config_.force.ki_1_s = g.force_ki_1_s;
+  config_.force.friction_ff = g.force_friction_ff;
   // Base x, y: damping only (the task moves the base); yaw and the arm joints
   // hold the nominal posture (THEORY 6.1).
   config_.posture_kp.setConstant(g.posture_kp_arm_1_s2);
@@ -322,6 +325,19 @@ void WbcController::measure_motion(const control::RobotState& s,
   base_x_ = s.q(0);
   base_y_ = s.q(1);
   m.min_gain_scale = std::min(m.min_gain_scale, out.gain_scale);
+  m.sum_posture_rad += out.posture_error_rad;
+  if (out.posture_error_rad > m.max_posture_rad) {
+    m.max_posture_rad = out.posture_error_rad;
+    max_posture_rad_.store(m.max_posture_rad, std::memory_order_relaxed);
+  }
+  m.min_m_min_1_kg = m.cycles <= 1 ? out.m_min : std::min(m.min_m_min_1_kg, out.m_min);
+  const bool out_of_band = out.posture_error_rad > posture_band_rad_;
+  if (out_of_band) ++m.posture_out_cycles;
+  if (out_of_band && !posture_out_) {
+    ++m.posture_exits;
+    posture_exits_.store(m.posture_exits, std::memory_order_release);
+  }
+  posture_out_ = out_of_band;
   if (out.limits.fault()) ++m.limit_fault_cycles;
   if (out.limits.torque_clamped != 0) ++m.torque_clamped_cycles;
   if (out.limits.in_soft_zone != 0) ++m.soft_zone_cycles;
@@ -405,6 +421,8 @@ gains::GainValues WbcController::read_back_gains() const noexcept {
   at(g, gains::Gain::base_kv_yaw_1_s) = c.posture_kv(2);
   at(g, gains::Gain::force_kf) = c.force.kf;
   at(g, gains::Gain::force_kvf_1_s) = c.force.kvf_1_s;
+  at(g, gains::Gain::force_ki_1_s) = c.force.ki_1_s;
+  at(g, gains::Gain::force_friction_ff) = c.force.friction_ff;
   at(g, gains::Gain::force_filter_Hz) = c.force_filter_hz;
   return g;
 }
@@ -422,6 +440,10 @@ void WbcController::fill_telemetry(shm::TelemetrySample& x) const noexcept {
   x.sigma_w = sigma_vehicle_;
   x.sigma_w_arm = sigma_arm_;
   x.task_phase = static_cast<std::int32_t>(phase_);
+  x.posture_error_rad = out.posture_error_rad;
+  x.m_min_1_kg = out.m_min;
+  x.friction_mu_hat = out.mu_hat;
+  if (posture_out_) x.warning_bits |= shm::kWarnPostureOutOfBand;
   for (int k = 0; k < 6; ++k) x.wrench_at_P_N_Nm[static_cast<std::size_t>(k)] = out.wrench_at_P(k);
 }
 

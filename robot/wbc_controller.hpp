@@ -38,6 +38,12 @@ struct TaskMetrics {
   double sum_sigma_vehicle = 0.0, sum_sigma_arm = 0.0;
   std::uint64_t limit_fault_cycles = 0, torque_clamped_cycles = 0, soft_zone_cycles = 0;
   double min_gain_scale = 1.0;
+  // the arm's posture |q_arm - q_arm,nom| (THEORY 6.1/6.3) and the task's
+  // conditioning m_min (1/kg, THEORY 3.3), over every cycle
+  double max_posture_rad = 0.0, sum_posture_rad = 0.0;
+  std::uint64_t posture_out_cycles = 0;  ///< cycles beyond limits.posture_band_rad
+  std::uint64_t posture_exits = 0;       ///< times it left the band
+  double min_m_min_1_kg = 0.0;           ///< smallest m_min (0 before the first cycle)
   // last cycle: where the hand ended up (beyond-reach targets stop short)
   double final_pos_err_m = 0.0;
   double final_speed_m_s = 0.0;
@@ -75,6 +81,17 @@ class WbcController final : public Controller {
   [[nodiscard]] const gains::GainValues& applied_gains() const noexcept { return applied_; }
 
   [[nodiscard]] const TaskMetrics& metrics() const noexcept { return metrics_; }
+  /// Posture warnings for tandem-rt's main thread (any thread): how often
+  /// the posture has left its band, and the largest deviation so far (rad).
+  [[nodiscard]] std::uint64_t posture_exits() const noexcept {
+    return posture_exits_.load(std::memory_order_acquire);
+  }
+  [[nodiscard]] double max_posture_rad() const noexcept {
+    return max_posture_rad_.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] double posture_band_rad() const noexcept { return posture_band_rad_; }
+  /// The force law's friction estimate at the last cycle (after the loop ended).
+  [[nodiscard]] double mu_hat() const noexcept { return wbc_->output().mu_hat; }
   /// The task's last phase ended (any thread).
   [[nodiscard]] bool task_done() const noexcept { return done_.load(std::memory_order_acquire); }
   [[nodiscard]] bool done() const noexcept override { return metrics_.done; }
@@ -151,6 +168,10 @@ class WbcController final : public Controller {
   double base_x_ = 0.0, base_y_ = 0.0;
   TaskMetrics metrics_;
   std::atomic<bool> done_{false};
+  double posture_band_rad_ = 1.0;
+  bool posture_out_ = false;
+  std::atomic<std::uint64_t> posture_exits_{0};
+  std::atomic<double> max_posture_rad_{0.0};
 };
 
 }  // namespace tandem::robot

@@ -77,7 +77,28 @@ const std::vector<schema::FieldSpec> kPlant{
      .def = 0.0,
      .min = 0,
      .max = 2,
-     .description = "sliding friction of the tool tip (0: frictionless; docs/control.md on friction)"},
+     .description =
+         "Coulomb friction of the tool tip on the surfaces (0: frictionless; docs/control.md \"Friction\")"},
+    {.key = "friction_model",
+     .type = Type::kEnum,
+     .def = std::string_view("bristle"),
+     .description = "bristle: a stick spring in series with a Coulomb slider on MuJoCo's normal contact; "
+                    "mujoco_pyramidal / mujoco_elliptic: MuJoCo's own cone (the tip bounces when it slides)",
+     .choices = {"bristle", "mujoco_pyramidal", "mujoco_elliptic"}},
+    {.key = "friction_stiffness_N_m",
+     .type = Type::kFloat,
+     .unit = "N/m",
+     .def = 1e4,
+     .min = 100,
+     .max = 1e6,
+     .description = "bristle: tangential stiffness of the pad while it sticks"},
+    {.key = "friction_damping_Ns_m",
+     .type = Type::kFloat,
+     .unit = "N s/m",
+     .def = 100.0,
+     .min = 0,
+     .max = 1e4,
+     .description = "bristle: tangential damping while it sticks"},
     {.key = "ft_force_sigma_N", .type = Type::kFloat, .unit = "N", .def = 0.0, .min = 0, .max = 100},
     {.key = "ft_torque_sigma_Nm", .type = Type::kFloat, .unit = "N m", .def = 0.0, .min = 0, .max = 10},
     {.key = "ft_bias",
@@ -302,6 +323,12 @@ SceneFile load_scene(const std::string& path) {
   p.contact.timeconst_s = v.real("plant.contact_timeconst_s");
   p.contact.dampratio = v.real("plant.contact_dampratio");
   p.contact.friction = v.real("plant.friction");
+  const std::string fm = v.text("plant.friction_model");
+  p.contact.friction_model = fm == "mujoco_pyramidal"  ? sim::FrictionModel::kMuJoCoPyramidal
+                             : fm == "mujoco_elliptic" ? sim::FrictionModel::kMuJoCoElliptic
+                                                       : sim::FrictionModel::kBristle;
+  p.contact.bristle_stiffness_N_m = v.real("plant.friction_stiffness_N_m");
+  p.contact.bristle_damping_Ns_m = v.real("plant.friction_damping_Ns_m");
   p.ft_noise.force_sigma_N = v.real("plant.ft_force_sigma_N");
   p.ft_noise.torque_sigma_Nm = v.real("plant.ft_torque_sigma_Nm");
   const std::vector<double>& bias = v.reals("plant.ft_bias");

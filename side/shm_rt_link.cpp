@@ -51,6 +51,10 @@ bool ShmRtLink::pop_state(tandem::lcmt_state& out) {
   out.sigma_w_arm = x.sigma_w_arm;
   copy(x.wrench_at_P_N_Nm, out.wrench_at_P_N_Nm);
   out.task_phase = static_cast<std::int8_t>(x.task_phase);
+  out.posture_error_rad = x.posture_error_rad;
+  out.m_min_1_kg = x.m_min_1_kg;
+  out.friction_mu_hat = x.friction_mu_hat;
+  out.warning_bits = static_cast<std::int32_t>(x.warning_bits);
   out.fault_bits = static_cast<std::int64_t>(x.fault_bits);
   out.gains_version = static_cast<std::int64_t>(x.gains_version);
   out.num_gains = static_cast<std::int16_t>(x.gains_applied.size());

@@ -18,7 +18,11 @@ int require_id(const mjModel* m, int type, const std::string& name, const std::s
 
 }  // namespace
 
-Plant::Plant(const SceneSpec& spec) : spec_(spec), rng_(spec.ft_noise.seed) {
+Plant::Plant(const SceneSpec& spec)
+    : spec_(spec),
+      friction_(BristleParams{spec.contact.friction, spec.contact.bristle_stiffness_N_m,
+                              spec.contact.bristle_damping_Ns_m}),
+      rng_(spec.ft_noise.seed) {
   model_ = load_model_text(scene_urdf(spec), spec.name + ".urdf", spec.name);
   mjModel* m = model_.get();
   dof_ = m->nv;
@@ -33,6 +37,7 @@ Plant::Plant(const SceneSpec& spec) : spec_(spec), rng_(spec.ft_noise.seed) {
   sensor_body_ = require_id(m, mjOBJ_BODY, spec.sensor_link, spec.name, "sensor link");
   tip_geom_ = -1;
   const int tip_body = require_id(m, mjOBJ_BODY, "tandem_tool_tip", spec.name, "tool tip body");
+  tip_body_ = tip_body;
 
   m->opt.timestep = spec.timestep_s;
   m->opt.gravity[0] = 0.0;
@@ -68,9 +73,13 @@ Plant::Plant(const SceneSpec& spec) : spec_(spec), rng_(spec.ft_noise.seed) {
       m->geom_friction[3 * g] = spec.contact.friction;
       // A zero-friction pyramidal cone is degenerate (its edges collapse on
       // the normal) and makes the contact chatter; frictionless is condim 1.
-      if (spec.contact.friction <= 0.0) m->geom_condim[g] = 1;
+      // With the bristle model MuJoCo's contact carries the normal force only.
+      if (spec.contact.friction <= 0.0 || spec.contact.friction_model == FrictionModel::kBristle)
+        m->geom_condim[g] = 1;
     }
   }
+  if (spec.contact.friction_model == FrictionModel::kMuJoCoElliptic) m->opt.cone = mjCONE_ELLIPTIC;
+  jac_.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
   // Deliberate mismatch.
   if (spec.mismatch.payload_kg > 0.0) m->body_mass[tool_body_] += spec.mismatch.payload_kg;
   if (spec.mismatch.link_mass_scale != 1.0) {
@@ -92,6 +101,7 @@ void Plant::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   mjModel* m = model_.get();
   mjData* d = data_.get();
   if (q.size() != dof_ || qd.size() != dof_) throw SceneError("Plant::set_state: wrong vector size");
+  friction_.reset();
   for (int i = 0; i < dof_; ++i) {
     d->qpos[m->jnt_qposadr[i]] = q(i);
     d->qvel[m->jnt_dofadr[i]] = qd(i);
@@ -104,7 +114,55 @@ void Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, double dt_s) {
   mjData* d = data_.get();
   for (int i = 0; i < dof_; ++i) d->qfrc_applied[m->jnt_dofadr[i]] = tau(i);
   const int substeps = std::max(1, static_cast<int>(std::lround(dt_s / m->opt.timestep)));
-  for (int k = 0; k < substeps; ++k) mj_step(m, d);
+  for (int k = 0; k < substeps; ++k) {
+    if (spec_.contact.friction_model == FrictionModel::kBristle) apply_tip_friction(m->opt.timestep);
+    mj_step(m, d);
+  }
+}
+
+void Plant::apply_tip_friction(double dt_s) {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  // The normal force and the contact frame of the last step (explicit in
+  // time by one substep, 0.5 ms), the velocity of the current state.
+  double f_n = 0.0;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero(), point = Eigen::Vector3d::Zero();
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.geom1 != tip_geom_ && c.geom2 != tip_geom_) continue;
+    mjtNum cf[6];
+    mj_contactForce(m, d, i, cf);
+    if (cf[0] <= 0.0) continue;
+    const Eigen::Vector3d n(c.frame[0], c.frame[1], c.frame[2]);
+    const Eigen::Vector3d p(c.pos[0], c.pos[1], c.pos[2]);
+    point = (point * f_n + p * cf[0]) / (f_n + cf[0]);
+    normal += (c.geom1 == tip_geom_ ? 1.0 : -1.0) * cf[0] * n;  // tip → surface
+    f_n += cf[0];
+  }
+  double* xfrc = d->xfrc_applied + 6 * tip_body_;
+  for (int j = 0; j < 6; ++j) xfrc[j] = 0.0;
+  friction_world_.setZero();
+  if (f_n <= 0.0) {
+    friction_.reset();
+    return;
+  }
+  normal.normalize();
+  mj_jac(m, d, jac_.data(), nullptr, point.data(), tip_body_);
+  const Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>> Jp(jac_.data(), 3, m->nv);
+  const Eigen::Map<const Eigen::VectorXd> qvel(d->qvel, m->nv);
+  const Eigen::Vector3d v = Jp * qvel;
+  const Eigen::Vector3d f = friction_.update(f_n, normal, v, dt_s);  // on the tip
+  // xfrc_applied acts at the body's centre of mass: add the moment of the
+  // offset. It is an external force on the tool, so the wrist sensor sees it.
+  const Eigen::Vector3d com(d->xipos[3 * tip_body_], d->xipos[3 * tip_body_ + 1],
+                            d->xipos[3 * tip_body_ + 2]);
+  const Eigen::Vector3d torque = (point - com).cross(f);
+  for (int j = 0; j < 3; ++j) {
+    xfrc[j] = f(j);
+    xfrc[3 + j] = torque(j);
+  }
+  friction_world_ = -f;
+  friction_point_ = point;
 }
 
 Eigen::VectorXd Plant::q() const {
@@ -177,6 +235,8 @@ Vec6 Plant::contact_wrench_world() const {
     total.tail<3>() += f_world;
     total.head<3>() += (p - p_tool).cross(f_world);
   }
+  total.tail<3>() += friction_world_;
+  total.head<3>() += (friction_point_ - p_tool).cross(friction_world_);
   return total;
 }
 

@@ -11,6 +11,7 @@
 
 #include "sim/mujoco_model.hpp"
 #include "sim/scene.hpp"
+#include "sim/tip_friction.hpp"
 
 namespace tandem::sim {
 
@@ -45,8 +46,8 @@ class Plant {
   /// about the sensor origin; includes the tool's gravity and inertial load
   /// (a real sensor sees them too), plus the scene's noise and bias.
   [[nodiscard]] Vec6 sensor_wrench();
-  /// Ground truth: total wrench the tool tip exerts on the surfaces, world
-  /// frame, angular first, moment about the tool point.
+  /// Ground truth: total wrench the tool tip exerts on the surfaces (normal
+  /// and friction), world frame, angular first, moment about the tool point.
   [[nodiscard]] Vec6 contact_wrench_world() const;
   /// Ground truth poses.
   [[nodiscard]] Eigen::Isometry3d T_world_tool() const;
@@ -64,7 +65,13 @@ class Plant {
   int tool_body_ = -1;
   int sensor_body_ = -1;
   int tip_geom_ = -1;
+  int tip_body_ = -1;
+  TipFriction friction_;
+  Eigen::Vector3d friction_world_ = Eigen::Vector3d::Zero();  ///< tip on surface, last substep
+  Eigen::Vector3d friction_point_ = Eigen::Vector3d::Zero();  ///< where it acts, world
+  std::vector<double> jac_;                                   ///< 3 × nv scratch
   std::vector<std::string> joint_names_;
+  void apply_tip_friction(double dt_s);
   std::mt19937 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };

@@ -18,10 +18,19 @@ struct Surface {
   Eigen::Vector3d half_size_m = Eigen::Vector3d(0.5, 0.5, 0.01);
 };
 
+/// How the tip's tangential friction is simulated (docs/control.md
+/// "Friction"): the bristle model of sim/tip_friction.hpp on MuJoCo's
+/// frictionless normal contact, or MuJoCo's own friction cone (kept to
+/// measure the alternatives; it bounces the tip at wiping speeds).
+enum class FrictionModel { kBristle, kMuJoCoPyramidal, kMuJoCoElliptic };
+
 struct ContactParams {
   double timeconst_s = 0.005;  ///< MuJoCo solref[0]: contact stiffness time constant
   double dampratio = 1.0;      ///< solref[1]
   double friction = 0.2;       ///< sliding friction of the tool tip on the surface
+  FrictionModel friction_model = FrictionModel::kBristle;
+  double bristle_stiffness_N_m = 1e4;  ///< tangential stiffness while sticking
+  double bristle_damping_Ns_m = 100.0;
 };
 
 struct ForceSensorNoise {

@@ -172,6 +172,7 @@ VehicleConfig load_vehicle(const std::string& path) {
   c.limits.safe_state = v.text("limits.safe_state") == "joint_damping" ? SafeState::kJointDamping
                                                                        : SafeState::kZeroTorqueBrakes;
   c.limits.safe_damping_Nms_rad = v.real("limits.safe_damping_Nms_rad");
+  c.limits.posture_band_rad = v.real("limits.posture_band_rad");
 
   for (std::size_t i = 0; i < gains::kNumGains; ++i) {
     c.gains[i] = v.real("gains." + std::string(gains::kGainFields[i].name));

@@ -69,6 +69,7 @@ struct Limits {
   double fstar_angular_max_rad_s2 = 20.0;
   SafeState safe_state = SafeState::kZeroTorqueBrakes;
   double safe_damping_Nms_rad = 0.0;
+  double posture_band_rad = 1.0;  ///< posture warning threshold (THEORY.md 6.3)
 };
 
 struct LcmSettings {

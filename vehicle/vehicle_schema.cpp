@@ -195,6 +195,14 @@ const std::vector<schema::FieldSpec> kLimits{
      .min = 0,
      .max = 1000,
      .description = "joint damping of the joint_damping safe state"},
+    {.key = "posture_band_rad",
+     .type = Type::kFloat,
+     .unit = "rad",
+     .def = 1.0,
+     .min = 0.01,
+     .max = 10,
+     .description = "arm posture deviation, the norm of q_arm - q_arm,nom, above which tandem-rt warns "
+                    "(THEORY.md 6.3): the base no longer keeps the arm in its good posture"},
 };
 
 std::vector<schema::FieldSpec> make_gain_fields() {

@@ -88,10 +88,20 @@ int wait_for_end(const robot::ControlLoop& loop, double seconds, const robot::Wb
   sigaddset(&set, SIGHUP);
   sigaddset(&set, SIGQUIT);
   const std::int64_t end_ns = seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(seconds * 1e9) : 0;
+  std::uint64_t posture_exits_seen = 0;
   while (!loop.finished()) {
     if (inbox != nullptr && wbc != nullptr) {
       const std::string line = inbox->poll(*wbc);
       if (!line.empty()) std::cout << "tandem-rt: " << line << "\n" << std::flush;
+    }
+    if (wbc != nullptr && wbc->posture_exits() != posture_exits_seen) {
+      posture_exits_seen = wbc->posture_exits();
+      std::cerr << "tandem-rt: warning: the arm's posture left its band: |q_arm - q_nom| up to "
+                << wbc->max_posture_rad() << " rad > limits.posture_band_rad = " << wbc->posture_band_rad()
+                << " rad (" << posture_exits_seen
+                << " times so far; THEORY.md 6.3: the base is not keeping the arm in its good posture, "
+                   "e.g. it is saturated or the task turns faster than the base follows)\n"
+                << std::flush;
     }
     if (end_ns != 0 && rt::monotonic_ns() >= end_ns) return 0;
     if (done_when != nullptr && done_when->task_done()) return 0;

@@ -381,7 +381,20 @@ void SimVehicle::stepped() {
     report_.max_joint_speed = std::max(report_.max_joint_speed, std::abs(qd1(i)));
   const Eigen::Vector3d f_contact_world = plant_->contact_force_world();
   if (plan_) measure_truth(f_contact_world);
-  const double f_contact = f_contact_world.norm();
+  const Eigen::Vector3d p_tool = plant_->T_world_tool().translation();
+  double f_contact = f_contact_world.norm();
+  if (plan_ && plan_->has_force()) {
+    const Eigen::Vector3d n = plan_->spec().wipe.push_dir.normalized();
+    f_contact = std::max(0.0, f_contact_world.dot(n));
+    const Eigen::Vector3d f_t = f_contact_world - f_contact * n;
+    const Eigen::Vector3d v = (p_tool - p_tool_before_) / period_s_;
+    if (f_contact > 1.0 && (v - v.dot(n) * n).norm() > 0.05) {
+      ++report_.sliding_samples;
+      report_.sum_friction_N += f_t.norm();
+      report_.sum_mu += f_t.norm() / f_contact;
+    }
+  }
+  p_tool_before_ = p_tool;
   if (f_contact > 0.0) {
     ++report_.contact_samples;
     report_.sum_contact_N += f_contact;

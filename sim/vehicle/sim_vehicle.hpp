@@ -117,8 +117,13 @@ struct SimReport {
   /// After safe_stop_seen_s: the largest move of any joint from where it was then.
   double max_joint_travel_after_stop = 0.0;
   std::uint64_t contact_samples = 0;
-  double sum_contact_N = 0.0;  ///< normal contact force (|force| on the surfaces)
+  double sum_contact_N = 0.0;  ///< contact force on the surfaces: the normal part in a wipe, else |force|
   double max_contact_N = 0.0;
+  // Ground truth of the tip's friction in a wipe, while it slides along the
+  // surface (> 5 cm/s) in contact: the tangential force and its ratio to the
+  // normal force (the scene's μ when the plant's friction works).
+  std::uint64_t sliding_samples = 0;
+  double sum_friction_N = 0.0, sum_mu = 0.0;
   double base_travel_m = 0.0;
   double max_joint_speed = 0.0;
   LoopGaps gaps;
@@ -218,8 +223,9 @@ class SimVehicle {
   double period_s_ = 1e-3;
   std::unique_ptr<SinglePlant> single_;  ///< a vehicle alone in its scene (else a team member)
   VehiclePlant* plant_ = nullptr;
-  int delay_cycles_ = 0;                                ///< drive_delay_cycles
-  Eigen::Vector2d q_before_ = Eigen::Vector2d::Zero();  ///< base x, y before the step
+  int delay_cycles_ = 0;                                     ///< drive_delay_cycles
+  Eigen::Vector2d q_before_ = Eigen::Vector2d::Zero();       ///< base x, y before the step
+  Eigen::Vector3d p_tool_before_ = Eigen::Vector3d::Zero();  ///< MuJoCo's tool point before the step
   std::vector<std::unique_ptr<Bus>> buses_;
   std::vector<std::unique_ptr<Drive>> drives_;
   std::optional<drivers::FtSensorConfig> ft_;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -152,6 +154,11 @@ TEST(VehicleCan, VehicleWithoutAllDrivesIsRefusedAtLoad) {
   const std::size_t at = t.find(list);
   ASSERT_NE(at, std::string::npos);
   t.replace(at, list.size(), R"(nodes = ["j5", "j6", "wrist_ft"])");
+  // The error names the line where the nodes tables begin (counted, so the
+  // test does not break when the file above them grows).
+  const std::size_t nodes_at = t.find("[nodes.");
+  ASSERT_NE(nodes_at, std::string::npos);
+  const auto nodes_line = 1 + std::count(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(nodes_at), '\n');
   const std::string urdf = R"("../robots/xr4000_puma560.urdf")";
   const std::size_t u = t.find(urdf);
   ASSERT_NE(u, std::string::npos);
@@ -163,10 +170,10 @@ TEST(VehicleCan, VehicleWithoutAllDrivesIsRefusedAtLoad) {
     (void)vehicle::load_vehicle_can(vehicle::load_vehicle(path));
     ADD_FAILURE() << "a vehicle without a drive for joint 4 was accepted";
   } catch (const schema::ConfigError& e) {
-    EXPECT_NE(
-        std::string(e.what()).find(
-            path + ":110: nodes: no drive for arm joint 4 (allowed: one cia402_cst node with joint = 4)"),
-        std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(
+                  path + ":" + std::to_string(nodes_line) +
+                  ": nodes: no drive for arm joint 4 (allowed: one cia402_cst node with joint = 4)"),
+              std::string::npos)
         << e.what();
   }
   std::remove(path.c_str());

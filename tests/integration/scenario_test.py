@@ -19,6 +19,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import tomllib
 
 SRC, BUILD, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
 # A vehicle file is read on top of its robot type: vehicle_toml merges the two as tandem does.
@@ -119,10 +120,41 @@ def wipe(name):
           f"{task.get('sigma_violations')} violations in {task.get('sigma_samples')} samples "
           f"(one every {task.get('sigma_every_cycles')} cycles)")
     check("no hard limit crossed", task.get("limit_fault_cycles", 1) == 0, f"{task.get('limit_fault_cycles')}")
+    # Issue 17: an eraser's friction (whiteboard μ 0.4, desk 0.3), overcome.
+    with open(scene_path(name), "rb") as f:
+        plant = tomllib.load(f)["plant"]
+    mu = plant["friction"]
+    check(f"the tip rubs: MuJoCo's friction / normal force while sliding is the scene's mu {mu}",
+          sim.get("sliding_samples", 0) > 10000 and abs(sim.get("mean_mu_sliding", 0.0) - mu) <= 0.02,
+          f"{sim.get('mean_mu_sliding')} over {sim.get('sliding_samples')} samples, "
+          f"mean friction {sim.get('mean_friction_N')} N")
+    check("the F/T sensor sees it: the law's estimate of mu from the sensed wrench",
+          abs(task.get("friction_mu_hat", 0.0) - mu) <= 0.03, f"{task.get('friction_mu_hat')}")
+    check("the path holds through the reversals, where the pad sticks: max in-plane error <= 5 mm (MuJoCo)",
+          truth.get("max_pos_mm", 1e9) <= 5.0, f"{truth.get('max_pos_mm')} mm")
+    # THEORY 6.3: the base keeps the arm in its posture band all along.
+    check("posture |q_arm - q_nom| within the vehicle's band all task",
+          task.get("posture_exits", 1) == 0 and 0.0 < task.get("max_posture_rad", 1e9) <= task.get("posture_band_rad", 0),
+          f"max {task.get('max_posture_rad')} rad, mean {task.get('mean_posture_rad')} rad, "
+          f"band {task.get('posture_band_rad')} rad, left {task.get('posture_exits')} times")
 
 
 def reach():
-    rc, task, sim, _ = run_on_host(scene_path("reach"), "reach")
+    # Issue 17 (THEORY 6.3): the reach moves the arm up to ~0.6 rad from its
+    # nominal posture; this romeo's posture band is 0.3 rad (the shipped
+    # 1.5 rad otherwise), so tandem-rt must warn, and the warning must not
+    # stop or change the task (the band is read by nothing but the warning).
+    romeo = vehicle_toml.load(VEHICLE_FILE)
+    with tempfile.TemporaryDirectory() as tmp:
+        variant = os.path.join(tmp, "narrow_band.toml")
+        vehicle_toml.write(variant, {**romeo, "limits": {**romeo["limits"], "posture_band_rad": 0.3}})
+        rc, task, sim, text = run_on_host(scene_path("reach"), "reach", ["--vehicle", variant])
+    check("tandem-rt warns when the posture leaves its band",
+          "warning: the arm's posture left its band" in text and task.get("posture_exits", 0) >= 1
+          and task.get("posture_out_cycles", 0) > 0 and task.get("max_posture_rad", 0) > 0.3,
+          f"max {task.get('max_posture_rad')} rad, left the band {task.get('posture_exits')} times, "
+          f"{task.get('posture_out_cycles')} cycles outside")
+    check("m_min in the task report", 0.0 < task.get("min_m_min_1_kg", 0.0) < 1e3, f"{task.get('min_m_min_1_kg')} 1/kg")
     truth = sim.get("truth", {})
     check_joints(task, sim)
     check("exit 0 and task done", rc == 0 and task.get("done") is True, run_detail(rc, task, sim))

@@ -73,15 +73,15 @@ grep -q "exists; not overwriting it" "$TMP/record2.log" || fail "scripts/record 
 [ "$(md5sum <"$TMP/run.lcmlog")" = "$before" ] || fail "scripts/record changed an existing log"
 /usr/bin/python3 scripts/plot "$TMP/run.lcmlog" "$TMP/plots" >"$TMP/plot.log" 2>&1 || fail "scripts/plot failed"
 cat "$TMP/plot.log"
-for p in tracking_error joint_torques wrench sigma_w timing; do
+for p in tracking_error joint_torques wrench sigma_w posture timing; do
   [ -s "$TMP/plots/romeo_$p.png" ] || fail "scripts/plot did not write romeo_$p.png"
 done
 # At least 100 state messages: 3 s even if the host delivered 5 % of its periods.
 grep -Eiq "romeo: [1-9][0-9]{2,} state, [1-9][0-9]* timing messages" "$TMP/plot.log" || fail "plot: too few messages in the 3 s log"
 if [ $crc = 77 ]; then
-  echo "ok (functional): 60 s telemetry, kill/restart of tandem-side, every gap counted; record + plot wrote 5 PNGs"
+  echo "ok (functional): 60 s telemetry, kill/restart of tandem-side, every gap counted; record + plot wrote 6 PNGs"
   grep "^host too noisy:" "$TMP/counter.out"
   echo "SKIPPED (exit 77): the overruns around the events could not be told from the host's own noise"
   exit 77
 fi
-echo "ok: 60 s telemetry, kill/restart of tandem-side, every gap counted; record + plot wrote 5 PNGs"
+echo "ok: 60 s telemetry, kill/restart of tandem-side, every gap counted; record + plot wrote 6 PNGs"

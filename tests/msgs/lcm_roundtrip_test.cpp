@@ -61,11 +61,12 @@ TEST(LcmMessages, StateSizeFollowsTheJointCountAndRoundTrips) {
     // The encoded size depends on the joint count only (tandem-side always
     // sends the whole gains table), so 1 kHz publishing of one vehicle never
     // reallocates: 8 hash + 4+7 name + the int8 joint count and 4 n doubles
-    // + 37 doubles + 10 int64 + the int8 task phase + the int16 gains count
-    // and its doubles.
-    EXPECT_EQ(buf.size(), 8u + 4u + 7u + 1u + 1u +
-                              8u * (3 + 4 * static_cast<std::size_t>(n) + 3 + 4 + 3 + 4 + 6 + 1 + 1 + 6 + 6) +
-                              2u + 8u * tandem::gains::kNumGains);
+    // + 40 doubles + 10 int64 + the int8 task phase + the int32 warning bits
+    // + the int16 gains count and its doubles.
+    EXPECT_EQ(buf.size(),
+              8u + 4u + 7u + 1u + 1u +
+                  8u * (3 + 4 * static_cast<std::size_t>(n) + 3 + 4 + 3 + 4 + 6 + 1 + 1 + 6 + 3 + 6) + 4u +
+                  2u + 8u * tandem::gains::kNumGains);
     tandem::lcmt_state in{};
     ASSERT_EQ(in.decode(buf.data(), 0, static_cast<int>(buf.size())), static_cast<int>(buf.size()));
     EXPECT_EQ(in.cycle, 42);

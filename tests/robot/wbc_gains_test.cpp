@@ -55,6 +55,10 @@ TEST(WbcGains, EveryGainTakesEffect) {
       EXPECT_EQ(law.force.kf, g[k]) << f.name;
     } else if (id == gains::Gain::force_kvf_1_s) {
       EXPECT_EQ(law.force.kvf_1_s, g[k]) << f.name;
+    } else if (id == gains::Gain::force_ki_1_s) {
+      EXPECT_EQ(law.force.ki_1_s, g[k]) << f.name;
+    } else if (id == gains::Gain::force_friction_ff) {
+      EXPECT_EQ(law.force.friction_ff, g[k]) << f.name;
     } else if (id == gains::Gain::force_filter_Hz) {
       EXPECT_EQ(law.force_filter_hz, g[k]) << f.name;
     } else {

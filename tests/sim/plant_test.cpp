@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "sim/scene.hpp"
 
@@ -104,6 +105,82 @@ TEST(Plant, ContactForceMatchesPushAndSensor) {
   EXPECT_NEAR(c_mean.tail<2>().norm(), 0.0, 1e-2);
   EXPECT_NEAR(f_mean.x(), 20.0, 1e-2);
   EXPECT_NEAR(f_mean.z(), 0.55 * kG, 1e-2);
+}
+
+// The tip's Coulomb friction (bristle model, μ = 0.4) against a 20 N push
+// into the board: a 5 N tangential push sticks (the tip moves by the pad's
+// 0.5 mm deflection and then no more) and the contact and the sensor both
+// carry it; a 9 N push exceeds μ f_n = 8 N, the tip slides and the
+// contact's tangential force is μ f_n.
+struct Dragged {
+  Eigen::Vector3d contact_force = Eigen::Vector3d::Zero();  ///< mean over the last 0.5 s, tip on board
+  Eigen::Vector3d sensed_force = Eigen::Vector3d::Zero();   ///< same, world
+  double travel_y_m = 0.0;                                  ///< since the drag began
+  double late_travel_y_m = 0.0;                             ///< over the last 0.5 s
+};
+Dragged drag_tip(double tangential_N) {
+  SceneSpec spec;
+  spec.robot_urdf = kUrdf;
+  spec.contact.friction = 0.4;
+  spec.contact.friction_model = FrictionModel::kBristle;
+  Plant probe(spec);
+  probe.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
+  const Eigen::Vector3d p_tool = probe.T_world_tool().translation();
+  Surface board;
+  board.name = "board";
+  board.half_size_m = {0.01, 0.5, 0.5};
+  board.p_world_m = p_tool + Eigen::Vector3d(spec.tool_tip_radius_m + 0.01 - 1e-4, 0.0, 0.0);
+  spec.surfaces.push_back(board);
+  Plant plant(spec);
+  plant.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
+  mjModel* m = const_cast<mjModel*>(plant.model());
+  mjData* d = plant.data();
+  for (int i = 0; i < m->nv; ++i) m->dof_damping[i] = 20.0;
+  const int tool = mj_name2id(m, mjOBJ_BODY, "tool");
+  std::vector<double> jacp(3 * static_cast<std::size_t>(m->nv));
+  Eigen::VectorXd tau(9);
+  Dragged r;
+  double y0 = 0.0, y_late = 0.0;
+  const int drag_from = 2000, late_from = 3000,
+            end = 3500;  // ms: pressed 2 s, then dragged along world y too
+  for (int k = 0; k < end; ++k) {
+    const Eigen::Vector3d push(20.0, k >= drag_from ? tangential_N : 0.0, 0.0);
+    mj_jacBody(m, d, jacp.data(), nullptr, tool);
+    for (int i = 0; i < m->nv; ++i) {
+      double jtf = 0.0;
+      for (int rr = 0; rr < 3; ++rr) jtf += jacp[static_cast<std::size_t>(rr * m->nv + i)] * push(rr);
+      tau(i) = d->qfrc_bias[i] + jtf;
+    }
+    plant.step(tau, 1e-3);
+    const double y = plant.T_world_tool().translation().y();
+    if (k == drag_from) y0 = y;
+    if (k == late_from) y_late = y;
+    if (k >= late_from) {
+      r.contact_force += plant.contact_wrench_world().tail<3>() / (end - late_from);
+      r.sensed_force += plant.T_world_sensor().linear() * plant.sensor_wrench().tail<3>() / (end - late_from);
+    }
+  }
+  const double y_end = plant.T_world_tool().translation().y();
+  r.travel_y_m = y_end - y0;
+  r.late_travel_y_m = y_end - y_late;
+  return r;
+}
+
+TEST(Plant, TipFrictionSticksBelowTheConeAndSensorCarriesIt) {
+  const Dragged r = drag_tip(5.0);
+  EXPECT_NEAR(r.contact_force.x(), 20.0, 0.1);
+  // The joints' damping carries a little of the push while the pad deflects.
+  EXPECT_NEAR(r.contact_force.y(), 5.0, 0.1);
+  EXPECT_NEAR(r.sensed_force.y(), r.contact_force.y(), 0.01);
+  EXPECT_LT(std::abs(r.travel_y_m), 1e-3);
+  EXPECT_LT(std::abs(r.late_travel_y_m), 1e-5);  // stuck: no creep
+}
+
+TEST(Plant, TipFrictionSlidesAtMuTimesTheNormalForce) {
+  const Dragged r = drag_tip(9.0);
+  EXPECT_NEAR(r.contact_force.x(), 20.0, 0.5);
+  EXPECT_NEAR(r.contact_force.y(), 0.4 * r.contact_force.x(), 0.02);
+  EXPECT_GT(r.late_travel_y_m, 1e-3);
 }
 
 TEST(Plant, MismatchAndErrors) {

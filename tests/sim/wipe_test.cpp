@@ -1,8 +1,11 @@
 // Whiteboard and desk wiping in one process: the whole-body controller in
-// unified motion/force mode on the MuJoCo plant with a rigid surface. Issue 7
-// thresholds: RMS position error in the surface plane <= 2 mm, normal force
-// RMS error <= 1 N, base travel >= 0.5 m, σ_w(vehicle+arm) <= σ_w(arm) along
-// the wipe direction at every sample. The scenes are config/scenes/; the
+// unified motion/force mode on the MuJoCo plant with a rigid surface and
+// Coulomb friction (whiteboard μ = 0.4, desk μ = 0.3; sim/tip_friction.hpp).
+// Issue 7 thresholds: RMS position error in the surface plane <= 2 mm, normal
+// force RMS error <= 1 N, base travel >= 0.5 m, σ_w(vehicle+arm) <=
+// σ_w(arm) along the wipe direction at every sample. Issue 17: the same with
+// friction, which the F/T sensor sees, and what the law's friction handling
+// (control/contact_compensation.hpp) and the plant's friction model buy. The scenes are config/scenes/; the
 // same tasks over the simulated CAN bus, as processes, are
 // tests/integration/scenario_test.py.
 #include <gtest/gtest.h>
@@ -11,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "control/task_error.hpp"
@@ -36,6 +40,12 @@ control::ControllerConfig make_config(const dynamics::Model& model) {
 
 struct WipeResult {
   control::TaskErrorStats wipe;  // in-plane position and normal force error while wiping
+  // While the tip slides (|v| > 5 cm/s along the stroke): the ground-truth
+  // friction over normal force, and the sensed tangential force's mean
+  // absolute difference to the ground truth's.
+  double mu_slide = 0, sensed_tangential_err_N = 0;
+  int slide_samples = 0;
+  double mu_hat_end = 0;
   double base_travel_m = 0;
   double max_posture = 0;
   double rms_sensed_err_N = 0, rms_window_err_N = 0;
@@ -44,9 +54,16 @@ struct WipeResult {
   bool limit_fault = false;
 };
 
+// What a run may change from the shipped scene and law.
+struct Variant {
+  const char* name = "shipped";
+  std::optional<sim::FrictionModel> friction_model;
+  bool compensation = true;  // false: K_fi = 0 and no friction feed-forward
+};
+
 // The scene file's plant and task (config/scenes/), the same ones tandem-sim
 // and tandem-rt run over CAN in tests/integration/scenario_test.py.
-WipeResult run_wipe(const std::string& scene_file) {
+WipeResult run_wipe(const std::string& scene_file, const Variant& variant = {}) {
   const scene::SceneFile sc = scene::load_scene(scene_file);
   dynamics::ModelOptions opt;
   opt.armature = kArmature;
@@ -54,15 +71,13 @@ WipeResult run_wipe(const std::string& scene_file) {
   sim::SceneSpec scene = sc.plant;
   scene.robot_urdf = kUrdf;
   scene.armature = kArmature;
-  // The shipped scenes are frictionless. With Coulomb friction μ = 0.2
-  // MuJoCo's contact chatters while the tip slides (normal force jumping
-  // 0..50 N at ms scale, sensed RMS error 8 N with pyramidal cones; elliptic
-  // cones and an eraser-soft contact, solref 0.05 s, bring it to 1.6 N).
-  // Whether that is the plant's friction model or stick-slip the law should
-  // handle is the open item of issue 7 (docs/control.md).
-  EXPECT_EQ(scene.contact.friction, 0.0);
+  if (variant.friction_model) scene.contact.friction_model = *variant.friction_model;
   sim::Plant plant(scene);
-  const control::ControllerConfig cfg = make_config(model);
+  control::ControllerConfig cfg = make_config(model);
+  if (!variant.compensation) {
+    cfg.force.ki_1_s = 0.0;
+    cfg.force.friction_ff = 0.0;
+  }
   plant.set_state(Eigen::VectorXd(cfg.q_nominal), Eigen::VectorXd::Zero(9));
   control::WholeBodyController ctl(model, cfg);
 
@@ -111,6 +126,14 @@ WipeResult run_wipe(const std::string& scene_file) {
     const Eigen::Vector3d f_contact = plant.contact_wrench_world().tail<3>();
     if (errors.add(step, out.pose_error.tail<3>(), 0.0, f_contact)) {
       const double f_n = f_contact.dot(w.push_dir);
+      if (std::abs(out.xdot.tail<3>().dot(w.stroke_dir)) > 0.05 && f_n > 1.0) {
+        const Eigen::Vector3d f_t = f_contact - f_n * w.push_dir;
+        const Eigen::Vector3d s_all = out.wrench_at_P.tail<3>();
+        const Eigen::Vector3d s_t = s_all - s_all.dot(w.push_dir) * w.push_dir;
+        r.mu_slide += f_t.norm() / f_n;
+        r.sensed_tangential_err_N += std::abs(s_t.norm() - f_t.norm());
+        ++r.slide_samples;
+      }
       const double fs = out.wrench_at_P.tail<3>().dot(w.push_dir);
       r.rms_sensed_err_N += (fs - force_N) * (fs - force_N);
       win_sum += f_n;
@@ -127,15 +150,22 @@ WipeResult run_wipe(const std::string& scene_file) {
     }
   }
   r.wipe = errors.stats();
+  r.mu_hat_end = ctl.output().mu_hat;
+  if (r.slide_samples > 0) {
+    r.mu_slide /= r.slide_samples;
+    r.sensed_tangential_err_N /= r.slide_samples;
+  }
   r.rms_sensed_err_N = std::sqrt(r.rms_sensed_err_N / r.samples);
   r.rms_window_err_N = std::sqrt(r.rms_window_err_N / r.windows);
   std::printf("%s: sensed rms err %.3f N, 10 ms-mean contact rms err %.3f N\n", sc.name.c_str(),
               r.rms_sensed_err_N, r.rms_window_err_N);
   std::printf(
-      "%s: plane rms %.3f mm max %.3f mm, force rms err %.3f N (mean %.3f N), base travel %.3f m, "
-      "posture max %.3f rad, sigma violations %d/%d\n",
-      sc.name.c_str(), r.wipe.rms_pos_m() * 1e3, r.wipe.max_pos_m * 1e3, r.wipe.rms_force_err_N(),
-      r.wipe.mean_force_N(), r.base_travel_m, r.max_posture, r.sigma_violations, r.samples);
+      "%s [%s]: plane rms %.3f mm max %.3f mm, force rms err %.3f N (mean %.3f N), base travel %.3f m, "
+      "posture max %.3f rad, sigma violations %d/%d, sliding: mu %.3f (estimate %.3f), sensed tangential "
+      "error %.3f N over %d samples\n",
+      sc.name.c_str(), variant.name, r.wipe.rms_pos_m() * 1e3, r.wipe.max_pos_m * 1e3,
+      r.wipe.rms_force_err_N(), r.wipe.mean_force_N(), r.base_travel_m, r.max_posture, r.sigma_violations,
+      r.samples, r.mu_slide, r.mu_hat_end, r.sensed_tangential_err_N, r.slide_samples);
   return r;
 }
 
@@ -149,16 +179,51 @@ void expect_issue7_thresholds(const WipeResult& r) {
   EXPECT_FALSE(r.limit_fault);
 }
 
+// Issue 17: the tip really rubs (MuJoCo's friction over normal force is the
+// scene's μ while it slides), the sensor sees that tangential force, the law
+// has learnt μ, and the path holds tighter than issue 7 asked even at the
+// reversals (where the pad sticks).
+void expect_friction_overcome(const WipeResult& r, double mu) {
+  EXPECT_GT(r.slide_samples, 10000);
+  EXPECT_NEAR(r.mu_slide, mu, 0.01);
+  EXPECT_LT(r.sensed_tangential_err_N, 0.1);
+  EXPECT_NEAR(r.mu_hat_end, mu, 0.02);
+  EXPECT_LE(r.wipe.max_pos_m, 4e-3);
+}
+
 // Vertical board in front of the vehicle (normal along world -x), strokes
 // 1.5 m along world y (the arm alone reaches far less), stepping up in z.
 TEST(Wipe, Whiteboard) {
-  expect_issue7_thresholds(run_wipe("config/scenes/whiteboard.toml"));
+  const WipeResult r = run_wipe("config/scenes/whiteboard.toml");
+  expect_issue7_thresholds(r);
+  expect_friction_overcome(r, 0.4);
 }
 
 // Horizontal desk below the hand: tool pointing down, strokes along world y,
 // stepping towards the vehicle.
 TEST(Wipe, Desk) {
-  expect_issue7_thresholds(run_wipe("config/scenes/desk.toml"));
+  const WipeResult r = run_wipe("config/scenes/desk.toml");
+  expect_issue7_thresholds(r);
+  expect_friction_overcome(r, 0.3);
+}
+
+// The choices of docs/control.md "Friction", measured on the whiteboard:
+// MuJoCo's own friction cones bounce the sliding tip off the board (its
+// convex contact pushes a sliding contact apart), the bristle model does not;
+// and without the law's friction handling the stroke lags by μ f_n / (Λ K_p)
+// and the normal force is biased by the friction's inertial coupling.
+TEST(Wipe, WhiteboardFrictionAlternatives) {
+  const WipeResult shipped = run_wipe("config/scenes/whiteboard.toml");
+  const WipeResult elliptic = run_wipe("config/scenes/whiteboard.toml",
+                                       {"mujoco elliptic cone", sim::FrictionModel::kMuJoCoElliptic});
+  const WipeResult pyramidal = run_wipe("config/scenes/whiteboard.toml",
+                                        {"mujoco pyramidal cone", sim::FrictionModel::kMuJoCoPyramidal});
+  const WipeResult bare = run_wipe("config/scenes/whiteboard.toml", {"no compensation", std::nullopt, false});
+  for (const WipeResult* cone : {&elliptic, &pyramidal}) {
+    EXPECT_GT(cone->wipe.rms_force_err_N(), 10.0 * shipped.wipe.rms_force_err_N());
+  }
+  EXPECT_GT(bare.wipe.rms_pos_m(), 3.0 * shipped.wipe.rms_pos_m());
+  EXPECT_GT(bare.wipe.rms_force_err_N(), 5.0 * shipped.wipe.rms_force_err_N());
 }
 
 }  // namespace
