@@ -31,6 +31,11 @@ if(NOT TANDEM_FIXED_DOF_MAX MATCHES "^[0-9]+$" OR TANDEM_FIXED_DOF_MAX LESS 8 OR
   message(FATAL_ERROR "TANDEM_FIXED_DOF_MAX=${TANDEM_FIXED_DOF_MAX}: allowed 8..16 (kMaxDof)")
 endif()
 
+# The version tandem-version prints and the packages carry: scripts/package
+# passes the one it derives from git (0.1.0+git<commits>.<sha>); a plain
+# build says the project version.
+set(TANDEM_PACKAGE_VERSION ${PROJECT_VERSION} CACHE STRING "version printed by tandem-version and given to the packages")
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchain)
 include(TandemFlags)
 
@@ -57,7 +62,10 @@ if(NOT TANDEM_PURE_ONLY)
   add_subdirectory(robot)
   add_subdirectory(side)
   add_subdirectory(sim)
+  add_subdirectory(host)
   add_subdirectory(apps)
+  # install rules, systemd units, CPack (docs/deploy.md)
+  add_subdirectory(deploy)
   if(TANDEM_BUILD_TESTS)
     enable_testing()
     include(TandemTesting)

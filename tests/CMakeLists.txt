@@ -16,3 +16,7 @@ foreach(sub rt drivers dynamics control cooperation sim msgs apps team robot int
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# tandem-host-check's library (host/): verdicts on captured /proc and /sys trees.
+add_subdirectory(host)
+add_subdirectory(deploy)  # install layout, systemd units (tests/deploy; the long ones: scripts/test --long)

@@ -6,14 +6,14 @@
 #include <Eigen/Core>
 #include <cstdio>
 
-#include "sim/mujoco_model.hpp"
-
 int main() {
   std::printf("tandem %s (%s, -march=native %s)\n", TANDEM_VERSION, TANDEM_BUILD_TYPE,
               TANDEM_NATIVE_FLAG ? "on" : "off");
   std::printf("  compiler  g++ %d.%d.%d\n", __GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__);
   std::printf("  Eigen     %d.%d.%d\n", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION);
-  std::printf("  MuJoCo    %s\n", tandem::sim::mujoco_version().c_str());
+  // The header's version: tandem-version does not link MuJoCo (only tandem-sim does).
+  std::printf("  MuJoCo    %d.%d.%d (headers; linked by tandem-sim only)\n", mjVERSION_HEADER / 100,
+              mjVERSION_HEADER / 10 % 10, mjVERSION_HEADER % 10);
   std::printf("  LCM       %d.%d.%d\n", LCM_MAJOR_VERSION, LCM_MINOR_VERSION, LCM_MICRO_VERSION);
   return 0;
 }

@@ -36,6 +36,8 @@ ALLOWED = {
               "dynamics"},
     "side": {"ipc", "gains", "schema", "rt", "msgs", "team"},
     "sim": {"drivers", "rt", "dynamics"},
+    # tandem-host-check's facts and verdicts: /proc, /sys and cyclictest only.
+    "host": set(),
     # The simulated vehicle composes the plant with the vehicle and scene
     # files; the plant itself (sim/) stays drivers + rt + dynamics.
     "sim/vehicle": {"sim", "drivers", "rt", "dynamics", "control", "vehicle", "scene", "gains", "schema"},
@@ -55,7 +57,7 @@ for _deps in ALLOWED.values():
 ALLOWED["error"] = set()
 PROJECT_FOLDERS = {"error", "dynamics", "control", "cooperation", "rt", "drivers", "sim", "msgs", "apps", "config",
                    "tests", "bench", "schema", "gains", "vehicle", "scene", "team", "ipc", "robot", "side", "sim/vehicle",
-                   "sim/team"}
+                   "sim/team", "host"}
 
 # Third-party include prefixes a folder must not use ("<prefix").
 # dynamics/urdf/ is the one place urdfdom may be used: building a Model from a
