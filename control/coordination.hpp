@@ -11,6 +11,7 @@ struct BaseLimits {
   double max_speed_m_s = 1.0;
   double max_force_N = 300.0;
   double vehicle_mass_kg = 190.0;  ///< chassis + trunk + arm, for a_max = F_max / m
+  double max_yaw_rate_rad_s = 1.5;
 };
 
 /// Base feed-forward of THEORY 6.1: q̇_ref, q̈_ref on the base x, y entries
@@ -21,6 +22,20 @@ struct BaseLimits {
 void base_feedforward(const Eigen::Vector3d& v_hand_desired_m_s, const Eigen::Vector3d& a_hand_desired_m_s2,
                       const BaseLimits& limits, Eigen::Ref<Eigen::VectorXd> qd_ref,
                       Eigen::Ref<Eigen::VectorXd> qdd_ref) noexcept;
+
+/// The base feed-forward for a hand that also turns about the vertical:
+/// the planar twist (ω_z, ṗ_xy) of the hand given to the whole vehicle as one
+/// rigid body, so that the arm could stay frozen. With r = p_hand − p_base
+/// (planar): v_b = ṗ − ω × r, a_b = p̈ − ω̇ × r + ω² r, θ̇_b = ω_z, θ̈_b = ω̇_z,
+/// each clamped to the base limits. For ω = 0 this is base_feedforward().
+/// Without it a turning hand leaves the base's yaw to the slow heading pull
+/// and the arm twists by the whole turn (docs/control.md "Turning").
+/// `qd_ref`, `qdd_ref`: n entries, base x, y, θ at 0, 1, 2. RT-safe.
+void base_twist_feedforward(const Eigen::Vector3d& v_hand_desired_m_s,
+                            const Eigen::Vector3d& a_hand_desired_m_s2, double w_hand_desired_rad_s,
+                            double dw_hand_desired_rad_s2, const Eigen::Vector2d& r_base_hand_m,
+                            const BaseLimits& limits, Eigen::Ref<Eigen::VectorXd> qd_ref,
+                            Eigen::Ref<Eigen::VectorXd> qdd_ref) noexcept;
 
 /// θ₀ = atan2(w_y - y_b, w_x - x_b) - ψ₀ (THEORY 6.1): the heading that puts
 /// the wrist centre w at the arm's nominal azimuth ψ₀ in the vehicle frame,

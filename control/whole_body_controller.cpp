@@ -128,12 +128,14 @@ dynamics::Status WholeBodyController::compute_torque(const RobotState& s, const 
     out_.mu_hat = friction_ff_.mu_hat();
     out_.F_friction = friction_ff_.value();
   }
-  return apply_task_wrench(s, F_task, target.xdot.tail<3>(), target.xddot.tail<3>(), tau);
+  return apply_task_wrench(s, F_task, target.xdot.tail<3>(), target.xddot.tail<3>(), tau, target.xdot(2),
+                           target.xddot(2));
 }
 
 dynamics::Status WholeBodyController::apply_task_wrench(const RobotState& s, const Vec6& F_task,
                                                         const Vec3& v_ref, const Vec3& a_ref,
-                                                        Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+                                                        Eigen::Ref<Eigen::VectorXd> tau, double w_ref_z,
+                                                        double dw_ref_z) noexcept {
   using dynamics::Status;
   const int n = model_.n;
   if (out_.status != Status::kOk) {
@@ -143,7 +145,12 @@ dynamics::Status WholeBodyController::apply_task_wrench(const RobotState& s, con
   const dynamics::TaskSpace& t = ws_.task;
   out_.F_task = F_task;
   // Coordination posture (THEORY 6.1).
-  if (config_.base_feedforward) base_feedforward(v_ref, a_ref, config_.base, qd_ref_, qdd_ref_);
+  if (config_.base_feedforward && config_.base_yaw_feedforward) {
+    const Eigen::Vector2d r(out_.p_world_m.x() - s.q(0), out_.p_world_m.y() - s.q(1));
+    base_twist_feedforward(v_ref, a_ref, w_ref_z, dw_ref_z, r, config_.base, qd_ref_, qdd_ref_);
+  } else if (config_.base_feedforward) {
+    base_feedforward(v_ref, a_ref, config_.base, qd_ref_, qdd_ref_);
+  }
   if (config_.heading_pull && config_.wrist.body >= 0) {
     const dynamics::Transform T_ww = dynamics::frame_pose(ws_, config_.wrist);
     q0_(2) = base_heading_target(T_ww.p, s.q(0), s.q(1), s.q(2), config_.psi0_rad);

@@ -43,6 +43,10 @@ struct ControllerConfig {
   VecX posture_kp;  ///< K_p0 diagonal
   VecX posture_kv;  ///< K_v0 diagonal
   bool base_feedforward = true;
+  /// With base_feedforward: the hand's yaw too (base_twist_feedforward), so a
+  /// turning hand turns the base; false: the translation only (THEORY 6.1 as
+  /// written).
+  bool base_yaw_feedforward = true;
   bool heading_pull = true;  ///< θ₀ from the wrist centre; false: k_θ acts on q₀(θ) as given
   double psi0_rad = -0.245;  ///< nominal azimuth of the wrist centre in B
   int first_arm_joint = 3;   ///< joints before it are the base (x, y, θ)
@@ -134,9 +138,13 @@ class WholeBodyController {
   /// compute_torque() is sense(), the motion/force law, apply_task_wrench().
   /// Both return the dynamics' status (tau_out zero on error). RT-safe.
   [[nodiscard]] dynamics::Status sense(const RobotState& state) noexcept;
+  /// `w_ref_z`, `dw_ref_z`: the desired yaw rate and acceleration of P
+  /// (world z), for the yaw feed-forward.
   [[nodiscard]] dynamics::Status apply_task_wrench(const RobotState& state, const Vec6& F_task,
                                                    const Vec3& v_ref_m_s, const Vec3& a_ref_m_s2,
-                                                   Eigen::Ref<Eigen::VectorXd> tau_out) noexcept;
+                                                   Eigen::Ref<Eigen::VectorXd> tau_out,
+                                                   double w_ref_z_rad_s = 0.0,
+                                                   double dw_ref_z_rad_s2 = 0.0) noexcept;
 
   [[nodiscard]] const ControllerOutput& output() const noexcept { return out_; }
   /// σ_w of the whole vehicle+arm and of the arm alone (base locked) at the

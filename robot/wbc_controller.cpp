@@ -46,6 +46,7 @@ control::ControllerConfig make_config(const vehicle::VehicleConfig& v, const dyn
   c.limits.qd_max = vec(v.limits.dq_max);
   c.limits.tau_max = vec(v.limits.tau_max);
   c.base.max_speed_m_s = std::min(v.limits.dq_max[0], v.limits.dq_max[1]);
+  c.base.max_yaw_rate_rad_s = v.limits.dq_max[2];
   c.base.max_force_N = std::min(v.limits.tau_max[0], v.limits.tau_max[1]);
   c.ee = model.frame(v.robot.operational_frame);
   c.sensor = model.frame(v.robot.sensor_frame);

@@ -25,6 +25,34 @@ TEST(Coordination, FeedforwardCopiesHandPlanarMotionWithinLimits) {
   EXPECT_NEAR(qdd_ref(1), 2.0, 1e-15);
 }
 
+// The twist feed-forward moves the vehicle as one rigid body with the hand's
+// planar twist: without yaw it is the translation feed-forward; a hand that
+// turns in place makes the base orbit it (v_b = −ω × r, centripetal a_b =
+// ω² r) and turn at the hand's rate; the yaw rate is clamped to the base's.
+TEST(Coordination, TwistFeedforwardMovesTheVehicleAsOneRigidBody) {
+  const BaseLimits lim;
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(9), qdd = Eigen::VectorXd::Zero(9);
+  Eigen::VectorXd qd1 = qd, qdd1 = qdd;
+  const Eigen::Vector3d v(0.2, -0.1, 0.05), a(0.3, 0.2, 0.0);
+  base_feedforward(v, a, lim, qd1, qdd1);
+  base_twist_feedforward(v, a, 0.0, 0.0, Eigen::Vector2d(0.7, -0.1), lim, qd, qdd);
+  EXPECT_TRUE(qd.isApprox(qd1));
+  EXPECT_TRUE(qdd.isApprox(qdd1));
+
+  // The hand 0.8 m ahead (world x) of the base, standing still, yawing at 0.5 rad/s.
+  const Eigen::Vector2d r(0.8, 0.0);
+  base_twist_feedforward(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.5, 0.0, r, lim, qd, qdd);
+  EXPECT_NEAR(qd(0), 0.0, 1e-12);
+  EXPECT_NEAR(qd(1), -0.5 * 0.8, 1e-12);  // −ω × r
+  EXPECT_NEAR(qd(2), 0.5, 1e-12);
+  EXPECT_NEAR(qdd(0), 0.25 * 0.8, 1e-12);  // towards the hand: ω² r
+  EXPECT_NEAR(qdd(1), 0.0, 1e-12);
+  EXPECT_TRUE(qd.tail(6).isZero());
+
+  base_twist_feedforward(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 4.0, 0.0, r, lim, qd, qdd);
+  EXPECT_EQ(qd(2), lim.max_yaw_rate_rad_s);
+}
+
 TEST(Coordination, HeadingTargetPutsWristAtNominalAzimuth) {
   // THEORY 6.1: for q_n the wrist is at about (0.60, -0.15) m from the shoulder: ψ₀ ≈ -0.245 rad.
   const double psi0 = std::atan2(-0.15, 0.60);

@@ -140,18 +140,18 @@ def wipe(name):
 
 
 def reach():
-    # Issue 17 (THEORY 6.3): the reach moves the arm up to ~0.6 rad from its
-    # nominal posture; this romeo's posture band is 0.3 rad (the shipped
+    # Issue 17 (THEORY 6.3): the reach moves the arm up to ~0.4 rad from its
+    # nominal posture; this romeo's posture band is 0.2 rad (the shipped
     # 1.5 rad otherwise), so tandem-rt must warn, and the warning must not
     # stop or change the task (the band is read by nothing but the warning).
     romeo = vehicle_toml.load(VEHICLE_FILE)
     with tempfile.TemporaryDirectory() as tmp:
         variant = os.path.join(tmp, "narrow_band.toml")
-        vehicle_toml.write(variant, {**romeo, "limits": {**romeo["limits"], "posture_band_rad": 0.3}})
+        vehicle_toml.write(variant, {**romeo, "limits": {**romeo["limits"], "posture_band_rad": 0.2}})
         rc, task, sim, text = run_on_host(scene_path("reach"), "reach", ["--vehicle", variant])
     check("tandem-rt warns when the posture leaves its band",
           "warning: the arm's posture left its band" in text and task.get("posture_exits", 0) >= 1
-          and task.get("posture_out_cycles", 0) > 0 and task.get("max_posture_rad", 0) > 0.3,
+          and task.get("posture_out_cycles", 0) > 0 and task.get("max_posture_rad", 0) > 0.2,
           f"max {task.get('max_posture_rad')} rad, left the band {task.get('posture_exits')} times, "
           f"{task.get('posture_out_cycles')} cycles outside")
     check("m_min in the task report", 0.0 < task.get("min_m_min_1_kg", 0.0) < 1e3, f"{task.get('min_m_min_1_kg')} 1/kg")
