@@ -16,10 +16,11 @@ namespace tandem::control {
 
 /// K_fi ∫ Ω̄ (f_d − f_s) dt, integrated only in contact (the sensed force
 /// along the force axes above a fifth of the desired: the free-space
-/// approach would wind it up) and clamped to half of |f_d| per part
-/// (anti-windup). RT-safe.
+/// approach would wind it up), fading out of contact, and clamped to half of
+/// |f_d| per part (anti-windup). RT-safe.
 class ForceIntegral {
  public:
+  static constexpr double kReleaseTime_s = 0.1;  ///< decay out of contact
   void reset() noexcept { integral_.setZero(); }
   /// One cycle; returns the integral term (world at P, on the force axes).
   const Vec6& update(const Vec6& f_desired, const Vec6& f_sensed, const Mat6& Omega_bar, double ki_1_s,
@@ -44,7 +45,8 @@ class FrictionFeedForward {
   }
   /// One cycle. `xdot` the measured twist, `xdot_desired` the desired one,
   /// `fraction` the share of the estimate fed forward (0 = off). Returns the
-  /// feed-forward wrench (world at P; zero angular part).
+  /// feed-forward wrench (world at P; zero angular part), zero out of
+  /// contact (sensed normal force below a fifth of the desired).
   const Vec6& update(const Vec6& f_desired, const Vec6& f_sensed, const Vec6& xdot, const Vec6& xdot_desired,
                      const Mat6& Omega, double fraction, double dt_s) noexcept;
   [[nodiscard]] double mu_hat() const noexcept { return mu_hat_; }

@@ -31,18 +31,20 @@ void base_twist_feedforward(const Eigen::Vector3d& v_hand_desired_m_s,
                             const BaseLimits& limits, Eigen::Ref<Eigen::VectorXd> qd_ref,
                             Eigen::Ref<Eigen::VectorXd> qdd_ref) noexcept {
   const double w = std::clamp(w_hand_desired_rad_s, -limits.max_yaw_rate_rad_s, limits.max_yaw_rate_rad_s);
-  const double dw = dw_hand_desired_rad_s2;
   const Eigen::Vector2d r = r_base_hand_m;
+  // A heuristic bound on the yaw acceleration: the base's force limit at the
+  // hand's lever (at least 0.5 m). Clamped before it enters a_b, so the
+  // translation and the yaw stay one rigid-body motion.
+  const double dw_max = limits.max_force_N / (limits.vehicle_mass_kg * std::max(r.norm(), 0.5));
+  const double dw = std::clamp(dw_hand_desired_rad_s2, -dw_max, dw_max);
   const Eigen::Vector2d z_cross_r(-r.y(), r.x());
   const Eigen::Vector3d v(v_hand_desired_m_s.x() - w * z_cross_r.x(),
                           v_hand_desired_m_s.y() - w * z_cross_r.y(), 0.0);
   const Eigen::Vector3d a(a_hand_desired_m_s2.x() - dw * z_cross_r.x() + w * w * r.x(),
                           a_hand_desired_m_s2.y() - dw * z_cross_r.y() + w * w * r.y(), 0.0);
   base_feedforward(v, a, limits, qd_ref, qdd_ref);
-  // The yaw acceleration a base can give: its force limit at the hand's lever.
-  const double dw_max = limits.max_force_N / (limits.vehicle_mass_kg * std::max(r.norm(), 0.5));
   qd_ref(2) = w;
-  qdd_ref(2) = std::clamp(dw, -dw_max, dw_max);
+  qdd_ref(2) = dw;
 }
 
 double base_heading_target(const Eigen::Vector3d& p_world_wrist, double x_base_m, double y_base_m,

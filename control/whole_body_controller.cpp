@@ -48,6 +48,8 @@ void WholeBodyController::set_force_task(const Mat3& R_world_task, const Vec6& m
   Omega_bar_ = Mat6::Identity() - Omega_;
   f_desired_ = f_desired_world;
   force_task_ = true;
+  // The integral belongs to one press; μ̂ is kept (the same tool on the same
+  // surface, re-learnt within 0.2 s of sliding if not).
   force_integral_.reset();
 }
 
@@ -134,8 +136,8 @@ dynamics::Status WholeBodyController::compute_torque(const RobotState& s, const 
 
 dynamics::Status WholeBodyController::apply_task_wrench(const RobotState& s, const Vec6& F_task,
                                                         const Vec3& v_ref, const Vec3& a_ref,
-                                                        Eigen::Ref<Eigen::VectorXd> tau, double w_ref_z,
-                                                        double dw_ref_z) noexcept {
+                                                        Eigen::Ref<Eigen::VectorXd> tau, double w_ref_z_rad_s,
+                                                        double dw_ref_z_rad_s2) noexcept {
   using dynamics::Status;
   const int n = model_.n;
   if (out_.status != Status::kOk) {
@@ -147,7 +149,7 @@ dynamics::Status WholeBodyController::apply_task_wrench(const RobotState& s, con
   // Coordination posture (THEORY 6.1).
   if (config_.base_feedforward && config_.base_yaw_feedforward) {
     const Eigen::Vector2d r(out_.p_world_m.x() - s.q(0), out_.p_world_m.y() - s.q(1));
-    base_twist_feedforward(v_ref, a_ref, w_ref_z, dw_ref_z, r, config_.base, qd_ref_, qdd_ref_);
+    base_twist_feedforward(v_ref, a_ref, w_ref_z_rad_s, dw_ref_z_rad_s2, r, config_.base, qd_ref_, qdd_ref_);
   } else if (config_.base_feedforward) {
     base_feedforward(v_ref, a_ref, config_.base, qd_ref_, qdd_ref_);
   }

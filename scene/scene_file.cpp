@@ -97,8 +97,9 @@ const std::vector<schema::FieldSpec> kPlant{
      .unit = "N s/m",
      .def = 100.0,
      .min = 0,
-     .max = 1e4,
-     .description = "bristle: tangential damping while it sticks"},
+     .max = 1000,
+     .description = "bristle: tangential damping while it sticks (explicit per substep: c dt stays well "
+                    "below the tip's effective mass)"},
     {.key = "ft_force_sigma_N", .type = Type::kFloat, .unit = "N", .def = 0.0, .min = 0, .max = 100},
     {.key = "ft_torque_sigma_Nm", .type = Type::kFloat, .unit = "N m", .def = 0.0, .min = 0, .max = 10},
     {.key = "ft_bias",

@@ -102,6 +102,7 @@ void Plant::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   mjData* d = data_.get();
   if (q.size() != dof_ || qd.size() != dof_) throw SceneError("Plant::set_state: wrong vector size");
   friction_.reset();
+  friction_world_.setZero();
   for (int i = 0; i < dof_; ++i) {
     d->qpos[m->jnt_qposadr[i]] = q(i);
     d->qvel[m->jnt_dofadr[i]] = qd(i);

@@ -17,7 +17,7 @@ Vec6 linear(double x, double y, double z) {
   return (Vec6() << 0, 0, 0, x, y, z).finished();
 }
 
-TEST(ForceIntegral, RemovesASteadyErrorOnlyOnTheForceAxesInContact) {
+TEST(ForceIntegral, IntegratesOnlyTheForceAxesInContact) {
   const Mat6 Om = board_motion_axes();
   const Mat6 Ob = Mat6::Identity() - Om;
   ForceIntegral fi;
@@ -37,7 +37,11 @@ TEST(ForceIntegral, DoesNotWindUpInFreeSpaceAndIsClamped) {
   // In contact with a large error for long: at most half of |f_d|.
   for (int k = 0; k < 100000; ++k) (void)fi.update(linear(10, 0, 0), linear(2.5, 0, 0), Ob, 10.0, 1e-3);
   EXPECT_NEAR(fi.value()(3), 5.0, 1e-12);
+  // Lifted off: it fades (time constant 0.1 s) instead of waiting for the next contact.
+  for (int k = 0; k < 1000; ++k) (void)fi.update(linear(10, 0, 0), linear(0, 0, 0), Ob, 10.0, 1e-3);
+  EXPECT_LT(fi.value().norm(), 0.01);
   // K_fi = 0 switches it off at once.
+  for (int k = 0; k < 100; ++k) (void)fi.update(linear(10, 0, 0), linear(2.5, 0, 0), Ob, 10.0, 1e-3);
   EXPECT_TRUE(fi.update(linear(10, 0, 0), linear(9, 0, 0), Ob, 0.0, 1e-3).isZero());
 }
 
@@ -63,6 +67,10 @@ TEST(FrictionFeedForward, EstimatesMuWhileSlidingAndPushesAlongTheDesiredMotion)
               0.5 * F(4), 1e-3);
   EXPECT_TRUE(
       ff.update(linear(10, 0, 0), sensed, linear(0, 0.2, 0), linear(0, 0.2, 0), Om, 0.0, 1e-3).isZero());
+  // Lifted off (nothing sensed along the normal): μ̂ is kept, nothing pushed.
+  EXPECT_TRUE(ff.update(linear(10, 0, 0), Vec6::Zero(), linear(0, 0.2, 0), linear(0, 0.2, 0), Om, 1.0, 1e-3)
+                  .isZero());
+  EXPECT_NEAR(ff.mu_hat(), 0.4, 1e-3);
 }
 
 TEST(FrictionFeedForward, AStuckTipTeachesNothing) {

@@ -142,7 +142,7 @@ TEST(Verdicts, NohzFullOnTheCommandLineOfAKernelWithoutIt) {
   HostFacts f = facts_of("stock-vm", 1);
   f.cmdline = "ro nohz_full=1";
   ASSERT_FALSE(f.nohz_full);
-  const Item& i = item(judge_host(f, {1}), "nohz_full");
+  const Item i = item(judge_host(f, {1}), "nohz_full");  // a copy: the vector is a temporary
   EXPECT_EQ(i.verdict, Verdict::kWarn);
   EXPECT_TRUE(has(i.finding, "ignores it"));
 }

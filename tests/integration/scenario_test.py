@@ -124,7 +124,7 @@ def wipe(name):
     with open(scene_path(name), "rb") as f:
         plant = tomllib.load(f)["plant"]
     mu = plant["friction"]
-    check(f"the tip rubs: MuJoCo's friction / normal force while sliding is the scene's mu {mu}",
+    check(f"the tip slides (not sticks): the plant's friction / MuJoCo's normal force while sliding is the scene's mu {mu}",
           sim.get("sliding_samples", 0) > 10000 and abs(sim.get("mean_mu_sliding", 0.0) - mu) <= 0.02,
           f"{sim.get('mean_mu_sliding')} over {sim.get('sliding_samples')} samples, "
           f"mean friction {sim.get('mean_friction_N')} N")
