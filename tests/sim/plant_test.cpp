@@ -57,13 +57,10 @@ TEST(Plant, SensorReadsToolWeightAtRest) {
   EXPECT_LT((T_ws.linear() * w.head<3>() - n_world).norm(), 1e-9);
 }
 
-// Pushing the tool tip into a board with a known force (via MuJoCo's own
-// Jacobian) settles to a contact force equal to the push, and the sensor
-// reads push + tool weight.
-TEST(Plant, ContactForceMatchesPushAndSensor) {
-  SceneSpec spec;
-  spec.robot_urdf = kUrdf;
-  spec.contact.friction = 0.0;
+// The robot at q_n with a thin board (world x) just touching its tool tip,
+// and joint damping that MuJoCo integrates implicitly to settle the contact
+// (explicit damping on the light wrist would be unstable at 0.5 ms).
+Plant plant_at_board(SceneSpec spec) {
   Plant probe(spec);
   probe.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
   const Eigen::Vector3d p_tool = probe.T_world_tool().translation();
@@ -74,28 +71,43 @@ TEST(Plant, ContactForceMatchesPushAndSensor) {
   spec.surfaces.push_back(board);
   Plant plant(spec);
   plant.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
-
   mjModel* m = const_cast<mjModel*>(plant.model());
-  mjData* d = plant.data();
-  // Joint damping integrated implicitly by MuJoCo settles the contact
-  // (explicit damping on the light wrist would be unstable at 0.5 ms).
   for (int i = 0; i < m->nv; ++i) m->dof_damping[i] = 20.0;
+  return plant;
+}
+
+// One 1 ms step holding the robot with MuJoCo's bias forces and pushing the
+// tool body with `push_N` (world) through MuJoCo's own Jacobian.
+void step_pushing_tool(Plant& plant, const Eigen::Vector3d& push_N) {
+  const mjModel* m = plant.model();
+  const mjData* d = plant.data();
   const int tool = mj_name2id(m, mjOBJ_BODY, "tool");
-  const Eigen::Vector3d push(20.0, 0.0, 0.0);
   std::vector<double> jacp(3 * static_cast<std::size_t>(m->nv));
-  Eigen::VectorXd tau(9);
+  Eigen::VectorXd tau(m->nv);
+  mj_jacBody(m, d, jacp.data(), nullptr, tool);
+  for (int i = 0; i < m->nv; ++i) {
+    double jtf = 0.0;
+    for (int r = 0; r < 3; ++r) jtf += jacp[static_cast<std::size_t>(r * m->nv + i)] * push_N(r);
+    tau(i) = d->qfrc_bias[i] + jtf;
+  }
+  plant.step(tau, 1e-3);
+}
+
+// Pushing the tool tip into a board with a known force (via MuJoCo's own
+// Jacobian) settles to a contact force equal to the push, and the sensor
+// reads push + tool weight.
+TEST(Plant, ContactForceMatchesPushAndSensor) {
+  SceneSpec spec;
+  spec.robot_urdf = kUrdf;
+  spec.contact.friction = 0.0;
+  Plant plant = plant_at_board(spec);
+  const Eigen::Vector3d push(20.0, 0.0, 0.0);
   // Means over the last second (the sensor also sees the small inertial
   // load of any residual motion).
   Vec6 c_mean = Vec6::Zero();
   Eigen::Vector3d f_mean = Eigen::Vector3d::Zero();
   for (int k = 0; k < 4000; ++k) {  // 4 s at 1 ms
-    mj_jacBody(m, d, jacp.data(), nullptr, tool);
-    for (int i = 0; i < m->nv; ++i) {
-      double jtf = 0.0;
-      for (int r = 0; r < 3; ++r) jtf += jacp[static_cast<std::size_t>(r * m->nv + i)] * push(r);
-      tau(i) = d->qfrc_bias[i] + jtf;
-    }
-    plant.step(tau, 1e-3);
+    step_pushing_tool(plant, push);
     if (k >= 3000) {
       c_mean += plant.contact_wrench_world() / 1000.0;
       f_mean += plant.T_world_sensor().linear() * plant.sensor_wrench().tail<3>() / 1000.0;
@@ -123,35 +135,13 @@ Dragged drag_tip(double tangential_N) {
   spec.robot_urdf = kUrdf;
   spec.contact.friction = 0.4;
   spec.contact.friction_model = FrictionModel::kBristle;
-  Plant probe(spec);
-  probe.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
-  const Eigen::Vector3d p_tool = probe.T_world_tool().translation();
-  Surface board;
-  board.name = "board";
-  board.half_size_m = {0.01, 0.5, 0.5};
-  board.p_world_m = p_tool + Eigen::Vector3d(spec.tool_tip_radius_m + 0.01 - 1e-4, 0.0, 0.0);
-  spec.surfaces.push_back(board);
-  Plant plant(spec);
-  plant.set_state(q_nominal(), Eigen::VectorXd::Zero(9));
-  mjModel* m = const_cast<mjModel*>(plant.model());
-  mjData* d = plant.data();
-  for (int i = 0; i < m->nv; ++i) m->dof_damping[i] = 20.0;
-  const int tool = mj_name2id(m, mjOBJ_BODY, "tool");
-  std::vector<double> jacp(3 * static_cast<std::size_t>(m->nv));
-  Eigen::VectorXd tau(9);
+  Plant plant = plant_at_board(spec);
   Dragged r;
   double y0 = 0.0, y_late = 0.0;
   const int drag_from = 2000, late_from = 3000,
             end = 3500;  // ms: pressed 2 s, then dragged along world y too
   for (int k = 0; k < end; ++k) {
-    const Eigen::Vector3d push(20.0, k >= drag_from ? tangential_N : 0.0, 0.0);
-    mj_jacBody(m, d, jacp.data(), nullptr, tool);
-    for (int i = 0; i < m->nv; ++i) {
-      double jtf = 0.0;
-      for (int rr = 0; rr < 3; ++rr) jtf += jacp[static_cast<std::size_t>(rr * m->nv + i)] * push(rr);
-      tau(i) = d->qfrc_bias[i] + jtf;
-    }
-    plant.step(tau, 1e-3);
+    step_pushing_tool(plant, Eigen::Vector3d(20.0, k >= drag_from ? tangential_N : 0.0, 0.0));
     const double y = plant.T_world_tool().translation().y();
     if (k == drag_from) y0 = y;
     if (k == late_from) y_late = y;
