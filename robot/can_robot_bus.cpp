@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <optional>
+#include <span>
 
 #include <cmath>
 #include <ctime>
 #include <stdexcept>
 
 #include "drivers/motor/canopen.hpp"
+#include "drivers/motor/moteus_codec.hpp"
+#include "drivers/motor/odrive_codec.hpp"
 #include "drivers/motor/sdo_client.hpp"
 #include "error/error.hpp"
 #include "rt/periodic_clock.hpp"
@@ -28,8 +31,9 @@ constexpr int kRxBatchesPerCycle = 8;
 /// A port's route of a received 11-bit COB-ID to the one node that consumes
 /// it: none, the F/T sensor, the base drive, or arm drive (value - kRouteArm0).
 constexpr std::size_t kStdIds = 0x800;
-constexpr std::uint8_t kRouteNone = 0, kRouteFt = 1, kRouteBase = 2, kRouteArm0 = 3;
+constexpr std::uint8_t kRouteNone = 0, kRouteFt = 1, kRouteBase = 2, kRouteMit = 3, kRouteArm0 = 4;
 static_assert(kRouteArm0 + shm::kMaxJoints <= 0xFF);
+static_assert(kTxFramesPerCycle >= drivers::kQddMaxFramesPerCycle + 1);
 }  // namespace
 
 struct CanRobotBus::Port {
@@ -40,6 +44,11 @@ struct CanRobotBus::Port {
   /// per bus: validate_layout).
   std::array<std::uint8_t, kStdIds> route{};
   std::uint32_t sync_cob_id = drivers::kSyncCobId;
+  bool canopen = false;  ///< carries CiA 402 nodes: NMT goes here
+  /// MIT replies all come on the host's id: byte 0 (the drive's id) picks the drive.
+  std::array<std::uint8_t, 256> mit_route{};
+  /// moteus replies with 29-bit ids: the servo id (bits 14..8) picks the drive.
+  std::array<std::uint8_t, 128> moteus_route{};
   std::array<drivers::CanFrame, kRxBatchFrames> rx{};
   std::array<drivers::CanFrame, kTxFramesPerCycle> tx{};
   std::size_t tx_count = 0;
@@ -74,6 +83,7 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
     auto port = std::make_unique<Port>();
     port->name = b.name;
     port->sync_cob_id = b.sync_cob_id;
+    port->canopen = drivers::has_canopen_nodes(layout, b);
     try {
       port->bus = open(layout, b);
     } catch (const std::exception& e) {
@@ -95,10 +105,33 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
       switch (n->kind) {
         case drivers::NodeKind::kCia402Cst:
           route_node(n->pdo, static_cast<std::uint8_t>(kRouteArm0 + arms_.size()));
-          arms_.push_back(ArmDrive{drivers::CstDrive(n->pdo, n->scaling), pi,
+          arms_.push_back(ArmDrive{drivers::CstDrive(n->pdo, n->scaling), std::nullopt, pi,
                                    drivers::q_index_of_arm_joint(n->joint), 0, nn, n->heartbeat_period_ms});
           ++rpdos;
           break;
+        case drivers::NodeKind::kQdd: {
+          const drivers::QddConfig& q = n->qdd;
+          const auto to = static_cast<std::uint8_t>(kRouteArm0 + arms_.size());
+          switch (q.protocol) {
+            case drivers::QddProtocol::kMit:
+              route(q.host_id, kRouteMit);
+              port->mit_route[q.id] = to;
+              break;
+            case drivers::QddProtocol::kMoteus:
+              route(drivers::moteus_reply_id(q.id, q.host_id), to);
+              port->moteus_route[q.id & 0x7FU] = to;
+              break;
+            case drivers::QddProtocol::kOdrive:
+              for (std::uint8_t cmd : {drivers::odrive_cmd::kHeartbeat,
+                                       drivers::odrive_cmd::kEncoderEstimates, drivers::odrive_cmd::kTorques})
+                route(drivers::odrive_id(q.id, cmd), to);
+              break;
+          }
+          arms_.push_back(ArmDrive{std::nullopt, drivers::QddDrive(q), pi,
+                                   drivers::q_index_of_arm_joint(n->joint), 0, nn, 0});
+          rpdos += drivers::kQddMaxFramesPerCycle;
+          break;
+        }
         case drivers::NodeKind::kBaseDrive:
           route_node(n->pdo, kRouteBase);
           base_.emplace(n->pdo);
@@ -117,8 +150,10 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
     }
     if (rpdos + 1 > port->tx.size()) {
       throw schema::ConfigError("bus " + b.name + ": " + std::to_string(rpdos) +
-                                " drives (allowed: at most " + std::to_string(kTxFramesPerCycle - 1) +
-                                " per bus)");
+                                " command frames per cycle from its drives (allowed: at most " +
+                                std::to_string(kTxFramesPerCycle - 1) +
+                                " per bus: a CiA 402 drive sends 1, a QDD drive up to " +
+                                std::to_string(drivers::kQddMaxFramesPerCycle) + ")");
     }
     ports_.push_back(std::move(port));
   }
@@ -173,28 +208,54 @@ void CanRobotBus::start(std::uint32_t cycle_period_us) {
                     why);
     }
   };
-  for (auto& a : arms_) configure(a.drive.node(), a.port, a.heartbeat_ms, true, a.name);
+  for (auto& a : arms_) {
+    if (a.cst) configure(a.cst->node(), a.port, a.heartbeat_ms, true, a.name);
+  }
   configure(base_->node(), base_port_, base_heartbeat_ms_, false, base_name_);
+  // The QDD drives' own start-up (ODrive: torque control, passthrough
+  // input); their watchdogs and ranges are the drives' flash settings
+  // (docs/drives.md).
+  for (auto& a : arms_) {
+    if (!a.qdd) continue;
+    std::array<drivers::CanFrame, 2> frames{};
+    const std::size_t k = a.qdd->startup_frames(frames);
+    std::size_t sent = 0;
+    if (k > 0 &&
+        (ports_[a.port]->bus.port->send({frames.data(), k}, sent) != drivers::CanStatus::kOk || sent != k))
+      throw IoError("node " + a.name + " on bus " + ports_[a.port]->name + ": start-up frames not sent");
+  }
 
   const std::int64_t now = rt::monotonic_ns();
   for (auto& p : ports_) {
+    if (!p->canopen) continue;
     const drivers::CanFrame nmt = drivers::encode_nmt(drivers::NmtCommand::kStart, 0);
     std::size_t sent = 0;
     if (p->bus.port->send({&nmt, 1}, sent) != drivers::CanStatus::kOk || sent != 1)
       throw IoError("bus " + p->name + ": NMT start not sent");
   }
   for (auto& a : arms_) {
-    a.drive.node().start_heartbeat_watch(now);
-    a.drive.node().master().set_enabled(true);
+    if (a.cst) {
+      a.cst->node().start_heartbeat_watch(now);
+      a.cst->node().master().set_enabled(true);
+    } else {
+      a.qdd->start_watch(now);
+      a.qdd->set_enabled(true);
+    }
   }
   base_->node().start_heartbeat_watch(now);
   base_->node().master().set_enabled(true);
 }
 
 bool CanRobotBus::dispatch(std::size_t port, const drivers::CanFrame& f, std::int64_t now_ns) noexcept {
-  if (f.extended || f.id >= kStdIds) return false;  // the nodes' frames are all 11-bit
-  const std::uint8_t to = ports_[port]->route[f.id];
-  if (to == kRouteNone) return false;
+  Port& p = *ports_[port];
+  std::uint8_t to = kRouteNone;
+  if (f.extended || f.id >= kStdIds) {
+    to = p.moteus_route[(f.id >> 8) & 0x7FU];  // the only 29-bit frames tandem takes
+  } else {
+    to = p.route[f.id];
+    if (to == kRouteMit) to = f.len > 0 ? p.mit_route[f.data[0]] : kRouteNone;
+  }
+  if (to == kRouteNone || to == kRouteMit) return false;
   if (to == kRouteFt) return ft_->on_frame(f);
   // The frame's own stamp (bus delivery or kernel receive), so that after a
   // stall what queued is as old as it is, not as fresh as the drain; kept
@@ -208,11 +269,15 @@ bool CanRobotBus::dispatch(std::size_t port, const drivers::CanFrame& f, std::in
     at = std::clamp(f.stamp_ns, floor, now_ns);
   }
   if (to == kRouteBase) return base_->node().on_frame(f, at);
-  return arms_[to - kRouteArm0].drive.node().on_frame(f, at);
+  ArmDrive& a = arms_[to - kRouteArm0];
+  return a.cst ? a.cst->node().on_frame(f, at) : a.qdd->on_frame(f, at);
 }
 
 void CanRobotBus::begin_feedback() noexcept {
-  for (auto& a : arms_) a.drive.node().begin_cycle();
+  for (auto& a : arms_) {
+    if (a.cst) a.cst->node().begin_cycle();
+    if (a.qdd) a.qdd->begin_cycle();
+  }
   base_->node().begin_cycle();
   if (ft_) ft_->begin_cycle();
   feedback_begun_ = true;
@@ -240,14 +305,14 @@ std::size_t CanRobotBus::drain(std::int64_t now, std::uint32_t& faults) noexcept
 
 bool CanRobotBus::feedback_complete() const noexcept {
   for (const auto& a : arms_)
-    if (!a.drive.node().feedback_complete()) return false;
+    if (a.cst ? !a.cst->node().feedback_complete() : !a.qdd->feedback_complete()) return false;
   if (!base_->node().feedback_complete()) return false;
   return !ft_ || ft_->fresh();
 }
 
 bool CanRobotBus::any_feedback() const noexcept {
   for (const auto& a : arms_)
-    if (a.drive.node().any_feedback()) return true;
+    if (a.cst ? a.cst->node().any_feedback() : a.qdd->any_feedback()) return true;
   return base_->node().any_feedback() || (ft_ && ft_->fresh());
 }
 
@@ -311,10 +376,37 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
     // decides when late becomes a fault.
     ready = ready && node.state() == drivers::Cia402State::kOperationEnabled;
   };
+  // The same watch on a QDD drive, in its protocol's terms.
+  const auto watch_qdd = [&](drivers::QddDrive& d, std::uint32_t& missed, int index) {
+    if (d.feedback_complete()) {
+      missed = 0;
+    } else {
+      ++missed;
+      complete = false;
+    }
+    if (missed > stats_.max_missed_cycles) stats_.max_missed_cycles = missed;
+    const bool stale = feedback_timeout_ns_ > 0 && d.last_feedback_ns() > 0 &&
+                       now - d.last_feedback_ns() >= feedback_timeout_ns_;
+    if (d.heartbeat_expired(now) || missed >= timeout_cycles_ || stale) {
+      faults |= shm::kFaultDriveSilent;
+      if (silent_index_ == -2) silent_index_ = index;
+    }
+    if (d.fault_seen()) faults |= shm::kFaultDrive;
+    if (d.dropped_out()) {
+      faults |= shm::kFaultDriveDropout;
+      if (dropped_index_ == -2) dropped_index_ = index;
+    }
+    disabled = disabled && d.feedback_complete() && !d.applies_torque();
+    ready = ready && d.state() == drivers::QddState::kEnabled;
+  };
   for (std::size_t i = 0; i < arms_.size(); ++i) {
     ArmDrive& a = arms_[i];
-    watch(a.drive.node(), a.missed, static_cast<int>(i));
-    const drivers::JointFeedback fb = a.drive.feedback();
+    if (a.cst) {
+      watch(a.cst->node(), a.missed, static_cast<int>(i));
+    } else {
+      watch_qdd(*a.qdd, a.missed, static_cast<int>(i));
+    }
+    const drivers::JointFeedback fb = a.cst ? a.cst->feedback() : a.qdd->feedback();
     s.q_rad[a.joint] = fb.q_rad;
     s.dq_rad_s[a.joint] = fb.dq_rad_s;
     s.tau_meas_Nm[a.joint] = fb.tau_Nm;
@@ -358,9 +450,16 @@ IoStatus CanRobotBus::write(const Command& cmd) noexcept {
   bool enable = !cmd.brakes;
   for (std::size_t i = 0; i < cmd.tau_Nm.size(); ++i) enable = enable && std::isfinite(cmd.tau_Nm[i]);
   for (auto& a : arms_) {
-    a.drive.node().master().set_enabled(enable);
     Port& p = *ports_[a.port];
-    p.tx[p.tx_count++] = a.drive.command(enable ? cmd.tau_Nm[a.joint] : 0.0);
+    const double tau_Nm = enable ? cmd.tau_Nm[a.joint] : 0.0;
+    if (a.cst) {
+      a.cst->node().master().set_enabled(enable);
+      p.tx[p.tx_count++] = a.cst->command(tau_Nm);
+    } else {
+      a.qdd->set_enabled(enable);
+      p.tx_count +=
+          a.qdd->command(tau_Nm, std::span(p.tx).subspan(p.tx_count, drivers::kQddMaxFramesPerCycle));
+    }
   }
   base_->node().master().set_enabled(enable);
   drivers::PlanarWrench w;
@@ -390,18 +489,31 @@ IoStatus CanRobotBus::write(const Command& cmd) noexcept {
 }
 
 void CanRobotBus::stop_nodes() noexcept {
-  for (std::size_t i = 0; i <= arms_.size() && i < at_stop_.size(); ++i) {
-    const drivers::Cia402Node& node = i < arms_.size() ? arms_[i].drive.node() : base_->node();
-    at_stop_[i] = {node.feedback_complete(), node.state()};
-  }
+  for (std::size_t i = 0; i <= arms_.size() && i < at_stop_.size(); ++i) at_stop_[i] = answer_of(i);
   stopped_nodes_ = true;
-  const drivers::CanFrame stop = drivers::encode_nmt(drivers::NmtCommand::kStop, 0);  // 0: every node
-  for (auto& p : ports_) {
+  const auto send = [&](Port& p, const drivers::CanFrame& f) {
     std::size_t sent = 0;
-    (void)p->bus.port->send({&stop, 1}, sent);
+    (void)p.bus.port->send({&f, 1}, sent);
     stats_.frames_tx += sent;
     stats_.tx_refused += 1 - sent;
+  };
+  const drivers::CanFrame stop = drivers::encode_nmt(drivers::NmtCommand::kStop, 0);  // 0: every node
+  for (auto& p : ports_) {
+    if (p->canopen) send(*p, stop);
   }
+  // The QDD protocols have no NMT: each drive's own "torque off" frame.
+  for (auto& a : arms_) {
+    if (a.qdd) send(*ports_[a.port], a.qdd->stop_frame());
+  }
+}
+
+CanRobotBus::AtStop CanRobotBus::answer_of(std::size_t i) const noexcept {
+  if (i < arms_.size() && arms_[i].qdd) {
+    const drivers::QddDrive& d = *arms_[i].qdd;
+    return {d.feedback_complete(), d.applies_torque(), drivers::to_string(d.state())};
+  }
+  const drivers::Cia402Node& node = i < arms_.size() ? arms_[i].cst->node() : base_->node();
+  return {node.feedback_complete(), drivers::applies_torque(node.state()), drivers::to_string(node.state())};
 }
 
 CanIoStats CanRobotBus::stats() const {
@@ -414,12 +526,11 @@ CanIoStats CanRobotBus::stats() const {
   // As the drives answered when the stop was given up on (after the NMT
   // stop they send no PDOs), else as they answer now.
   const auto add = [&](std::size_t i, const std::string& name) {
-    const drivers::Cia402Node& node = i < arms_.size() ? arms_[i].drive.node() : base_->node();
-    const AtStop now{node.feedback_complete(), node.state()};
+    const AtStop now = answer_of(i);
     const AtStop& a = stopped_nodes_ ? at_stop_[i] : now;
-    if (a.answered && !drivers::applies_torque(a.state)) return;
+    if (a.answered && !a.applies_torque) return;
     if (!s.not_disabled.empty()) s.not_disabled += ", ";
-    s.not_disabled += name + " (" + (a.answered ? drivers::to_string(a.state) : "no answer") + ")";
+    s.not_disabled += name + " (" + (a.answered ? a.state : "no answer") + ")";
   };
   for (std::size_t i = 0; i < arms_.size(); ++i) add(i, arms_[i].name);
   add(arms_.size(), base_name_);

@@ -22,6 +22,7 @@
 #include "drivers/can/bus_open.hpp"
 #include "drivers/ft_sensor/ft_codec.hpp"
 #include "drivers/motor/cst_drive.hpp"
+#include "drivers/motor/qdd_drive.hpp"
 #include "robot/robot_io.hpp"
 
 namespace tandem::robot {
@@ -83,8 +84,10 @@ class CanRobotBus final : public Bus {
 
  private:
   struct Port;
+  /// An arm joint's drive: CiA 402 CST (`cst`) or a QDD protocol (`qdd`), one of the two.
   struct ArmDrive {
-    drivers::CstDrive drive;
+    std::optional<drivers::CstDrive> cst;
+    std::optional<drivers::QddDrive> qdd;
     std::size_t port = 0;
     std::size_t joint = 0;  ///< index in the joint vector (q)
     std::uint32_t missed = 0;
@@ -122,8 +125,11 @@ class CanRobotBus final : public Bus {
   /// what stats().not_disabled names, the nodes being silent after the stop.
   struct AtStop {
     bool answered = false;
-    drivers::Cia402State state = drivers::Cia402State::kNotReadyToSwitchOn;
+    bool applies_torque = true;
+    const char* state = "";  ///< the protocol's name of its state (static strings)
   };
+  /// Drive i's last answer (arms, then the base at arms_.size()).
+  [[nodiscard]] AtStop answer_of(std::size_t i) const noexcept;
   std::vector<AtStop> at_stop_;
   bool stopped_nodes_ = false;
   bool disabled_ = false;        ///< every drive's feedback of this cycle says disabled

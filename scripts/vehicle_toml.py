@@ -54,6 +54,13 @@ def load(path):
                 raise ValueError(f"{type_path}: {key}: not allowed in a robot-type file")
         if "urdf" not in doc.get("robot", {}):
             urdf_from = type_path
+        # A node of another type replaces the type's node whole, as
+        # vehicle/robot_type.cpp does (a refitted drive keeps none of its keys).
+        for name, node in doc.get("nodes", {}).items():
+            theirs = base.get("nodes", {}).get(name)
+            if isinstance(node, dict) and isinstance(theirs, dict) and "type" in node \
+                    and node["type"] != theirs.get("type"):
+                del base["nodes"][name]
         _merge_under(doc, base)
     robot = doc.get("robot", {})
     if isinstance(robot.get("urdf"), str):

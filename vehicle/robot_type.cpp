@@ -67,6 +67,21 @@ std::shared_ptr<toml::table> load_vehicle_document(const schema::Context& ctx) {
       type->erase(k.key);
     }
   }
+  // A vehicle refitted with other drives: its node of another type replaces
+  // the type's node whole (the CiA 402 PDO keys of a type's drive mean
+  // nothing to an MIT actuator), rather than merging key by key.
+  const toml::table* mine = doc->get_as<toml::table>("nodes");
+  toml::table* theirs = type->get_as<toml::table>("nodes");
+  if (mine != nullptr && theirs != nullptr) {
+    for (auto&& [name, node] : *mine) {
+      const toml::table* m = node.as_table();
+      const toml::table* t = theirs->get_as<toml::table>(name.str());
+      if (m == nullptr || t == nullptr) continue;
+      const auto my_type = m->get("type") != nullptr ? m->get("type")->value<std::string>() : std::nullopt;
+      const auto its_type = t->get("type") != nullptr ? t->get("type")->value<std::string>() : std::nullopt;
+      if (my_type && my_type != its_type) theirs->erase(name.str());
+    }
+  }
   schema::merge_under(*doc, *type);
   return doc;
 }

@@ -1,5 +1,7 @@
 #include "vehicle/vehicle_can.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -59,7 +61,108 @@ schema::FieldSpec type_field() {
   return {.key = "type",
           .type = Type::kEnum,
           .description = "node kind",
-          .choices = {"cia402_cst", "base_drive", "ft_sensor"}};
+          .choices = {"cia402_cst", "base_drive", "ft_sensor", "mit", "moteus", "odrive"}};
+}
+
+/// Arm drives on a quasi-direct-drive protocol (docs/drives.md).
+std::vector<schema::FieldSpec> qdd_fields(drivers::QddProtocol protocol) {
+  using drivers::QddProtocol;
+  const double id_min = protocol == QddProtocol::kOdrive ? 0 : 1;
+  const double id_max = protocol == QddProtocol::kOdrive ? 63 : protocol == QddProtocol::kMoteus ? 126 : 127;
+  std::vector<schema::FieldSpec> f{
+      type_field(),
+      {.key = "node_id",
+       .type = Type::kInt,
+       .min = id_min,
+       .max = id_max,
+       .description = "the drive's id: MIT CAN id, moteus servo id (id.id), ODrive node id"},
+      {.key = "joint",
+       .type = Type::kInt,
+       .def = std::int64_t{0},
+       .min = 0,
+       .max = static_cast<double>(kMaxJoints - kBaseJoints),
+       .description = "arm joint the drive moves (1..n); 0 = its node id"},
+      {.key = "gear_ratio",
+       .type = Type::kFloat,
+       .def = 1.0,
+       .min = 1e-3,
+       .max = 1e4,
+       .description = "actuator output turns per joint turn (a belt or gear after the actuator)"},
+      {.key = "torque_limit_Nm",
+       .type = Type::kFloat,
+       .unit = "N m",
+       .min = 1e-3,
+       .max = 1e4,
+       .description = "the actuator's output torque limit: commands are clamped to it; limits.tau_max of "
+                      "the joint must not exceed it x gear_ratio"},
+      {.key = "watchdog_ms",
+       .type = Type::kInt,
+       .unit = "ms",
+       .def = std::int64_t{100},
+       .min = 5,
+       .max = 1000,
+       .description = "the drive's own watchdog: no command for this long = torque off. moteus: sent in "
+                      "every command (0x027); MIT (CAN_TIMEOUT) and ODrive (axis.config.watchdog_timeout): "
+                      "flash it into the drive, tandem cannot set it over their protocols"},
+  };
+  if (protocol == QddProtocol::kMit || protocol == QddProtocol::kMoteus) {
+    f.push_back({.key = "host_id",
+                 .type = Type::kInt,
+                 .def = std::int64_t{0},
+                 .min = 0,
+                 .max = 127,
+                 .description = protocol == QddProtocol::kMit
+                                    ? "CAN_MASTER: the id every MIT reply is sent on"
+                                    : "source id of tandem's requests (the replies' destination)"});
+  }
+  if (protocol == QddProtocol::kMit) {
+    const auto range = [&](const char* key, const char* unit, double def, const char* what) {
+      f.push_back({.key = key,
+                   .type = Type::kFloat,
+                   .unit = unit,
+                   .def = def,
+                   .min = 1e-3,
+                   .max = 1e4,
+                   .description = what});
+    };
+    range("p_max_rad", "rad", 12.5, "MIT position range +-p_max (firmware P_MAX)");
+    range("v_max_rad_s", "rad/s", 50.0, "MIT velocity range +-v_max (V_MAX)");
+    range("kp_max", "N m/rad", 500.0, "MIT kp range 0..kp_max (KP_MAX)");
+    range("kd_max", "N m s/rad", 5.0, "MIT kd range 0..kd_max (KD_MAX)");
+    range("t_max_Nm", "N m", 18.0, "MIT torque range +-t_max (T_MAX)");
+    f.push_back({.key = "reply_bytes",
+                 .type = Type::kInt,
+                 .def = std::int64_t{8},
+                 .min = 6,
+                 .max = 8,
+                 .description = "the firmware's reply length (6 Katz mbed, 7 Katz 2023, 8 CubeMars with "
+                                "temperature and error code): the bus-load proof and the simulated drive"});
+    f.push_back({.key = "kd_Nms_rad",
+                 .type = Type::kFloat,
+                 .unit = "N m s/rad",
+                 .def = 0.0,
+                 .min = 0.0,
+                 .max = 1e3,
+                 .description = "joint damping run in the drive (kd of every command, v_des = 0); 0 = pure "
+                                "torque"});
+  }
+  if (protocol == QddProtocol::kOdrive) {
+    f.push_back({.key = "heartbeat_ms",
+                 .type = Type::kInt,
+                 .unit = "ms",
+                 .def = std::int64_t{10},
+                 .min = 1,
+                 .max = 1000,
+                 .description = "the drive's heartbeat_msg_rate_ms (flash it; encoder and torques at 1 ms)"});
+    f.push_back({.key = "heartbeat_timeout_ms",
+                 .type = Type::kInt,
+                 .unit = "ms",
+                 .def = std::int64_t{50},
+                 .min = 0,
+                 .max = 65535,
+                 .description = "no heartbeat for this long = node fault; 0 = not watched"});
+  }
+  return f;
 }
 
 std::vector<schema::FieldSpec> drive_fields(bool arm) {
@@ -306,11 +409,47 @@ struct Parser {
     }
     const std::string type =
         t->get("type") != nullptr ? t->get("type")->value_or(std::string{}) : std::string{};
-    n.kind = type == "base_drive"  ? NodeKind::kBaseDrive
-             : type == "ft_sensor" ? NodeKind::kFtSensor
-                                   : NodeKind::kCia402Cst;
+    n.kind = type == "base_drive"                                      ? NodeKind::kBaseDrive
+             : type == "ft_sensor"                                     ? NodeKind::kFtSensor
+             : (type == "mit" || type == "moteus" || type == "odrive") ? NodeKind::kQdd
+                                                                       : NodeKind::kCia402Cst;
     for (auto&& [k, val] : *t) lines.set(p + "." + std::string(k.str()), val);
     Values v;
+    if (n.kind == NodeKind::kQdd) {
+      using drivers::QddProtocol;
+      const QddProtocol proto = type == "mit"      ? QddProtocol::kMit
+                                : type == "moteus" ? QddProtocol::kMoteus
+                                                   : QddProtocol::kOdrive;
+      static const std::vector<schema::FieldSpec> kMit = qdd_fields(QddProtocol::kMit);
+      static const std::vector<schema::FieldSpec> kMoteus = qdd_fields(QddProtocol::kMoteus);
+      static const std::vector<schema::FieldSpec> kOdrive = qdd_fields(QddProtocol::kOdrive);
+      schema::check_table(t, p,
+                          proto == QddProtocol::kMit      ? kMit
+                          : proto == QddProtocol::kMoteus ? kMoteus
+                                                          : kOdrive,
+                          ctx, v);
+      drivers::QddConfig& q = n.qdd;
+      q.protocol = proto;
+      q.id = static_cast<std::uint8_t>(v.integer(p + ".node_id"));
+      n.node_id = q.id;
+      const auto joint = v.integer(p + ".joint");
+      n.joint = static_cast<int>(joint != 0 ? joint : static_cast<std::int64_t>(q.id));
+      q.gear_ratio = v.real(p + ".gear_ratio");
+      q.torque_limit_Nm = v.real(p + ".torque_limit_Nm");
+      q.watchdog_s = static_cast<double>(v.integer(p + ".watchdog_ms")) * 1e-3;
+      if (proto != QddProtocol::kOdrive) q.host_id = static_cast<std::uint8_t>(v.integer(p + ".host_id"));
+      if (proto == QddProtocol::kMit) {
+        q.mit = {v.real(p + ".p_max_rad"), v.real(p + ".v_max_rad_s"), v.real(p + ".kp_max"),
+                 v.real(p + ".kd_max"), v.real(p + ".t_max_Nm")};
+        q.mit_reply_len = static_cast<std::uint8_t>(v.integer(p + ".reply_bytes"));
+        q.mit_kd_Nms_rad = v.real(p + ".kd_Nms_rad");
+      }
+      if (proto == QddProtocol::kOdrive) {
+        q.heartbeat_ms = static_cast<std::uint32_t>(v.integer(p + ".heartbeat_ms"));
+        q.heartbeat_timeout_ns = v.integer(p + ".heartbeat_timeout_ms") * 1'000'000;
+      }
+      return n;
+    }
     if (n.kind == NodeKind::kFtSensor) {
       schema::check_table(t, p, kFtFields, ctx, v);
       n.ft.cob_id_a = static_cast<std::uint32_t>(v.integer(p + ".cob_id_a"));
@@ -415,6 +554,48 @@ const toml::table* section(const toml::table& doc, std::string_view name, Parser
   return nullptr;
 }
 
+/// A QDD drive must carry its joint's range, speed and torque (limits.*)
+/// within its protocol's value ranges: an MIT position beyond +-p_max wraps,
+/// and a torque beyond the drive's limit is clamped where the controller
+/// does not see it.
+std::vector<drivers::LayoutIssue> check_qdd_against_limits(const drivers::BusLayout& layout,
+                                                           const VehicleConfig& vehicle) {
+  std::vector<drivers::LayoutIssue> out;
+  char buf[256];
+  for (const drivers::NodeConfig& n : layout.nodes) {
+    if (n.kind != NodeKind::kQdd || n.joint < 1) continue;
+    const std::size_t j = drivers::q_index_of_arm_joint(n.joint);
+    if (j >= vehicle.n_joints) continue;  // validate_layout reported the joint
+    const drivers::QddConfig& q = n.qdd;
+    const std::string p = "nodes." + n.name;
+    const double tau_max = vehicle.limits.tau_max[j];
+    if (tau_max > q.torque_limit_Nm * q.gear_ratio * (1.0 + 1e-9)) {
+      std::snprintf(buf, sizeof buf,
+                    "limits.tau_max of joint %d is %.4g N m, above torque_limit_Nm x gear_ratio = %.4g N m",
+                    n.joint, tau_max, q.torque_limit_Nm * q.gear_ratio);
+      out.push_back({p + ".torque_limit_Nm", buf, ">= tau_max / gear_ratio"});
+    }
+    if (q.protocol != drivers::QddProtocol::kMit) continue;
+    const double reach =
+        std::max(std::abs(vehicle.limits.q_min[j]), std::abs(vehicle.limits.q_max[j])) * q.gear_ratio;
+    if (reach > q.mit.p_max_rad) {
+      std::snprintf(buf, sizeof buf,
+                    "joint %d's range needs +-%.4g rad at the actuator (limits x gear_ratio); MIT positions "
+                    "wrap beyond +-%.4g",
+                    n.joint, reach, q.mit.p_max_rad);
+      out.push_back({p + ".p_max_rad", buf, ">= the joint's range x gear_ratio"});
+    }
+    const double speed = vehicle.limits.dq_max[j] * q.gear_ratio;
+    if (speed > q.mit.v_max_rad_s) {
+      std::snprintf(buf, sizeof buf,
+                    "joint %d's dq_max needs +-%.4g rad/s at the actuator, above v_max_rad_s %.4g", n.joint,
+                    speed, q.mit.v_max_rad_s);
+      out.push_back({p + ".v_max_rad_s", buf, ">= dq_max x gear_ratio"});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 drivers::BusLayout parse_vehicle_can(const toml::table& doc, const std::string& file, double cycle_hz,
@@ -447,11 +628,13 @@ drivers::BusLayout load_vehicle_can(const VehicleConfig& vehicle) {
                         static_cast<int>(vehicle.n_joints - kBaseJoints));
   schema::ConfigIssues issues;
   const schema::Context ctx{vehicle.file, &issues};
-  for (const drivers::LayoutIssue& i : drivers::validate_drive_set(layout)) {
+  const auto add = [&](const drivers::LayoutIssue& i) {
     const toml::node* at = vehicle.doc->at_path(i.field).node();
     issues.add(at != nullptr ? schema::file_of(*at, ctx) : vehicle.file,
                at != nullptr ? schema::line_of(*at) : 0, i.field, i.reason, i.allowed);
-  }
+  };
+  for (const drivers::LayoutIssue& i : drivers::validate_drive_set(layout)) add(i);
+  for (const drivers::LayoutIssue& i : check_qdd_against_limits(layout, vehicle)) add(i);
   issues.throw_if_any();
   return layout;
 }
@@ -473,6 +656,12 @@ std::string markdown() {
   s += schema::markdown_table("nodes.<name>", drive_fields(true));
   s += "\nBase drive (`type = \"base_drive\"`):\n\n";
   s += schema::markdown_table("nodes.<name>", drive_fields(false));
+  s += "\nArm drives on MIT mode (`type = \"mit\"`, docs/drives.md):\n\n";
+  s += schema::markdown_table("nodes.<name>", qdd_fields(drivers::QddProtocol::kMit));
+  s += "\nArm drives on moteus (`type = \"moteus\"`, CAN FD buses only):\n\n";
+  s += schema::markdown_table("nodes.<name>", qdd_fields(drivers::QddProtocol::kMoteus));
+  s += "\nArm drives on ODrive CANSimple, firmware 0.6 (`type = \"odrive\"`):\n\n";
+  s += schema::markdown_table("nodes.<name>", qdd_fields(drivers::QddProtocol::kOdrive));
   s += "\nF/T sensor (`type = \"ft_sensor\"`):\n\n";
   s += schema::markdown_table("nodes.<name>", kFtFields);
   s += "\nPDOs of the drives (`rpdo = {...}`, `tpdo = [{...}, ...]`, up to 4 TPDOs):\n\n";

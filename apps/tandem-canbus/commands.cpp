@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "drivers/can/candump.hpp"
+#include "drivers/can/frame_names.hpp"
 #include "drivers/can/sim_bus.hpp"
 #include "rt/periodic_clock.hpp"
 #include "schema/config_error.hpp"
@@ -65,7 +67,25 @@ int cmd_load(const std::string& vehicle_file) {
   return 0;
 }
 
-int cmd_dump(const std::string& bus_name, std::int64_t count, double seconds) {
+int cmd_dump(const std::string& bus_name, std::int64_t count, double seconds,
+             const std::string& vehicle_file) {
+  std::optional<drivers::BusLayout> layout;
+  const drivers::BusConfig* on = nullptr;
+  if (!vehicle_file.empty()) {
+    const vehicle::VehicleConfig v = vehicle::load_vehicle(vehicle_file);
+    layout = vehicle::load_vehicle_can(v);
+    for (const drivers::BusConfig& b : layout->buses) {
+      if (b.interface == "sim:" + bus_name || b.name == bus_name) on = &b;
+    }
+    if (on == nullptr) {
+      std::fprintf(stderr, "tandem-canbus dump: %s has no bus on sim:%s (its buses: ", vehicle_file.c_str(),
+                   bus_name.c_str());
+      for (const drivers::BusConfig& b : layout->buses)
+        std::fprintf(stderr, "%s=%s ", b.name.c_str(), b.interface.c_str());
+      std::fprintf(stderr, ")\n");
+      return 2;
+    }
+  }
   install_signals();
   auto bus = drivers::SimBus::open(bus_name);
   const std::string me = "dump-" + std::to_string(getpid());
@@ -80,7 +100,11 @@ int cmd_dump(const std::string& bus_name, std::int64_t count, double seconds) {
     if (port->receive(buf, n) != drivers::CanStatus::kOk) return 1;
     for (std::size_t i = 0; i < n && (count <= 0 || printed < count); ++i) {
       (void)drivers::format_candump(buf[i], bus_name.c_str(), line);
-      std::puts(line);
+      if (on != nullptr) {
+        std::printf("%s  %s\n", line, drivers::describe_frame(*layout, *on, buf[i]).c_str());
+      } else {
+        std::puts(line);
+      }
       ++printed;
     }
     if (n == 0) sleep_us(200);

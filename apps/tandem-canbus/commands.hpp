@@ -9,7 +9,10 @@ namespace tandem::apps::canbus {
 
 /// Exit status: 0 ok, 1 refused/overloaded or failed check, 2 usage/config error.
 int cmd_load(const std::string& vehicle_file);
-int cmd_dump(const std::string& bus, std::int64_t count, double seconds);
+/// `vehicle_file` non-empty: each line is followed by the frame in words
+/// (drivers::describe_frame) for the vehicle's bus on this simulated bus.
+int cmd_dump(const std::string& bus, std::int64_t count, double seconds,
+             const std::string& vehicle_file = {});
 int cmd_stats(const std::string& bus, double interval_s);
 
 struct InjectArgs {

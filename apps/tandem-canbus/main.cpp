@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
   dump->add_option("BUS", bus, "simulated bus name")->required();
   dump->add_option("--count", count, "stop after N frames (0: never)");
   dump->add_option("--seconds", seconds, "stop after S seconds (0: never)");
+  std::string dump_vehicle;
+  dump->add_option(
+      "--vehicle", dump_vehicle,
+      "decode each frame by the vehicle file's node names and protocols (after the candump line; "
+      "not for canplayer)");
   CLI::App* stats = app.add_subcommand("stats", "print load and error counters of a simulated bus");
   stats->add_option("BUS", bus, "simulated bus name")->required();
   stats->add_option("--interval", interval, "measure the load over S seconds (0: since the bus started)");
@@ -62,7 +67,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*load) return cmd_load(file);
-    if (*dump) return cmd_dump(bus, count, seconds);
+    if (*dump) return cmd_dump(bus, count, seconds, dump_vehicle);
     if (*stats) return cmd_stats(bus, interval);
     if (*inject) return cmd_inject(inj);
     if (*create) return cmd_create(bus, bitrate, data_bitrate, clock, seconds);

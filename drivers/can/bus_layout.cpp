@@ -1,8 +1,12 @@
 #include "drivers/can/bus_layout.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
+
+#include "drivers/motor/moteus_codec.hpp"
+#include "drivers/motor/odrive_codec.hpp"
 
 namespace tandem::drivers {
 namespace {
@@ -25,6 +29,26 @@ void cob_uses(const NodeConfig& n, std::vector<CobUse>& out) {
     out.push_back({n.ft.cob_id_a, p + ".cob_id_a"});
     out.push_back({n.ft.cob_id_b, p + ".cob_id_b"});
     out.push_back({n.ft.cob_id_command, p + ".cob_id_command"});
+    return;
+  }
+  if (n.kind == NodeKind::kQdd) {
+    const QddConfig& q = n.qdd;
+    switch (q.protocol) {
+      case QddProtocol::kMit:
+        out.push_back({q.id, p + ".node_id (MIT command)"});  // the replies' host id: once per bus
+        break;
+      case QddProtocol::kMoteus:
+        // 29-bit requests; a reply's id fits 11 bits for servo ids < 8.
+        if (moteus_reply_id(q.id, q.host_id) <= 0x7FF)
+          out.push_back({moteus_reply_id(q.id, q.host_id), p + ".node_id (moteus reply)"});
+        break;
+      case QddProtocol::kOdrive:
+        for (std::uint8_t cmd : {odrive_cmd::kHeartbeat, odrive_cmd::kEstop, odrive_cmd::kSetAxisState,
+                                 odrive_cmd::kEncoderEstimates, odrive_cmd::kSetControllerMode,
+                                 odrive_cmd::kSetInputTorque, odrive_cmd::kClearErrors, odrive_cmd::kTorques})
+          out.push_back({odrive_id(q.id, cmd), p + ".node_id (ODrive cmd " + hex(cmd) + ")"});
+        break;
+    }
     return;
   }
   out.push_back({n.pdo.rpdo.cob_id, p + ".rpdo.cob_id"});
@@ -121,6 +145,8 @@ const char* to_string(NodeKind k) noexcept {
       return "base_drive";
     case NodeKind::kFtSensor:
       return "ft_sensor";
+    case NodeKind::kQdd:
+      return "qdd";
   }
   return "?";
 }
@@ -140,6 +166,63 @@ const BusConfig* BusLayout::bus_of(const std::string& node_name) const noexcept 
   }
   return nullptr;
 }
+
+bool has_canopen_nodes(const BusLayout& layout, const BusConfig& bus) noexcept {
+  for (const std::string& nn : bus.nodes) {
+    const NodeConfig* n = layout.node(nn);
+    if (n != nullptr && n->kind != NodeKind::kQdd) return true;
+  }
+  return false;
+}
+
+namespace {
+/// A QDD drive's own fields, and what its protocol needs of its bus.
+void check_qdd(const NodeConfig& n, const BusConfig& b, std::vector<LayoutIssue>& issues) {
+  const QddConfig& q = n.qdd;
+  const std::string p = "nodes." + n.name;
+  const auto positive = [&](double v, const char* field) {
+    if (!(v > 0.0) || !std::isfinite(v)) issues.push_back({p + "." + field, "must be positive", "> 0"});
+  };
+  positive(q.gear_ratio, "gear_ratio");
+  positive(q.torque_limit_Nm, "torque_limit_Nm");
+  positive(q.watchdog_s, "watchdog_ms");
+  switch (q.protocol) {
+    case QddProtocol::kMit:
+      positive(q.mit.p_max_rad, "p_max_rad");
+      positive(q.mit.v_max_rad_s, "v_max_rad_s");
+      positive(q.mit.kp_max_Nm_rad, "kp_max");
+      positive(q.mit.kd_max_Nms_rad, "kd_max");
+      positive(q.mit.t_max_Nm, "t_max_Nm");
+      if (q.torque_limit_Nm > q.mit.t_max_Nm)
+        issues.push_back({p + ".torque_limit_Nm",
+                          "above the MIT torque range t_max_Nm = " + std::to_string(q.mit.t_max_Nm),
+                          "<= t_max_Nm"});
+      if (q.mit_kd_Nms_rad < 0.0 || q.mit_kd_Nms_rad > q.mit.kd_max_Nms_rad)
+        issues.push_back(
+            {p + ".kd_Nms_rad", "out of range: " + std::to_string(q.mit_kd_Nms_rad), "0..kd_max"});
+      if (q.mit_reply_len < 6 || q.mit_reply_len > 8)
+        issues.push_back({p + ".reply_bytes", "out of range: " + std::to_string(q.mit_reply_len), "6..8"});
+      if (q.id == q.host_id)
+        issues.push_back({p + ".node_id", "equals host_id " + std::to_string(q.host_id),
+                          "a CAN id other than the replies' host_id"});
+      break;
+    case QddProtocol::kMoteus:
+      if (!b.fd)
+        issues.push_back({p + ".type",
+                          "moteus frames are CAN FD (up to 64 bytes), bus " + b.name + " is classical",
+                          "a bus with fd = true"});
+      if (q.id < 1 || q.id > 126)
+        issues.push_back(
+            {p + ".node_id", "out of range: " + std::to_string(q.id), "1..126 (127 = broadcast)"});
+      if (q.host_id > 127)
+        issues.push_back({p + ".host_id", "out of range: " + std::to_string(q.host_id), "0..127"});
+      break;
+    case QddProtocol::kOdrive:
+      if (q.id > 63) issues.push_back({p + ".node_id", "out of range: " + std::to_string(q.id), "0..63"});
+      break;
+  }
+}
+}  // namespace
 
 std::vector<LayoutIssue> validate_layout(const BusLayout& layout) {
   std::vector<LayoutIssue> issues;
@@ -167,7 +250,9 @@ std::vector<LayoutIssue> validate_layout(const BusLayout& layout) {
           {p + ".load_limit", "out of range: " + std::to_string(b.load_limit), "0 < limit <= 1"});
     }
     std::set<unsigned> ids;
-    std::vector<CobUse> cobs{{kNmtCobId, p + " (NMT)"}, {b.sync_cob_id, p + ".sync_cob_id"}};
+    std::vector<CobUse> cobs{{b.sync_cob_id, p + ".sync_cob_id"}};
+    if (has_canopen_nodes(layout, b)) cobs.push_back({kNmtCobId, p + " (NMT)"});
+    std::set<unsigned> mit_hosts;  // the MIT replies' id, shared by the drives that answer it
     for (std::size_t i = 0; i < b.nodes.size(); ++i) {
       const std::string& nn = b.nodes[i];
       const std::string fi = p + ".nodes[" + std::to_string(i) + "]";
@@ -180,7 +265,18 @@ std::vector<LayoutIssue> validate_layout(const BusLayout& layout) {
         issues.push_back({fi, "node '" + nn + "' is also on bus " + it->second, "one bus per node"});
         continue;
       }
-      if (n->kind != NodeKind::kFtSensor) {
+      if (n->kind == NodeKind::kQdd) {
+        check_qdd(*n, b, issues);
+        const unsigned key = static_cast<unsigned>(n->qdd.protocol) << 8 | n->qdd.id;
+        if (!ids.insert(1000U + key).second) {
+          issues.push_back({"nodes." + nn + ".node_id",
+                            "duplicate " + std::string(to_string(n->qdd.protocol)) + " id " +
+                                std::to_string(n->qdd.id) + " on bus " + b.name,
+                            ""});
+        }
+        if (n->qdd.protocol == QddProtocol::kMit && mit_hosts.insert(n->qdd.host_id).second)
+          cobs.push_back({n->qdd.host_id, "nodes." + nn + ".host_id (MIT replies)"});
+      } else if (n->kind != NodeKind::kFtSensor) {
         if (n->node_id < 1 || n->node_id > 127) {
           issues.push_back(
               {"nodes." + nn + ".node_id", "out of range: " + std::to_string(n->node_id), "1..127"});
@@ -220,10 +316,10 @@ std::vector<LayoutIssue> validate_layout(const BusLayout& layout) {
   }
   std::map<int, std::string> drive_of_joint;
   for (const NodeConfig& n : layout.nodes) {
-    if (n.kind == NodeKind::kCia402Cst && (n.joint < 1 || n.joint > layout.arm_joints)) {
+    if (is_arm_drive(n.kind) && (n.joint < 1 || n.joint > layout.arm_joints)) {
       issues.push_back({"nodes." + n.name + ".joint", "out of range: " + std::to_string(n.joint),
                         "1.." + std::to_string(layout.arm_joints) + " (the arm's joints)"});
-    } else if (n.kind == NodeKind::kCia402Cst) {
+    } else if (is_arm_drive(n.kind)) {
       if (auto [it, fresh] = drive_of_joint.emplace(n.joint, n.name); !fresh) {
         issues.push_back({"nodes." + n.name + ".joint",
                           "joint " + std::to_string(n.joint) + " is also driven by " + it->second,
@@ -251,14 +347,15 @@ std::vector<LayoutIssue> validate_drive_set(const BusLayout& layout) {
   std::set<int> driven;
   std::vector<std::string> base_drives, ft_sensors;
   for (const NodeConfig& n : layout.nodes) {
-    if (n.kind == NodeKind::kCia402Cst) driven.insert(n.joint);
+    if (is_arm_drive(n.kind)) driven.insert(n.joint);
     if (n.kind == NodeKind::kBaseDrive) base_drives.push_back(n.name);
     if (n.kind == NodeKind::kFtSensor) ft_sensors.push_back(n.name);
   }
   for (int j = 1; j <= layout.arm_joints; ++j) {
     if (driven.count(j) == 0) {
-      issues.push_back({"nodes", "no drive for arm joint " + std::to_string(j),
-                        "one cia402_cst node with joint = " + std::to_string(j)});
+      issues.push_back(
+          {"nodes", "no drive for arm joint " + std::to_string(j),
+           "one arm drive node (cia402_cst, mit, moteus or odrive) with joint = " + std::to_string(j)});
     }
   }
   if (base_drives.size() != 1) {

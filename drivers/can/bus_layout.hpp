@@ -10,6 +10,7 @@
 #include "drivers/ft_sensor/ft_codec.hpp"
 #include "drivers/motor/cia402_node.hpp"
 #include "drivers/motor/drive_scaling.hpp"
+#include "drivers/motor/qdd_drive.hpp"
 
 namespace tandem::drivers {
 
@@ -32,18 +33,24 @@ struct BusConfig {
   std::vector<std::string> nodes;  ///< names of the nodes on this bus
 };
 
-enum class NodeKind : std::uint8_t { kCia402Cst, kBaseDrive, kFtSensor };
+/// kQdd: an arm drive on a quasi-direct-drive protocol (NodeConfig::qdd.protocol).
+enum class NodeKind : std::uint8_t { kCia402Cst, kBaseDrive, kFtSensor, kQdd };
+/// An arm joint's drive, of any protocol.
+[[nodiscard]] constexpr bool is_arm_drive(NodeKind k) noexcept {
+  return k == NodeKind::kCia402Cst || k == NodeKind::kQdd;
+}
 [[nodiscard]] const char* to_string(NodeKind k) noexcept;
 
 struct NodeConfig {
   std::string name;
   NodeKind kind = NodeKind::kCia402Cst;
-  std::uint8_t node_id = 1;                 ///< CANopen node id (drives)
+  std::uint8_t node_id = 1;                 ///< CANopen node id (drives); QDD drives: qdd.id
   int joint = 0;                            ///< arm drives: arm joint 1..arm_joints it moves
   Cia402NodeConfig pdo;                     ///< drives: PDO mapping, heartbeat consumer time
   DriveScaling scaling;                     ///< arm drives
   std::uint32_t heartbeat_period_ms = 100;  ///< producer heartbeat time of the node
   FtSensorConfig ft;                        ///< F/T sensor
+  QddConfig qdd;                            ///< QDD arm drives (kQdd)
 };
 
 struct BusLayout {
@@ -54,6 +61,10 @@ struct BusLayout {
   [[nodiscard]] const NodeConfig* node(const std::string& name) const noexcept;
   [[nodiscard]] const BusConfig* bus_of(const std::string& node_name) const noexcept;
 };
+
+/// The bus carries CiA 402 nodes or the F/T sensor: the controller sends
+/// NMT there (CiA 402 only), and the NMT identifier is reserved on it.
+[[nodiscard]] bool has_canopen_nodes(const BusLayout& layout, const BusConfig& bus) noexcept;
 
 /// One problem, with the dotted path of the offending field (the TOML
 /// loader turns it into file:line).

@@ -1,5 +1,6 @@
 #include "drivers/can/bus_load.hpp"
 
+#include <array>
 #include <cstdio>
 
 #include "drivers/can/bit_timing.hpp"
@@ -10,9 +11,10 @@ namespace {
 struct Adder {
   const BusConfig& bus;
   LoadRow& row;
-  void frame(const char* what, std::uint32_t id, std::uint8_t len, bool fd, double per_cycle) {
+  void frame(const char* what, std::uint32_t id, std::uint8_t len, bool fd, double per_cycle,
+             bool extended = false) {
     const bool use_fd = fd && bus.fd;
-    const FrameBits b = worst_case_frame_bits(len, id > 0x7FF, use_fd, use_fd);
+    const FrameBits b = worst_case_frame_bits(len, extended || id > 0x7FF, use_fd, use_fd);
     const BusBitrates rates{bus.bitrate_bps, bus.fd ? bus.data_bitrate_bps : 0};
     row.frames_per_cycle += per_cycle;
     row.bits_per_cycle += per_cycle * b.total();
@@ -50,7 +52,13 @@ std::vector<BusLoad> compute_bus_load(const BusLayout& layout) {
       LoadRow row;
       row.node = n->name;
       Adder add{b, row};
-      if (n->kind == NodeKind::kFtSensor) {
+      if (n->kind == NodeKind::kQdd) {
+        std::array<QddFrameSpec, 8> specs{};
+        const std::size_t k = qdd_cycle_frames(n->qdd, cycle_s, specs);
+        for (std::size_t i = 0; i < k; ++i)
+          add.frame(specs[i].name, specs[i].id, specs[i].len, specs[i].fd, specs[i].per_cycle,
+                    specs[i].extended);
+      } else if (n->kind == NodeKind::kFtSensor) {
         add.frame("A", n->ft.cob_id_a, ft_frame_len(n->ft), ft_frame_len(n->ft) > 8, 1.0);
         add.frame("B", n->ft.cob_id_b, ft_frame_len(n->ft), ft_frame_len(n->ft) > 8, 1.0);
       } else {

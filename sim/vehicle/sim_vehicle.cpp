@@ -12,6 +12,7 @@
 #include "drivers/motor/canopen.hpp"
 #include "drivers/motor/cst_drive.hpp"
 #include "drivers/motor/drive_scaling.hpp"
+#include "drivers/motor/sim_qdd_drive.hpp"
 #include "rt/periodic_clock.hpp"
 #include "schema/config_error.hpp"
 
@@ -56,7 +57,8 @@ struct SimVehicle::Bus {
 struct SimVehicle::Drive {
   std::string name;
   bool base = false;
-  drivers::SimulatedCia402Node node;
+  std::optional<drivers::SimulatedCia402Node> node;  ///< a CiA 402 drive (arm or base), or
+  std::optional<drivers::SimulatedQddDrive> qdd;     ///< a QDD arm drive
   std::size_t bus = 0;
   std::size_t joint = 0;  ///< arm: index in q; base: 0 (x, y, θ follow)
   drivers::DriveScaling scaling;
@@ -65,7 +67,14 @@ struct SimVehicle::Drive {
   bool enabled = false;
   std::array<double, 3> hold{};     ///< brake set point (base: x, y, θ)
   drivers::PdoValues targets_late;  ///< targets of the previous SYNC (drive_delay_cycles = 1)
+  double qdd_tau_late_Nm = 0.0;     ///< the same for a QDD drive: its torque of the previous step
 };
+
+namespace {
+std::int64_t plant_ns(double t_s) noexcept {
+  return static_cast<std::int64_t>(std::llround(t_s * 1e9));
+}
+}  // namespace
 
 SimVehicle::SimVehicle(const vehicle::VehicleConfig& vehicle, const drivers::BusLayout& layout,
                        const scene::SceneFile& scene, const SimOptions& options)
@@ -137,17 +146,21 @@ void SimVehicle::init_buses(const drivers::BusLayout& layout, const Eigen::Vecto
         ft_name_ = nn;
         continue;
       }
-      auto d = std::unique_ptr<Drive>(new Drive{nn,
-                                                n->kind == drivers::NodeKind::kBaseDrive,
-                                                drivers::SimulatedCia402Node(n->pdo),
-                                                bi,
-                                                0,
-                                                n->scaling,
-                                                static_cast<std::int64_t>(n->heartbeat_period_ms) * 1'000'000,
-                                                0,
-                                                false,
-                                                {},
-                                                {}});
+      const bool qdd = n->kind == drivers::NodeKind::kQdd;
+      auto d = std::unique_ptr<Drive>(
+          new Drive{nn,
+                    n->kind == drivers::NodeKind::kBaseDrive,
+                    qdd ? std::nullopt : std::optional(drivers::SimulatedCia402Node(n->pdo)),
+                    qdd ? std::optional(drivers::SimulatedQddDrive(n->qdd)) : std::nullopt,
+                    bi,
+                    0,
+                    n->scaling,
+                    static_cast<std::int64_t>(n->heartbeat_period_ms) * 1'000'000,
+                    0,
+                    false,
+                    {},
+                    {},
+                    0.0});
       d->joint = d->base ? 0 : drivers::q_index_of_arm_joint(n->joint);
       drives_.push_back(std::move(d));
     }
@@ -211,8 +224,14 @@ bool SimVehicle::consume_to_sync(std::size_t bi) {
       b.cycle_first_ns = f.stamp_ns;
     for (auto& d : drives_) {
       if (d->bus != bi) continue;
+      if (d->qdd) {
+        // Answered after the step; a QDD command opens the cycle's command window too.
+        if (d->qdd->on_frame(f, plant_ns(report_.sim_time_s)) && b.cycle_first_ns < 0 && b.last_sync_ns >= 0)
+          b.cycle_first_ns = f.stamp_ns;
+        continue;
+      }
       CanFrame reply[4];
-      const std::size_t k = d->node.on_frame(f, reply);
+      const std::size_t k = d->node->on_frame(f, reply);
       if (!silenced(d->name)) b.out.insert(b.out.end(), reply, reply + k);
     }
   }
@@ -225,16 +244,16 @@ bool SimVehicle::consume_to_sync(std::size_t bi) {
 
 void SimVehicle::send_heartbeats(std::int64_t now_ns) {
   for (auto& d : drives_) {
-    if (d->heartbeat_period_ns <= 0 || now_ns < d->next_heartbeat_ns) continue;
+    if (!d->node || d->heartbeat_period_ns <= 0 || now_ns < d->next_heartbeat_ns) continue;
     d->next_heartbeat_ns = now_ns + d->heartbeat_period_ns;
-    if (!silenced(d->name)) buses_[d->bus]->out.push_back(d->node.heartbeat());
+    if (!silenced(d->name)) buses_[d->bus]->out.push_back(d->node->heartbeat());
   }
 }
 
 void SimVehicle::track_enable_state() {
   bool all = true;
   for (auto& d : drives_) {
-    const bool en = !dropped_ && d->node.device().torque_enabled();
+    const bool en = !dropped_ && (d->qdd ? d->qdd->torque_enabled() : d->node->device().torque_enabled());
     if (d->enabled && !en) {
       // Dropped out: the brake holds where the joint is.
       const Eigen::VectorXd q = plant_->q();
@@ -273,7 +292,15 @@ void SimVehicle::apply_targets() {
   q_before_ = q.head<2>();
   const bool late = delay_cycles_ > 0;
   for (auto& d : drives_) {
-    const drivers::PdoValues& t = late ? d->targets_late : d->node.targets();
+    if (d->qdd) {
+      const auto j = static_cast<Eigen::Index>(d->joint);
+      d->qdd->set_state(q(j), qd(j));
+      const double now_Nm = d->qdd->torque_joint_Nm();  // within the drive's own limit
+      tau_(j) = d->enabled ? (late ? d->qdd_tau_late_Nm : now_Nm) : brake(j, q(j) - d->hold[0], qd(j));
+      d->qdd_tau_late_Nm = now_Nm;
+      continue;
+    }
+    const drivers::PdoValues& t = late ? d->targets_late : d->node->targets();
     if (d->base) {
       const double th = q(2), c = std::cos(th), s = std::sin(th);
       if (d->enabled) {
@@ -296,16 +323,29 @@ void SimVehicle::apply_targets() {
       tau_(j) =
           d->enabled ? drivers::joint_torque_Nm(d->scaling, permille) : brake(j, q(j) - d->hold[0], qd(j));
     }
-    d->targets_late = d->node.targets();
+    d->targets_late = d->node->targets();
   }
   plant_->set_torque(tau_);
 }
 
 void SimVehicle::drive_watchdogs() {
-  const auto now_ns = static_cast<std::int64_t>(std::llround(report_.sim_time_s * 1e9));
+  const std::int64_t now_ns = plant_ns(report_.sim_time_s);
   for (auto& d : drives_) {
+    if (d->qdd) {
+      if (!d->qdd->watchdog(now_ns)) continue;
+      if (report_.sync_watchdog_s < 0.0) {
+        report_.sync_watchdog_s = report_.sim_time_s;
+        report_.sync_watchdog_node = d->name;
+        std::fprintf(stderr,
+                     "tandem-sim %s: drive %s (%s): no command for %.0f ms while enabled: its own watchdog: "
+                     "torque off\n",
+                     vehicle_.name.c_str(), d->name.c_str(), drivers::to_string(d->qdd->config().protocol),
+                     (report_.sim_time_s - report_.last_sync_s) * 1e3);
+      }
+      continue;
+    }
     CanFrame emcy;
-    if (!d->node.sync_watchdog(now_ns, emcy)) continue;
+    if (!d->node->sync_watchdog(now_ns, emcy)) continue;
     if (!silenced(d->name)) buses_[d->bus]->out.push_back(emcy);
     if (report_.sync_watchdog_s < 0.0) {
       report_.sync_watchdog_s = report_.sim_time_s;
@@ -338,18 +378,27 @@ void SimVehicle::drive_event() {
     return;
   for (auto& d : drives_) {
     if (d->name != options_.event_node) continue;
+    if (d->qdd) {
+      // The QDD protocols have no quick stop or STO of their own: the event is a drive fault.
+      d->qdd->raise_fault(0);
+      report_.drive_event_s = report_.sim_time_s;
+      std::fprintf(stderr, "tandem-sim %s: drive %s at %.3f s: a drive fault (%s has no quick stop or STO)\n",
+                   vehicle_.name.c_str(), d->name.c_str(), report_.sim_time_s,
+                   drivers::to_string(d->qdd->config().protocol));
+      continue;
+    }
     const char* what = "";
     switch (options_.event) {
       case DriveEvent::kQuickStop:
-        d->node.device().quick_stop();
+        d->node->device().quick_stop();
         what = "its own quick stop";
         break;
       case DriveEvent::kSafeTorqueOff:
-        d->node.device().safe_torque_off();
+        d->node->device().safe_torque_off();
         what = "safe torque off (STO)";
         break;
       case DriveEvent::kIgnoreDisable:
-        d->node.set_ignore_disable(true);
+        d->node->set_ignore_disable(true);
         what = "ignores disabling controlwords from now on";
         break;
       case DriveEvent::kNone:
@@ -429,7 +478,12 @@ void SimVehicle::answer_syncs(bool only_synced) {
   const Eigen::VectorXd q = plant_->q();
   const Eigen::VectorXd qd = plant_->qd();
   for (auto& d : drives_) {
-    drivers::PdoValues& fb = d->node.feedback();
+    if (d->qdd) {
+      const auto j = static_cast<Eigen::Index>(d->joint);
+      d->qdd->set_state(q(j), qd(j));
+      continue;
+    }
+    drivers::PdoValues& fb = d->node->feedback();
     if (d->base) {
       using namespace drivers::base_units;
       const double th = q(2), c = std::cos(th), s = std::sin(th);
@@ -455,7 +509,8 @@ void SimVehicle::answer_syncs(bool only_synced) {
     for (auto& d : drives_) {
       if (d->bus != bi) continue;
       CanFrame reply[drivers::kMaxTpdos];
-      const std::size_t k = d->node.on_frame(sync, reply);
+      const std::size_t k =
+          d->qdd ? d->qdd->answer(plant_ns(report_.sim_time_s), reply) : d->node->on_frame(sync, reply);
       if (!silenced(d->name)) b.out.insert(b.out.end(), reply, reply + k);
     }
     if (ft_ && ft_bus_ == bi && !silenced(ft_name_)) {
@@ -630,7 +685,15 @@ SimReport SimVehicle::report() const {
   }
   for (const auto& d : drives_) {
     ++r.drives;
-    const drivers::SimulatedCia402Node::OdEntry* option = d->node.object(0x6007, 0);
+    if (d->qdd) {
+      // Armed: a watchdog in the drive (moteus: as the commands wrote it; MIT, ODrive: its flash setting).
+      const drivers::QddConfig& c = d->qdd->config();
+      if (c.protocol == drivers::QddProtocol::kMoteus ? d->qdd->moteus_watchdog_s() > 0.0
+                                                      : c.watchdog_s > 0.0)
+        ++r.drives_abort_armed;
+      continue;
+    }
+    const drivers::SimulatedCia402Node::OdEntry* option = d->node->object(0x6007, 0);
     if (option != nullptr && option->value != 0) ++r.drives_abort_armed;
   }
   return r;

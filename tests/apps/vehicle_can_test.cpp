@@ -170,9 +170,9 @@ TEST(VehicleCan, VehicleWithoutAllDrivesIsRefusedAtLoad) {
     (void)vehicle::load_vehicle_can(vehicle::load_vehicle(path));
     ADD_FAILURE() << "a vehicle without a drive for joint 4 was accepted";
   } catch (const schema::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find(
-                  path + ":" + std::to_string(nodes_line) +
-                  ": nodes: no drive for arm joint 4 (allowed: one cia402_cst node with joint = 4)"),
+    EXPECT_NE(std::string(e.what()).find(path + ":" + std::to_string(nodes_line) +
+                                         ": nodes: no drive for arm joint 4 (allowed: one arm drive node "
+                                         "(cia402_cst, mit, moteus or odrive) with joint = 4)"),
               std::string::npos)
         << e.what();
   }

@@ -104,6 +104,9 @@ tandem_fuzz(pdo LIBS tandem::drivers)
 tandem_fuzz(cia402_node LIBS tandem::drivers)
 tandem_fuzz(base_drive LIBS tandem::drivers)
 tandem_fuzz(ft_sensor LIBS tandem::drivers)
+tandem_fuzz(mit_reply LIBS tandem::drivers)
+tandem_fuzz(moteus_reply LIBS tandem::drivers)
+tandem_fuzz(odrive_feedback LIBS tandem::drivers)
 # Requests from the LCM network: gains (gains/, as side/ uses it) and a team
 # task with a whole team file (side/'s team gate).
 tandem_fuzz(gains_request LIBS tandem::gains_lcm)

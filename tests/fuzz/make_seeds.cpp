@@ -24,6 +24,9 @@
 #include "tests/fuzz/can_input.hpp"
 #include "tests/fuzz/formats.hpp"
 #include "tests/fuzz/lcm_fixture.hpp"
+#include "tests/fuzz/seeds_mit.hpp"
+#include "tests/fuzz/seeds_moteus.hpp"
+#include "tests/fuzz/seeds_odrive.hpp"
 
 namespace {
 
@@ -300,6 +303,9 @@ int main(int argc, char** argv) {
   cia402_node_seeds();
   base_drive_seeds();
   ft_sensor_seeds();
+  fuzz::mit_seeds(save);
+  fuzz::moteus_seeds(save);
+  fuzz::odrive_seeds(save);
   gains_seeds();
   team_task_seeds(TANDEM_FUZZ_CONFIG_DIR);
   return 0;

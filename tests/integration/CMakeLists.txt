@@ -59,7 +59,12 @@ if(TARGET tandem-rt AND TARGET tandem-sim)
           rt_stalled restart_after_nmt_stop iface_down corrupt_1pct
           late_feedback busoff_recovers rt_crashed ft_saturated
           second_controller_on_a_bus
-          drive_dropout stuck_drive reach@mercutio whiteboard@mercutio)
+          drive_dropout stuck_drive reach@mercutio whiteboard@mercutio
+          # issue 19: the arm on MIT-mode actuators (tybalt), on moteus
+          # (paris), one joint on an ODrive (balthasar): docs/drives.md
+          reach@tybalt whiteboard@tybalt silent_drive@tybalt
+          reach@paris whiteboard@paris silent_drive@paris
+          reach@balthasar silent_drive@balthasar)
     add_test(NAME scenario.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
     # 77: every run stopped by the host (scenario_test.py says how), never a failure.

@@ -315,6 +315,9 @@ def silent_drive():
     # cycle after the fault (RPDO, then SYNC): 50 ms + 2 cycles.
     check("safe stop (drives disabled) within the 50 ms watchdog + 2 cycles",
           silenced >= 0 and stop >= silenced and stop - silenced <= 0.052, f"silenced {silenced} s, safe stop {stop} s")
+    off = sim.get("all_disabled_s", -1)
+    check("every drive ended with its torque off, the silent one too (MuJoCo's drive ends)",
+          off >= stop >= 0 and off - silenced <= 0.2, f"all disabled at {off} s")
 
 
 def early_stop_noise(rc, task, sim, text):
