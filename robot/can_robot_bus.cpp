@@ -9,8 +9,6 @@
 #include <stdexcept>
 
 #include "drivers/motor/canopen.hpp"
-#include "drivers/motor/moteus_codec.hpp"
-#include "drivers/motor/odrive_codec.hpp"
 #include "drivers/motor/sdo_client.hpp"
 #include "error/error.hpp"
 #include "rt/periodic_clock.hpp"
@@ -112,20 +110,17 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
         case drivers::NodeKind::kQdd: {
           const drivers::QddConfig& q = n->qdd;
           const auto to = static_cast<std::uint8_t>(kRouteArm0 + arms_.size());
-          switch (q.protocol) {
-            case drivers::QddProtocol::kMit:
-              route(q.host_id, kRouteMit);
+          std::array<drivers::QddRxId, 4> ids{};
+          const std::size_t k = drivers::qdd_rx_ids(q, ids);
+          for (std::size_t i = 0; i < k; ++i) {
+            if (q.protocol == drivers::QddProtocol::kMit) {
+              route(ids[i].id, kRouteMit);  // then byte 0
               port->mit_route[q.id] = to;
-              break;
-            case drivers::QddProtocol::kMoteus:
-              route(drivers::moteus_reply_id(q.id, q.host_id), to);
-              port->moteus_route[q.id & 0x7FU] = to;
-              break;
-            case drivers::QddProtocol::kOdrive:
-              for (std::uint8_t cmd : {drivers::odrive_cmd::kHeartbeat,
-                                       drivers::odrive_cmd::kEncoderEstimates, drivers::odrive_cmd::kTorques})
-                route(drivers::odrive_id(q.id, cmd), to);
-              break;
+            } else if (ids[i].extended) {
+              port->moteus_route[(ids[i].id >> 8) & 0x7FU] = to;
+            } else {
+              route(ids[i].id, to);
+            }
           }
           arms_.push_back(ArmDrive{std::nullopt, drivers::QddDrive(q), pi,
                                    drivers::q_index_of_arm_joint(n->joint), 0, nn, 0});
@@ -151,9 +146,7 @@ CanRobotBus::CanRobotBus(const drivers::BusLayout& layout, std::uint32_t feedbac
     if (rpdos + 1 > port->tx.size()) {
       throw schema::ConfigError("bus " + b.name + ": " + std::to_string(rpdos) +
                                 " command frames per cycle from its drives (allowed: at most " +
-                                std::to_string(kTxFramesPerCycle - 1) +
-                                " per bus: a CiA 402 drive sends 1, a QDD drive up to " +
-                                std::to_string(drivers::kQddMaxFramesPerCycle) + ")");
+                                std::to_string(kTxFramesPerCycle - 1) + " per bus: one per drive)");
     }
     ports_.push_back(std::move(port));
   }
@@ -348,70 +341,61 @@ IoStatus CanRobotBus::read(RobotState& s) noexcept {
   bool ready = true;
   bool complete = true;
   bool disabled = true;
-  const auto watch = [&](drivers::Cia402Node& node, std::uint32_t& missed, int index) {
-    if (node.feedback_complete()) {
+  // One drive's watch, whatever its protocol: what its frames of this cycle said.
+  struct Seen {
+    bool complete, heartbeat_expired, fault, dropped_out, applies_torque, enabled;
+    std::int64_t last_feedback_ns;
+  };
+  const auto watch = [&](const Seen& d, std::uint32_t& missed, int index) {
+    if (d.complete) {
       missed = 0;
     } else {
       ++missed;
       complete = false;
     }
     if (missed > stats_.max_missed_cycles) stats_.max_missed_cycles = missed;
-    const bool stale = feedback_timeout_ns_ > 0 && node.last_feedback_ns() > 0 &&
-                       now - node.last_feedback_ns() >= feedback_timeout_ns_;
-    const bool silent = node.heartbeat_expired(now) || missed >= timeout_cycles_ || stale;
-    if (silent) {
+    const bool stale = feedback_timeout_ns_ > 0 && d.last_feedback_ns > 0 &&
+                       now - d.last_feedback_ns >= feedback_timeout_ns_;
+    if (d.heartbeat_expired || missed >= timeout_cycles_ || stale) {
       faults |= shm::kFaultDriveSilent;
       if (silent_index_ == -2) silent_index_ = index;
     }
-    if (node.state() == drivers::Cia402State::kFault ||
-        node.state() == drivers::Cia402State::kFaultReactionActive || node.emcy_error_seen())
-      faults |= shm::kFaultDrive;
-    if (node.dropped_out()) {
+    if (d.fault) faults |= shm::kFaultDrive;
+    if (d.dropped_out) {
       faults |= shm::kFaultDriveDropout;
       if (dropped_index_ == -2) dropped_index_ = index;
     }
-    disabled = disabled && node.feedback_complete() && !drivers::applies_torque(node.state());
+    disabled = disabled && d.complete && !d.applies_torque;
     // Ready = the drive applies torque. A cycle whose feedback is late still
     // gets a command (from the last state, 1 ms older): the watchdog above
     // decides when late becomes a fault.
-    ready = ready && node.state() == drivers::Cia402State::kOperationEnabled;
+    ready = ready && d.enabled;
   };
-  // The same watch on a QDD drive, in its protocol's terms.
-  const auto watch_qdd = [&](drivers::QddDrive& d, std::uint32_t& missed, int index) {
-    if (d.feedback_complete()) {
-      missed = 0;
-    } else {
-      ++missed;
-      complete = false;
-    }
-    if (missed > stats_.max_missed_cycles) stats_.max_missed_cycles = missed;
-    const bool stale = feedback_timeout_ns_ > 0 && d.last_feedback_ns() > 0 &&
-                       now - d.last_feedback_ns() >= feedback_timeout_ns_;
-    if (d.heartbeat_expired(now) || missed >= timeout_cycles_ || stale) {
-      faults |= shm::kFaultDriveSilent;
-      if (silent_index_ == -2) silent_index_ = index;
-    }
-    if (d.fault_seen()) faults |= shm::kFaultDrive;
-    if (d.dropped_out()) {
-      faults |= shm::kFaultDriveDropout;
-      if (dropped_index_ == -2) dropped_index_ = index;
-    }
-    disabled = disabled && d.feedback_complete() && !d.applies_torque();
-    ready = ready && d.state() == drivers::QddState::kEnabled;
+  const auto seen_cia402 = [&](const drivers::Cia402Node& n) {
+    const drivers::Cia402State st = n.state();
+    return Seen{n.feedback_complete(),
+                n.heartbeat_expired(now),
+                st == drivers::Cia402State::kFault || st == drivers::Cia402State::kFaultReactionActive ||
+                    n.emcy_error_seen(),
+                n.dropped_out(),
+                drivers::applies_torque(st),
+                st == drivers::Cia402State::kOperationEnabled,
+                n.last_feedback_ns()};
+  };
+  const auto seen_qdd = [&](const drivers::QddDrive& d) {
+    return Seen{d.feedback_complete(), d.heartbeat_expired(now), d.fault_seen(),
+                d.dropped_out(),       d.applies_torque(),       d.state() == drivers::QddState::kEnabled,
+                d.last_feedback_ns()};
   };
   for (std::size_t i = 0; i < arms_.size(); ++i) {
     ArmDrive& a = arms_[i];
-    if (a.cst) {
-      watch(a.cst->node(), a.missed, static_cast<int>(i));
-    } else {
-      watch_qdd(*a.qdd, a.missed, static_cast<int>(i));
-    }
+    watch(a.cst ? seen_cia402(a.cst->node()) : seen_qdd(*a.qdd), a.missed, static_cast<int>(i));
     const drivers::JointFeedback fb = a.cst ? a.cst->feedback() : a.qdd->feedback();
     s.q_rad[a.joint] = fb.q_rad;
     s.dq_rad_s[a.joint] = fb.dq_rad_s;
     s.tau_meas_Nm[a.joint] = fb.tau_Nm;
   }
-  watch(base_->node(), base_missed_, -1);
+  watch(seen_cia402(base_->node()), base_missed_, -1);
   const drivers::PlanarOdometry o = base_->odometry();
   cos_theta_ = std::cos(o.theta_rad);
   sin_theta_ = std::sin(o.theta_rad);

@@ -114,7 +114,7 @@ class ControlLoop {
   /// drives first damp the motion, until every joint is slower than
   /// kDampedSpeed or for kDampingMax_ns; then zero torque, brakes and
   /// disable, for at least kSafeCycles cycles and until every drive's
-  /// statusword says disabled (Bus::drives_disabled()), or for
+  /// statusword (a QDD drive: its own state) says disabled (Bus::drives_disabled()), or for
   /// kSafeConfirmTimeout_ns, after which every node gets an NMT stop
   /// (Bus::stop_nodes()) and kNmtStopCycles more cycles
   /// (SafeEnd::kNodesStopped): the drives' abort-connection reaction

@@ -58,8 +58,9 @@ def load(path):
         # vehicle/robot_type.cpp does (a refitted drive keeps none of its keys).
         for name, node in doc.get("nodes", {}).items():
             theirs = base.get("nodes", {}).get(name)
+            # A node without `type` is a CiA 402 arm drive (vehicle_can.cpp's default).
             if isinstance(node, dict) and isinstance(theirs, dict) and "type" in node \
-                    and node["type"] != theirs.get("type"):
+                    and node["type"] != theirs.get("type", "cia402_cst"):
                 del base["nodes"][name]
         _merge_under(doc, base)
     robot = doc.get("robot", {})

@@ -77,9 +77,12 @@ std::shared_ptr<toml::table> load_vehicle_document(const schema::Context& ctx) {
       const toml::table* m = node.as_table();
       const toml::table* t = theirs->get_as<toml::table>(name.str());
       if (m == nullptr || t == nullptr) continue;
-      const auto my_type = m->get("type") != nullptr ? m->get("type")->value<std::string>() : std::nullopt;
-      const auto its_type = t->get("type") != nullptr ? t->get("type")->value<std::string>() : std::nullopt;
-      if (my_type && my_type != its_type) theirs->erase(name.str());
+      // A node without `type` is a CiA 402 arm drive (vehicle_can.cpp's default).
+      const auto type_of = [](const toml::table& n) {
+        const toml::node* k = n.get("type");
+        return k != nullptr ? k->value_or(std::string{}) : std::string("cia402_cst");
+      };
+      if (m->get("type") != nullptr && type_of(*m) != type_of(*t)) theirs->erase(name.str());
     }
   }
   schema::merge_under(*doc, *type);

@@ -105,6 +105,13 @@ std::vector<schema::FieldSpec> qdd_fields(drivers::QddProtocol protocol) {
                       "every command (0x027); MIT (CAN_TIMEOUT) and ODrive (axis.config.watchdog_timeout): "
                       "flash it into the drive, tandem cannot set it over their protocols"},
   };
+  f.push_back({.key = "brake",
+               .type = Type::kBool,
+               .def = false,
+               .description =
+                   "the joint has a holding brake that engages whenever the drive applies no torque "
+                   "(wired to the drive's power stage, not commanded by tandem); without one the joint "
+                   "is free when the torque is off (tandem-sim models both)"});
   if (protocol == QddProtocol::kMit || protocol == QddProtocol::kMoteus) {
     f.push_back({.key = "host_id",
                  .type = Type::kInt,
@@ -437,6 +444,7 @@ struct Parser {
       q.gear_ratio = v.real(p + ".gear_ratio");
       q.torque_limit_Nm = v.real(p + ".torque_limit_Nm");
       q.watchdog_s = static_cast<double>(v.integer(p + ".watchdog_ms")) * 1e-3;
+      q.brake = v.boolean(p + ".brake");
       if (proto != QddProtocol::kOdrive) q.host_id = static_cast<std::uint8_t>(v.integer(p + ".host_id"));
       if (proto == QddProtocol::kMit) {
         q.mit = {v.real(p + ".p_max_rad"), v.real(p + ".v_max_rad_s"), v.real(p + ".kp_max"),

@@ -342,7 +342,7 @@ int run(const Options& opt) {
   const double safe_ms = static_cast<double>(loop.safe_stop_cycles()) * period_ms;
   const bool confirmed = loop.safe_end() == robot::SafeEnd::kConfirmed;
   if (confirmed) {
-    std::cout << "tandem-rt: safe state reached: every drive's statusword says disabled, " << safe_ms
+    std::cout << "tandem-rt: safe state reached: every drive's own feedback says disabled, " << safe_ms
               << " ms after the stop began\n";
   } else {
     // Not confirmed: the nodes got an NMT stop (their abort-connection

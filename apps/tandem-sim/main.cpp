@@ -268,6 +268,7 @@ int main(int argc, char** argv) {
           {"sync_watchdog_s", r.sync_watchdog_s},
           {"sync_watchdog_node", r.sync_watchdog_node},
           {"max_joint_travel_after_stop", r.max_joint_travel_after_stop},
+          {"joint_travel_after_stop", r.joint_travel_after_stop},
           {"contact_samples", r.contact_samples},
           {"mean_contact_N",
            r.contact_samples ? r.sum_contact_N / static_cast<double>(r.contact_samples) : 0.0},

@@ -43,10 +43,10 @@ void cob_uses(const NodeConfig& n, std::vector<CobUse>& out) {
           out.push_back({moteus_reply_id(q.id, q.host_id), p + ".node_id (moteus reply)"});
         break;
       case QddProtocol::kOdrive:
-        for (std::uint8_t cmd : {odrive_cmd::kHeartbeat, odrive_cmd::kEstop, odrive_cmd::kSetAxisState,
-                                 odrive_cmd::kEncoderEstimates, odrive_cmd::kSetControllerMode,
-                                 odrive_cmd::kSetInputTorque, odrive_cmd::kClearErrors, odrive_cmd::kTorques})
-          out.push_back({odrive_id(q.id, cmd), p + ".node_id (ODrive cmd " + hex(cmd) + ")"});
+        // The node's whole block: every id node << 5 | cmd is a CANSimple
+        // command to it or a message from it (node 4's 0x00 is the SYNC).
+        for (std::uint8_t cmd = 0; cmd < 32; ++cmd)
+          out.push_back({odrive_id(q.id, cmd), p + ".node_id (ODrive id " + hex(odrive_id(q.id, cmd)) + ")"});
         break;
     }
     return;
@@ -219,7 +219,68 @@ void check_qdd(const NodeConfig& n, const BusConfig& b, std::vector<LayoutIssue>
       break;
     case QddProtocol::kOdrive:
       if (q.id > 63) issues.push_back({p + ".node_id", "out of range: " + std::to_string(q.id), "0..63"});
+      // Only the heartbeat tells the axis state: a disable must be
+      // confirmed within the safe stop's 200 ms, and the consumer must not
+      // fire between two heartbeats.
+      if (q.heartbeat_ms > 50)
+        issues.push_back({p + ".heartbeat_ms", "too slow: " + std::to_string(q.heartbeat_ms) + " ms",
+                          "1..50 (the heartbeat confirms a disable; the safe stop waits 200 ms)"});
+      if (q.heartbeat_timeout_ns != 0 &&
+          q.heartbeat_timeout_ns < 2 * std::int64_t{q.heartbeat_ms} * 1'000'000)
+        issues.push_back(
+            {p + ".heartbeat_timeout_ms",
+             std::to_string(q.heartbeat_timeout_ns / 1'000'000) + " ms is less than two heartbeats",
+             "0 (off) or >= 2 x heartbeat_ms"});
       break;
+  }
+}
+
+/// A node that sends CAN FD frames (an FD PDO, a 32-bit F/T sensor, moteus).
+bool sends_fd(const NodeConfig& n, const BusConfig& b) noexcept {
+  if (!b.fd) return false;
+  if (n.kind == NodeKind::kQdd) return n.qdd.protocol == QddProtocol::kMoteus;
+  if (n.kind == NodeKind::kFtSensor) return ft_frame_len(n.ft) > 8;
+  if (n.pdo.rpdo.fd) return true;
+  for (std::uint8_t i = 0; i < n.pdo.tpdo_count; ++i)
+    if (n.pdo.tpdo[i].fd) return true;
+  return false;
+}
+
+/// What the QDD protocols need of the other nodes on their bus.
+void check_qdd_bus(const BusLayout& layout, const BusConfig& b, const std::vector<CobUse>& cobs,
+                   std::vector<LayoutIssue>& issues) {
+  std::string fd_node;
+  for (const std::string& nn : b.nodes) {
+    const NodeConfig* n = layout.node(nn);
+    if (n != nullptr && fd_node.empty() && sends_fd(*n, b)) fd_node = nn;
+  }
+  for (const std::string& nn : b.nodes) {
+    const NodeConfig* n = layout.node(nn);
+    if (n == nullptr || n->kind != NodeKind::kQdd) continue;
+    const std::string p = "nodes." + nn;
+    const QddConfig& q = n->qdd;
+    // MIT and ODrive controllers are classical CAN 2.0: an FD frame on
+    // their bus is a form error to them, and their error frames destroy it.
+    if (q.protocol != QddProtocol::kMoteus && !fd_node.empty()) {
+      issues.push_back({p + ".type",
+                        std::string(to_string(q.protocol)) + " drives are classical CAN; " + fd_node +
+                            " sends CAN FD frames on bus " + b.name,
+                        "a bus without FD frames"});
+    }
+    // moteus takes any frame whose low id byte is its id (or 0x7F,
+    // broadcast) as addressed to it: the registers would be written from
+    // another node's payload.
+    if (q.protocol == QddProtocol::kMoteus) {
+      for (const CobUse& c : cobs) {
+        const std::uint32_t low = c.id & 0xFFU;
+        if (low == q.id || low == 0x7FU)
+          issues.push_back({c.field,
+                            hex(c.id) + " is addressed to moteus servo " + std::to_string(q.id) + " (" + nn +
+                                ") on bus " + b.name +
+                                ": moteus takes every id whose low byte is its own or 0x7F",
+                            "an id whose low byte is no servo id on the bus"});
+      }
+    }
   }
 }
 }  // namespace
@@ -305,6 +366,7 @@ std::vector<LayoutIssue> validate_layout(const BusLayout& layout) {
       }
       cob_uses(*n, cobs);
     }
+    check_qdd_bus(layout, b, cobs, issues);
     std::map<std::uint32_t, std::string> seen;
     for (const CobUse& c : cobs) {
       if (auto [it, fresh] = seen.emplace(c.id, c.field); !fresh) {

@@ -1,12 +1,11 @@
 #include "drivers/can/bus_open.hpp"
 #include "error/error.hpp"
 
+#include <array>
 #include <stdexcept>
 
 #include "drivers/can/socket_can_bus.hpp"
 #include "drivers/motor/canopen.hpp"
-#include "drivers/motor/moteus_codec.hpp"
-#include "drivers/motor/odrive_codec.hpp"
 
 namespace tandem::drivers {
 
@@ -17,23 +16,9 @@ std::vector<CanFilter> controller_filters(const BusLayout& layout, const BusConf
     const NodeConfig* n = layout.node(name);
     if (n == nullptr) continue;
     if (n->kind == NodeKind::kQdd) {
-      const QddConfig& q = n->qdd;
-      switch (q.protocol) {
-        case QddProtocol::kMit:
-          exact(q.host_id);  // every MIT reply, told apart by its byte 0
-          break;
-        case QddProtocol::kMoteus: {
-          const std::uint32_t reply = moteus_reply_id(q.id, q.host_id);
-          f.push_back({reply, 0x1FFFFFFFU});  // extended, or standard when it fits 11 bits
-          if (reply <= 0x7FF) f.push_back({reply, 0x7FFU});
-          break;
-        }
-        case QddProtocol::kOdrive:
-          for (std::uint8_t cmd :
-               {odrive_cmd::kHeartbeat, odrive_cmd::kEncoderEstimates, odrive_cmd::kTorques})
-            exact(odrive_id(q.id, cmd));
-          break;
-      }
+      std::array<QddRxId, 4> ids{};
+      const std::size_t k = qdd_rx_ids(n->qdd, ids);
+      for (std::size_t i = 0; i < k; ++i) f.push_back({ids[i].id, ids[i].extended ? 0x1FFFFFFFU : 0x7FFU});
       continue;
     }
     if (n->kind == NodeKind::kFtSensor) {

@@ -107,6 +107,13 @@ std::string describe_odrive(const QddConfig& q, const CanFrame& f) {
       if (decode_odrive_set_controller_mode(f, a, b))
         return fmt("odrive set_controller_mode control=%u input=%u", u(a), u(b));
       break;
+    case odrive_cmd::kGetError: {
+      OdriveError er;
+      if (decode_odrive_error(f, er))
+        return fmt("odrive error active=0x%08X disarm_reason=0x%08X", u(er.active_errors),
+                   u(er.disarm_reason));
+      break;
+    }
     case odrive_cmd::kClearErrors:
       return "odrive clear_errors";
     case odrive_cmd::kEstop:

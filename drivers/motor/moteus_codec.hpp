@@ -55,8 +55,8 @@ inline constexpr std::uint8_t kBrake = 15;
 /// and it clears a latched fault or timeout); then no torque is written.
 struct MoteusCommand {
   bool run = false;
-  double ff_torque_Nm = 0.0;  ///< output shaft; sent as float
-  double watchdog_s = 0.1;    ///< register 0x027 (float s); NaN = no timeout (never sent by tandem)
+  double ff_torque_Nm = 0.0;  ///< output shaft; sent as int16 (0.01 N m, saturated at +-327.67)
+  double watchdog_s = 0.1;    ///< register 0x027 (int16, 1 ms); NaN = no timeout (never sent by tandem)
   bool query = true;          ///< read mode, position, velocity, torque, fault (and ask for a reply)
 };
 
@@ -73,7 +73,8 @@ struct MoteusState {
 
 /// The command frame: extended id, FD with BRS, padded with 0x50. Mode
 /// int8, then (run) ff torque, kp scale 0, kd scale 0 and the watchdog as
-/// floats; a non-finite ff torque is sent as 0. The query reads mode and
+/// int16 (8 bytes less than floats: the bus-load proof); a non-finite ff
+/// torque is sent as 0. The query reads mode and
 /// fault as int8, position, velocity and torque as float. RT-safe.
 [[nodiscard]] CanFrame encode_moteus_command(std::uint8_t source, std::uint8_t dest,
                                              const MoteusCommand& c) noexcept;

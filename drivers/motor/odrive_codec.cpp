@@ -33,7 +33,7 @@ std::uint32_t get_u32(const CanFrame& f, std::size_t at) noexcept {
 // The wire must never carry NaN or inf (the drive would act on it), and a
 // finite double beyond float range must not round to inf on the cast.
 void put_f32(CanFrame& f, std::size_t at, double v) noexcept {
-  constexpr double kMax = std::numeric_limits<float>::max();
+  constexpr auto kMax = static_cast<double>(std::numeric_limits<float>::max());
   const float x = std::isfinite(v) ? static_cast<float>(std::clamp(v, -kMax, kMax)) : 0.0F;
   put_u32(f, at, std::bit_cast<std::uint32_t>(x));
 }
@@ -131,6 +131,20 @@ CanFrame encode_odrive_encoder_estimates(std::uint8_t node, const OdriveEncoderE
   CanFrame f = frame_for(node, odrive_cmd::kEncoderEstimates, kFullLen);
   put_f32(f, 0, e.pos_rev);
   put_f32(f, 4, e.vel_rev_s);
+  return f;
+}
+
+bool decode_odrive_error(const CanFrame& f, OdriveError& out) noexcept {
+  if (!is_cmd(f, odrive_cmd::kGetError, kFullLen)) return false;
+  out.active_errors = get_u32(f, 0);
+  out.disarm_reason = get_u32(f, 4);
+  return true;
+}
+
+CanFrame encode_odrive_error(std::uint8_t node, const OdriveError& e) noexcept {
+  CanFrame f = frame_for(node, odrive_cmd::kGetError, kFullLen);
+  put_u32(f, 0, e.active_errors);
+  put_u32(f, 4, e.disarm_reason);
   return f;
 }
 

@@ -13,6 +13,7 @@
 namespace tandem::drivers {
 
 namespace odrive_cmd {
+inline constexpr std::uint8_t kGetVersion = 0x00;  ///< 0.6 only; reserved here
 inline constexpr std::uint8_t kHeartbeat = 0x01;
 inline constexpr std::uint8_t kEstop = 0x02;
 inline constexpr std::uint8_t kGetError = 0x03;
@@ -63,6 +64,15 @@ struct OdriveTorques {
   double target_Nm = 0.0;
   double estimate_Nm = 0.0;
 };
+
+/// Get_Error (0x03, 0.6): the errors still present and the one that caused
+/// the last disarm (kept until cleared); 0.6 ODriveError bits both.
+struct OdriveError {
+  std::uint32_t active_errors = 0;
+  std::uint32_t disarm_reason = 0;
+};
+[[nodiscard]] bool decode_odrive_error(const CanFrame& f, OdriveError& out) noexcept;
+[[nodiscard]] CanFrame encode_odrive_error(std::uint8_t node, const OdriveError& e) noexcept;
 
 /// Which node and command a frame carries (11-bit, not error); false otherwise. RT-safe.
 [[nodiscard]] bool odrive_split_id(const CanFrame& f, std::uint8_t& node, std::uint8_t& cmd) noexcept;

@@ -77,8 +77,8 @@ std::size_t qdd_cycle_frames(const QddConfig& c, double cycle_s, std::span<QddFr
       break;
     }
     case QddProtocol::kOdrive: {
-      add("torque", encode_odrive_set_input_torque(c.id, 0.0), 1.0);
-      add("state", encode_odrive_set_axis_state(c.id, odrive_axis_state::kIdle), 1.0 / kOdriveRequestEvery);
+      // One frame a cycle: the torque, or a mode or state request in its place.
+      add("cmd", encode_odrive_set_input_torque(c.id, 0.0), 1.0);
       add("encoder", encode_odrive_encoder_estimates(c.id, {}), 1.0);
       add("torques", encode_odrive_torques(c.id, {}), 1.0);
       if (c.heartbeat_ms > 0) {
@@ -87,6 +87,30 @@ std::size_t qdd_cycle_frames(const QddConfig& c, double cycle_s, std::span<QddFr
       }
       break;
     }
+  }
+  return n;
+}
+
+std::size_t qdd_rx_ids(const QddConfig& c, std::span<QddRxId> out) noexcept {
+  std::size_t n = 0;
+  const auto add = [&](std::uint32_t id, bool extended) {
+    if (n < out.size()) out[n++] = {id, extended};
+  };
+  switch (c.protocol) {
+    case QddProtocol::kMit:
+      add(c.host_id, false);
+      break;
+    case QddProtocol::kMoteus: {
+      const std::uint32_t reply = moteus_reply_id(c.id, c.host_id);
+      if (reply <= 0x7FFU) add(reply, false);
+      add(reply, true);
+      break;
+    }
+    case QddProtocol::kOdrive:
+      for (std::uint8_t cmd : {odrive_cmd::kHeartbeat, odrive_cmd::kEncoderEstimates, odrive_cmd::kTorques,
+                               odrive_cmd::kGetError})
+        add(odrive_id(c.id, cmd), false);
+      break;
   }
   return n;
 }
@@ -143,9 +167,13 @@ bool QddDrive::on_mit(const CanFrame& f, std::int64_t now_ns) noexcept {
     fault_seen_ = true;
     fault_code_ = r.error;
   }
-  // The reply does not say the mode: it answers the last frame sent.
-  if (mit_sent_ == MitSpecial::kEnterMotorMode) on_state(QddState::kEnabled);
-  if (mit_sent_ == MitSpecial::kExitMotorMode) on_state(QddState::kDisabled);
+  // The reply does not say the mode: it answers the oldest frame not yet answered.
+  if (mit_pending_count_ > 0) {
+    const MitSpecial asked = mit_pending_[0];
+    mit_pending_[0] = mit_pending_[1];
+    --mit_pending_count_;
+    on_state(asked == MitSpecial::kEnterMotorMode ? QddState::kEnabled : QddState::kDisabled);
+  }
   fresh(kFreshReply, now_ns);
   return true;
 }
@@ -212,9 +240,28 @@ bool QddDrive::on_odrive(const CanFrame& f, std::int64_t now_ns) noexcept {
       fresh(kFreshTorques, now_ns);
       return true;
     }
+    case odrive_cmd::kGetError: {
+      // Cyclic if error_msg_rate_ms is set in the drive, else never: the
+      // heartbeat's axis error is the one tandem relies on.
+      OdriveError e;
+      if (!decode_odrive_error(f, e)) return false;
+      if (e.active_errors != 0 || e.disarm_reason != 0) {
+        fault_seen_ = true;
+        fault_code_ = e.active_errors != 0 ? e.active_errors : e.disarm_reason;
+      }
+      return true;
+    }
     default:
-      return false;  // the node's other messages (its own errors come in the heartbeat)
+      return false;  // the node's other messages
   }
+}
+
+void QddDrive::mit_sent(MitSpecial asked) noexcept {
+  if (mit_pending_count_ == mit_pending_.size()) {  // the oldest lost its reply
+    mit_pending_[0] = mit_pending_[1];
+    --mit_pending_count_;
+  }
+  mit_pending_[mit_pending_count_++] = asked;
 }
 
 std::size_t QddDrive::command(double tau_joint_Nm, std::span<CanFrame> out) noexcept {
@@ -224,13 +271,13 @@ std::size_t QddDrive::command(double tau_joint_Nm, std::span<CanFrame> out) noex
   switch (config_.protocol) {
     case QddProtocol::kMit: {
       if (!want_enabled_) {
-        mit_sent_ = MitSpecial::kExitMotorMode;
+        mit_sent(MitSpecial::kExitMotorMode);
         out[0] = encode_mit_special(config_.id, MitSpecial::kExitMotorMode);
       } else if (state_ != QddState::kEnabled) {
-        mit_sent_ = MitSpecial::kEnterMotorMode;
+        mit_sent(MitSpecial::kEnterMotorMode);
         out[0] = encode_mit_special(config_.id, MitSpecial::kEnterMotorMode);
       } else {
-        mit_sent_ = MitSpecial::kEnterMotorMode;
+        mit_sent(MitSpecial::kEnterMotorMode);
         MitCommand c;
         c.p_rad = feedback_.q_rad * config_.gear_ratio;  // kp = 0: only the damping acts
         c.kd_Nms_rad = config_.mit_kd_Nms_rad;
@@ -248,21 +295,30 @@ std::size_t QddDrive::command(double tau_joint_Nm, std::span<CanFrame> out) noex
       return 1;
     }
     case QddProtocol::kOdrive: {
-      out[0] = encode_odrive_set_input_torque(config_.id, tau_Nm);
-      std::size_t n = 1;
+      // One frame a cycle, so that a cycle's load is what the proof counts:
+      // the torque, or, while a state change is pending, the request in
+      // its place (the torque is 0 then: the robot is not ready, or it is
+      // being disabled). Enabling sends the controller mode first and the
+      // closed-loop request the next cycle: a mode frame lost or sent
+      // while the drive booted is sent again with every request.
       ++odrive_request_age_;
-      if (out.size() < 2) return n;
-      if (!want_enabled_ && state_ != QddState::kDisabled && odrive_request_age_ >= kOdriveRequestEvery) {
-        out[n++] = encode_odrive_set_axis_state(config_.id, odrive_axis_state::kIdle);
+      const bool enabling =
+          want_enabled_ && !reached_enabled_ && !fault_seen_ && state_ != QddState::kEnabled;
+      const bool disabling = !want_enabled_ && state_ != QddState::kDisabled;
+      if (enabling && odrive_request_age_ >= kOdriveRequestEvery) {
+        out[0] = encode_odrive_set_controller_mode(config_.id, kOdriveControlTorque, kOdriveInputPassthrough);
         odrive_request_age_ = 0;
-      } else if (want_enabled_ && !reached_enabled_ && !fault_seen_ && state_ != QddState::kEnabled &&
-                 odrive_request_age_ >= kOdriveRequestEvery) {
+      } else if (enabling && odrive_request_age_ == 1) {
         // Never again once it was enabled: a drive that left closed loop is
         // a drop-out or a fault, which the safe stop answers, not a re-arm.
-        out[n++] = encode_odrive_set_axis_state(config_.id, odrive_axis_state::kClosedLoop);
+        out[0] = encode_odrive_set_axis_state(config_.id, odrive_axis_state::kClosedLoop);
+      } else if (disabling && odrive_request_age_ >= kOdriveRequestEvery) {
+        out[0] = encode_odrive_set_axis_state(config_.id, odrive_axis_state::kIdle);
         odrive_request_age_ = 0;
+      } else {
+        out[0] = encode_odrive_set_input_torque(config_.id, tau_Nm);
       }
-      return n;
+      return 1;
     }
   }
   return 0;

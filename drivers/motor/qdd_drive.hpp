@@ -6,6 +6,7 @@
 // units, the drive's power state and faults, one cycle's command frames out.
 // The joint turns 1/gear_ratio of the actuator's output (a belt or gear
 // after the actuator); torques scale by gear_ratio the other way.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -47,12 +48,28 @@ struct QddConfig {
   /// drive's flash (not over these protocols): this is the value the
   /// simulated drive uses and docs/drives.md asks to flash.
   double watchdog_s = 0.1;
+  /// The joint has a holding brake that engages whenever its drive applies
+  /// no torque (tandem does not command it). Simulated: it holds the joint;
+  /// without one the joint is free once the torque is off.
+  bool brake = false;
   std::uint32_t heartbeat_ms = 10;                 ///< ODrive: heartbeat_msg_rate_ms (simulated drive)
   std::int64_t heartbeat_timeout_ns = 50'000'000;  ///< ODrive: consumer time; 0 = not monitored
 };
 
-/// Frames a QDD drive sends per cycle at most (ODrive: torque + a state request).
-inline constexpr std::size_t kQddMaxFramesPerCycle = 2;
+/// Frames a QDD drive sends per cycle: one (ODrive: the torque, or a mode
+/// or state request in its place).
+inline constexpr std::size_t kQddMaxFramesPerCycle = 1;
+
+/// An identifier the controller takes frames from the drive on: the
+/// receive filters (bus_open.cpp) and CanRobotBus's routing share this list.
+struct QddRxId {
+  std::uint32_t id = 0;
+  bool extended = false;
+};
+/// MIT: the host id (every drive's replies); moteus: the reply id, as an
+/// 11-bit id when it fits and as a 29-bit one; ODrive: heartbeat, encoder
+/// estimates, torques, Get_Error. Returns how many of `out` it filled (<= 4).
+std::size_t qdd_rx_ids(const QddConfig& c, std::span<QddRxId> out) noexcept;
 
 /// One frame kind of the drive's cycle, for the bus-load proof.
 struct QddFrameSpec {
@@ -65,7 +82,7 @@ struct QddFrameSpec {
 };
 /// Every frame the drive's cycle puts on the bus at its worst, commands
 /// and replies (and the ODrive heartbeat at its share); `cycle_s` the
-/// control period. Returns how many of `out` it filled (<= 6).
+/// control period. Returns how many of `out` it filled (<= 4).
 std::size_t qdd_cycle_frames(const QddConfig& c, double cycle_s, std::span<QddFrameSpec> out) noexcept;
 
 class QddDrive {
@@ -87,10 +104,11 @@ class QddDrive {
   /// What the controller wants: torque on, or off. RT-safe.
   void set_enabled(bool on) noexcept {
     if (on != want_enabled_) odrive_request_age_ = 1U << 30;  // a new request goes at once
+    if (!on) reached_enabled_ = false;                        // a later enable is a new one (as Cia402Node)
     want_enabled_ = on;
   }
-  /// This cycle's frames for a joint torque (ignored while disabled) into
-  /// `out`: 1 or 2 (<= kQddMaxFramesPerCycle). RT-safe.
+  /// This cycle's frame for a joint torque (ignored while disabled) into
+  /// `out` (kQddMaxFramesPerCycle); returns how many. RT-safe.
   std::size_t command(double tau_joint_Nm, std::span<CanFrame> out) noexcept;
   /// Before the first cycle (ODrive: torque control, passthrough input). Returns how many.
   std::size_t startup_frames(std::span<CanFrame> out) const noexcept;
@@ -128,9 +146,13 @@ class QddDrive {
   std::uint32_t fault_code_ = 0;
   std::uint8_t fresh_ = 0;
   std::int64_t last_feedback_ns_ = 0;
-  /// MIT: what the last frame sent asked (its reply confirms it): 0 none,
-  /// else MitSpecial::kEnterMotorMode (a command counts as that) or kExitMotorMode.
-  MitSpecial mit_sent_ = MitSpecial::kNone;
+  /// MIT: what the frames sent and not yet answered asked, oldest first
+  /// (the drive answers each frame it takes, in order): kEnterMotorMode (a
+  /// command counts as that) or kExitMotorMode. Two at most: a frame
+  /// older than that lost its reply.
+  std::array<MitSpecial, 2> mit_pending_{};
+  std::uint8_t mit_pending_count_ = 0;
+  void mit_sent(MitSpecial asked) noexcept;
   std::int64_t last_heartbeat_ns_ = 0;
   bool heartbeat_seen_ = false;
   std::int64_t watch_since_ns_ = 0;

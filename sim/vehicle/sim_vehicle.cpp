@@ -296,7 +296,9 @@ void SimVehicle::apply_targets() {
       const auto j = static_cast<Eigen::Index>(d->joint);
       d->qdd->set_state(q(j), qd(j));
       const double now_Nm = d->qdd->torque_joint_Nm();  // within the drive's own limit
-      tau_(j) = d->enabled ? (late ? d->qdd_tau_late_Nm : now_Nm) : brake(j, q(j) - d->hold[0], qd(j));
+      // Torque off: the brake holds a joint that has one; any other is free.
+      const double off_Nm = d->qdd->config().brake ? brake(j, q(j) - d->hold[0], qd(j)) : 0.0;
+      tau_(j) = d->enabled ? (late ? d->qdd_tau_late_Nm : now_Nm) : off_Nm;
       d->qdd_tau_late_Nm = now_Nm;
       continue;
     }
@@ -431,9 +433,15 @@ void SimVehicle::stepped() {
   for (Eigen::Index i = 0; i < q1.size(); ++i)
     report_.min_abs_q[static_cast<std::size_t>(i)] =
         std::min(report_.min_abs_q[static_cast<std::size_t>(i)], std::abs(q1(i)));
-  if (q_at_stop_.size() == q1.size())
+  if (q_at_stop_.size() == q1.size()) {
     report_.max_joint_travel_after_stop =
         std::max(report_.max_joint_travel_after_stop, (q1 - q_at_stop_).cwiseAbs().maxCoeff());
+    report_.joint_travel_after_stop.resize(static_cast<std::size_t>(q1.size()), 0.0);
+    for (Eigen::Index i = 0; i < q1.size(); ++i) {
+      double& m = report_.joint_travel_after_stop[static_cast<std::size_t>(i)];
+      m = std::max(m, std::abs(q1(i) - q_at_stop_(i)));
+    }
+  }
   for (Eigen::Index i = 3; i < qd1.size(); ++i)
     report_.max_joint_speed = std::max(report_.max_joint_speed, std::abs(qd1(i)));
   const Eigen::Vector3d f_contact_world = plant_->contact_force_world();

@@ -12,7 +12,9 @@
 // wall clock and answers SYNC with the latest state.
 //
 // A drive that is not operation-enabled holds its joint (brake model: a stiff
-// spring-damper to where the joint was when the drive dropped out).
+// spring-damper to where the joint was when the drive dropped out). A QDD
+// drive (MIT, moteus, ODrive) holds it so only if its node says `brake`;
+// otherwise the joint is free once the drive's torque is off.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -116,6 +118,7 @@ struct SimReport {
   std::string sync_watchdog_node;  ///< which drive
   /// After safe_stop_seen_s: the largest move of any joint from where it was then.
   double max_joint_travel_after_stop = 0.0;
+  std::vector<double> joint_travel_after_stop;  ///< the same per joint (a QDD joint without a brake is free)
   std::uint64_t contact_samples = 0;
   double sum_contact_N = 0.0;  ///< contact force on the surfaces: the normal part in a wipe, else |force|
   double max_contact_N = 0.0;

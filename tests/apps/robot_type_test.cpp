@@ -89,6 +89,32 @@ TEST(RobotType, VehicleOverridesTheTypeKeyByKey) {
   EXPECT_EQ(c.doc->at_path("buses.base.bitrate").value_or(0), 1'000'000);
 }
 
+TEST(RobotType, ANodeOfAnotherTypeReplacesTheTypesNodeWhole) {
+  const VehicleDir dir;
+  // j3 refitted with an ODrive: none of the type's CiA 402 keys (counts_per_rev,
+  // rpdo, tpdo, ...) may reach the ODrive node, which would refuse them.
+  const std::string vehicle =
+      replace(kRomeo, "interface = \"sim:romeo_arm_a\"\n",
+              "interface = \"sim:romeo_arm_a\"\nnodes = [\"j1\", \"j2\"]\n") +
+      "\n[buses.arm_c]\n"
+      "interface = \"sim:romeo_arm_c\"\nnodes = [\"j3\"]\n\n[nodes.j3]\ntype = \"odrive\"\n"
+      "node_id = 3\ngear_ratio = 9.0\ntorque_limit_Nm = 10.0\n";
+  const Files f = write(dir, vehicle, kType);
+  EXPECT_EQ(load_error(f.vehicle), "");
+  const drivers::BusLayout l = vehicle::load_vehicle_can(vehicle::load_vehicle(f.vehicle));
+  const drivers::NodeConfig* j3 = l.node("j3");
+  ASSERT_NE(j3, nullptr);
+  EXPECT_EQ(j3->kind, drivers::NodeKind::kQdd);
+  EXPECT_EQ(j3->qdd.protocol, drivers::QddProtocol::kOdrive);
+  EXPECT_EQ(j3->joint, 3);
+  // The same type keeps merging key by key: a vehicle's cia402_cst j3 with one key set.
+  const std::string same = kRomeo + "\n[nodes.j3]\ntype = \"cia402_cst\"\ngear_ratio = 50.0\n";
+  const drivers::BusLayout k =
+      vehicle::load_vehicle_can(vehicle::load_vehicle(write(dir, same, kType).vehicle));
+  EXPECT_DOUBLE_EQ(k.node("j3")->scaling.gear_ratio, 50.0);
+  EXPECT_EQ(k.node("j3")->pdo.tpdo_count, 1) << "the type's PDOs of the same type stay";
+}
+
 TEST(RobotType, TheUrdfIsResolvedFromTheFileThatSetsIt) {
   const VehicleDir dir;
   // One folder deeper than the vehicle file: "../../robots" is right only from the type's folder.

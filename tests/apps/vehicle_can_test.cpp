@@ -216,6 +216,60 @@ TEST(VehicleCan, OverloadedVehicleIsRefusedWithTable) {
   }
 }
 
+TEST(VehicleCan, QddExamplesLoadAndPassTheirProof) {
+  for (const char* v : {"tybalt", "paris", "balthasar"}) {
+    const drivers::BusLayout l =
+        vehicle::load_vehicle_can(vehicle::load_vehicle(std::string("config/vehicles/") + v + ".toml"));
+    EXPECT_TRUE(drivers::all_within_limits(drivers::compute_bus_load(l))) << v;
+  }
+}
+
+TEST(VehicleCan, QddNodesAreCheckedAgainstTheirBusAndTheJointLimits) {
+  // toml++ refuses a table defined twice: each case edits a key in place.
+  const auto with = [](const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = testing::read_text("config/vehicles/" + name + ".toml");
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    const testing::VehicleDir dir;  // laid out like config/: the robot type beside
+    dir.write_robot_type("xr4000_puma560.toml", testing::read_text("config/robot_types/xr4000_puma560.toml"));
+    std::string what;
+    try {
+      (void)vehicle::load_vehicle_can(vehicle::load_vehicle(dir.write(name + ".toml", text)));
+    } catch (const schema::ConfigError& e) {
+      what = e.what();
+    }
+    return what;
+  };
+  // MIT positions wrap beyond +-p_max: j6's +-4.64 rad x 2 needs 9.28.
+  std::string e = with("tybalt",
+                       "node_id = 6\ngear_ratio = 2.0\ntorque_limit_Nm = 18.0\nwatchdog_ms = 100           # "
+                       "flash CAN_TIMEOUT = 4000 loop cycles (40 kHz) into the drive\np_max_rad = 12.5",
+                       "node_id = 6\ngear_ratio = 2.0\ntorque_limit_Nm = 18.0\np_max_rad = 9.0");
+  EXPECT_NE(e.find("nodes.j6.p_max_rad: joint 6's range needs +-9.285 rad"), std::string::npos) << e;
+  // A torque limit below the joint's tau_max / gear.
+  e = with("paris", "gear_ratio = 12.0", "gear_ratio = 10.0");
+  EXPECT_NE(e.find("nodes.j2.torque_limit_Nm: limits.tau_max of joint 2 is 186.4 N m"), std::string::npos)
+      << e;
+  // moteus needs an FD bus.
+  e = with(
+      "paris",
+      "[buses.arm_c]\ninterface = \"sim:paris_arm_c\"\nfd = true\nbitrate = 1000000\ndata_bitrate = 5000000",
+      "[buses.arm_c]\ninterface = \"sim:paris_arm_c\"\nfd = false\nbitrate = 1000000\ndata_bitrate = 0");
+  EXPECT_NE(e.find("nodes.j5.type: moteus frames are CAN FD"), std::string::npos) << e;
+  // ODrive node 4's command 0x00 is the SYNC 0x080.
+  e = with("balthasar", "node_id = 3\ngear_ratio = 9.0", "node_id = 4\njoint = 3\ngear_ratio = 9.0");
+  EXPECT_NE(e.find("duplicate COB-ID 0x080"), std::string::npos) << e;
+  // Two MIT drives with one id on a bus; an MIT id equal to the replies' host id.
+  e = with("tybalt", "node_id = 2\n", "node_id = 1\njoint = 2\n");
+  EXPECT_NE(e.find("duplicate mit id 1 on bus arm_a"), std::string::npos) << e;
+  e = with("tybalt", "node_id = 1\n", "node_id = 1\nhost_id = 1\n");
+  EXPECT_NE(e.find("nodes.j1.node_id: equals host_id 1"), std::string::npos) << e;
+  // A CiA 402 key on a QDD node is refused with the node's own keys.
+  e = with("tybalt", "node_id = 1\n", "node_id = 1\ncounts_per_rev = 4096\n");
+  EXPECT_NE(e.find("nodes.j1.counts_per_rev: unknown key"), std::string::npos) << e;
+}
+
 TEST(VehicleCan, DocsListEveryField) {
   std::ifstream in("docs/can.md");
   ASSERT_TRUE(in.good());

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "drivers/can/sim_bus.hpp"
+#include "drivers/motor/mit_codec.hpp"
 #include "rt/periodic_clock.hpp"
+#include "tests/apps/vehicle_test_util.hpp"
 
 namespace tandem {
 namespace {
@@ -115,6 +117,49 @@ TEST(TandemCanbus, DumpWritesCandumpLogLines) {
   EXPECT_NE(asc.out.find("123             Rx   d 2 01 02"), std::string::npos) << asc.out;
   EXPECT_NE(asc.out.find("80              Rx   d 0"), std::string::npos) << asc.out;
   std::remove(log.c_str());
+}
+
+TEST(TandemCanbus, DumpWithTheVehicleFileDecodesFramesByNodeAndProtocol) {
+  const std::string name = bus_name("dumpv");
+  // tybalt with its arm_a on this test's bus.
+  std::string text = testing::read_text("config/vehicles/tybalt.toml");
+  const std::string from = "interface = \"sim:tybalt_arm_a\"";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "interface = \"sim:" + name + "\"");
+  const testing::VehicleDir dir;
+  dir.write_robot_type("xr4000_puma560.toml", testing::read_text("config/robot_types/xr4000_puma560.toml"));
+  const std::string vehicle = dir.write("tybalt.toml", text);
+  auto bus = drivers::SimBus::create(name, {});
+  auto sender = bus->attach("sender");
+  FILE* p = start("dump " + name + " --vehicle " + vehicle + " --count 3 --seconds 30");
+  ASSERT_NE(p, nullptr);
+  bool attached = false;
+  for (const std::int64_t end = rt::monotonic_ns() + 10'000'000'000; !attached && rt::monotonic_ns() < end;) {
+    for (const auto& n : bus->stats().nodes)
+      attached |= n.attached && std::string(n.name).rfind("dump-", 0) == 0;
+    if (!attached) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(attached);
+  drivers::MitCommand c;
+  c.t_Nm = 1.5;
+  drivers::MitReply reply;
+  reply.drive_id = 2;
+  reply.len = 8;
+  const drivers::CanFrame frames[] = {drivers::encode_mit_command(1, drivers::MitRanges{}, c),
+                                      drivers::encode_mit_reply(0, drivers::MitRanges{}, reply),
+                                      frame(0x080, 0)};
+  std::size_t sent = 0;
+  ASSERT_EQ(sender->send(frames, sent), drivers::CanStatus::kOk);
+  const ToolRun r = finish(p);
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find(" 001#"), std::string::npos) << "the candump part stays\n" << r.out;
+  EXPECT_NE(r.out.find("  j1 mit command p="), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  j2 mit reply p="), std::string::npos) << "by its byte 0, on the host id\n" << r.out;
+  EXPECT_NE(r.out.find("080#  SYNC"), std::string::npos) << r.out;
+  // A bus the vehicle does not have: a usage error naming its buses.
+  const ToolRun wrong = run("dump no-such-bus --vehicle " + vehicle + " --count 1");
+  EXPECT_EQ(wrong.status, 2) << wrong.out;
+  EXPECT_NE(wrong.out.find("has no bus on sim:no-such-bus"), std::string::npos) << wrong.out;
 }
 
 TEST(TandemCanbus, InjectDropIsSeenAndCountedInStats) {

@@ -21,7 +21,7 @@ CanFrame frame(std::uint32_t id, std::vector<std::uint8_t> payload) {
   CanFrame f;
   f.id = id;
   f.len = static_cast<std::uint8_t>(payload.size());
-  std::memcpy(f.data.data(), payload.data(), payload.size());
+  if (!payload.empty()) std::memcpy(f.data.data(), payload.data(), payload.size());
   return f;
 }
 

@@ -205,6 +205,17 @@ INSTANTIATE_TEST_SUITE_P(Protocols, QddDriveTest,
                          ::testing::Values(QddProtocol::kMit, QddProtocol::kMoteus, QddProtocol::kOdrive),
                          [](const auto& param_info) { return std::string(to_string(param_info.param)); });
 
+TEST(QddDriveOdrive, GetErrorMapsToAFault) {
+  QddDrive d(config_of(QddProtocol::kOdrive));
+  EXPECT_TRUE(d.on_frame(encode_odrive_error(3, {}), 1));
+  EXPECT_FALSE(d.fault_seen()) << "no error, no fault";
+  EXPECT_FALSE(d.on_frame(encode_odrive_error(4, {0x20, 0}), 1)) << "another node's";
+  EXPECT_TRUE(d.on_frame(encode_odrive_error(3, {0, odrive_error::kWatchdogTimerExpired}), 1));
+  EXPECT_TRUE(d.fault_seen());
+  EXPECT_EQ(d.fault_code(), odrive_error::kWatchdogTimerExpired);
+  EXPECT_FALSE(d.any_feedback()) << "an error message is not feedback";
+}
+
 TEST(QddCycleFrames, ListTheCycleAtItsWorst) {
   std::array<QddFrameSpec, 8> f{};
   QddConfig mit = config_of(QddProtocol::kMit);
@@ -219,8 +230,10 @@ TEST(QddCycleFrames, ListTheCycleAtItsWorst) {
   EXPECT_EQ(f[0].len, 24);
   EXPECT_EQ(f[1].len, 20);
   QddConfig odrive = config_of(QddProtocol::kOdrive);
-  ASSERT_EQ(qdd_cycle_frames(odrive, 1e-3, f), 5U);
-  EXPECT_DOUBLE_EQ(f[4].per_cycle, 0.1);  // heartbeat every 10 ms
+  ASSERT_EQ(qdd_cycle_frames(odrive, 1e-3, f), 4U);
+  EXPECT_EQ(f[0].id, odrive_id(3, odrive_cmd::kSetInputTorque));  // or a request in its place: one frame
+  EXPECT_DOUBLE_EQ(f[0].per_cycle, 1.0);
+  EXPECT_DOUBLE_EQ(f[3].per_cycle, 0.1);  // heartbeat every 10 ms
 }
 
 }  // namespace

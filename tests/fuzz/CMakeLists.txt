@@ -107,6 +107,8 @@ tandem_fuzz(ft_sensor LIBS tandem::drivers)
 tandem_fuzz(mit_reply LIBS tandem::drivers)
 tandem_fuzz(moteus_reply LIBS tandem::drivers)
 tandem_fuzz(odrive_feedback LIBS tandem::drivers)
+# The QDD drives' controller side on the cycle (issue 19).
+tandem_fuzz(qdd_drive LIBS tandem::drivers)
 # Requests from the LCM network: gains (gains/, as side/ uses it) and a team
 # task with a whole team file (side/'s team gate).
 tandem_fuzz(gains_request LIBS tandem::gains_lcm)

@@ -11,10 +11,12 @@
 // commanded; an accepted request has its ids from the frame id and values
 // that are finite or NaN.
 // Input: [source u8, masked 0x7F] then frame records (tests/fuzz/can_input.hpp).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "drivers/can/frame.hpp"
 #include "drivers/motor/moteus_codec.hpp"
@@ -40,6 +42,13 @@ bool same(const MoteusRequest& a, const MoteusRequest& b) {
          a.mode == b.mode && a.writes_ff_torque == b.writes_ff_torque && eq(a.ff_torque_Nm, b.ff_torque_Nm) &&
          eq(a.kp_scale, b.kp_scale) && eq(a.kd_scale, b.kd_scale) && a.writes_watchdog == b.writes_watchdog &&
          eq(a.watchdog_s, b.watchdog_s) && a.reads == b.reads;
+}
+
+/// What the command's int16 writes carry (0.01 N m, 1 ms; rounded, saturated
+/// at +-32767 counts, NaN as the NaN code), scaled back as the drive end reads it.
+double as_int16(double v, double lsb) {
+  if (std::isnan(v)) return std::numeric_limits<double>::quiet_NaN();
+  return std::clamp(std::round(v / lsb), -32767.0, 32767.0) * lsb;
 }
 
 double as_float(double v) {
@@ -98,7 +107,8 @@ void check_command(std::uint8_t source, std::uint8_t servo, const MoteusState& s
   FUZZ_CHECK(q.writes_mode && q.mode == (c.run ? moteus_mode::kPosition : moteus_mode::kStopped));
   FUZZ_CHECK(q.writes_ff_torque == c.run && q.writes_watchdog == c.run);
   if (c.run) {
-    FUZZ_CHECK(q.ff_torque_Nm == as_float(c.ff_torque_Nm) && q.watchdog_s == as_float(c.watchdog_s));
+    FUZZ_CHECK(q.ff_torque_Nm == as_int16(c.ff_torque_Nm, 0.01) &&
+               q.watchdog_s == as_int16(c.watchdog_s, 0.001));
     FUZZ_CHECK(q.kp_scale == 0.0 && q.kd_scale == 0.0);
   } else {
     FUZZ_CHECK(q.kp_scale == 1.0 && q.kd_scale == 1.0);

@@ -18,6 +18,8 @@
 #include "drivers/motor/canopen.hpp"
 #include "drivers/motor/cst_drive.hpp"
 #include "drivers/motor/pdo.hpp"
+#include "drivers/motor/qdd_drive.hpp"
+#include "drivers/motor/sim_qdd_drive.hpp"
 #include "gains/auth.hpp"
 #include "gains/lcm_codec.hpp"
 #include "side/team_gate.hpp"
@@ -230,6 +232,59 @@ void ft_sensor_seeds() {
   }
 }
 
+// fuzz_qdd_drive: each protocol's drive enabled, commanded and answered by
+// its simulated drive end, then a fault, a disable and a silence.
+void qdd_drive_seeds() {
+  for (const QddProtocol p : {QddProtocol::kMit, QddProtocol::kMoteus, QddProtocol::kOdrive}) {
+    QddConfig c;
+    c.protocol = p;
+    c.id = 3;
+    c.host_id = 0;
+    c.gear_ratio = 2.0;
+    c.torque_limit_Nm = 16.0;
+    Bytes b;
+    u8(b, static_cast<unsigned>(p));
+    u8(b, p == QddProtocol::kOdrive ? 3U : 2U);  // the harness maps it to the id 3
+    u8(b, 0);
+    f64(b, c.gear_ratio);
+    f64(b, c.torque_limit_Nm);
+    u8(b, 4);  // reply_bytes 8
+    SimulatedQddDrive drive(c);
+    QddDrive ctl(c);
+    std::int64_t t = 1'000'000'000;
+    u8(b, fuzz::kNodeToggleEnable);
+    ctl.set_enabled(true);
+    for (int cycle = 0; cycle < 30; ++cycle) {
+      if (cycle == 20) drive.raise_fault(p == QddProtocol::kMoteus ? 35U : 2U);
+      if (cycle == 25) {
+        u8(b, fuzz::kNodeToggleEnable);
+        ctl.set_enabled(false);
+      }
+      u8(b, fuzz::kNodeBeginCycle);
+      u8(b, fuzz::kNodeCommand);
+      const double tau = 3.0 * cycle - 20.0;
+      f64(b, tau);
+      std::array<CanFrame, kQddMaxFramesPerCycle> cmd{};
+      const std::size_t n = ctl.command(tau, cmd);
+      t += 1'000'000;
+      for (std::size_t i = 0; i < n; ++i) (void)drive.on_frame(cmd[i], t);
+      drive.set_state(0.1 * cycle, -0.5);
+      std::array<CanFrame, 8> back{};
+      const std::size_t k = drive.answer(t, back);
+      for (std::size_t i = 0; i < k; ++i) {
+        (void)ctl.on_frame(back[i], t);
+        u8(b, fuzz::kNodeFrame);
+        frame(b, back[i]);
+      }
+      u8(b, fuzz::kNodeTime);
+      u16(b, 1);
+    }
+    u8(b, fuzz::kNodeTime);
+    u16(b, 200);  // silent: the ODrive heartbeat consumer fires
+    save("qdd_drive", to_string(p), b);
+  }
+}
+
 gains::GainsRequest request(std::int64_t seq, std::vector<std::string> names, std::vector<double> values) {
   gains::GainsRequest r;
   r.stamp_us = fuzz::kLcmNowUs - 1000;
@@ -306,6 +361,7 @@ int main(int argc, char** argv) {
   fuzz::mit_seeds(save);
   fuzz::moteus_seeds(save);
   fuzz::odrive_seeds(save);
+  qdd_drive_seeds();
   gains_seeds();
   team_task_seeds(TANDEM_FUZZ_CONFIG_DIR);
   return 0;

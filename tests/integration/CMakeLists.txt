@@ -64,7 +64,7 @@ if(TARGET tandem-rt AND TARGET tandem-sim)
           # (paris), one joint on an ODrive (balthasar): docs/drives.md
           reach@tybalt whiteboard@tybalt silent_drive@tybalt
           reach@paris whiteboard@paris silent_drive@paris
-          reach@balthasar silent_drive@balthasar)
+          reach@balthasar silent_drive@balthasar rt_killed@tybalt rt_killed@paris rt_killed@balthasar)
     add_test(NAME scenario.${case}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_test.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${case})
     # 77: every run stopped by the host (scenario_test.py says how), never a failure.

@@ -342,7 +342,7 @@ def drive_dropout():
         check(f"{event}: fault bits name it", "drive-dropped-out" in text, "")
         check(f"{event}: the drive is named", "drive j2 left operation-enabled without a fault" in text, "")
         check(f"{event}: the safe stop is confirmed by the statuswords",
-              "safe state reached: every drive's statusword says disabled" in text, "")
+              "safe state reached: every drive's own feedback says disabled" in text, "")
         at, off = sim.get("drive_event_s", -1), sim.get("all_disabled_s", -1)
         # Seen in the feedback to the next SYNC, disabled by the RPDOs of the
         # cycle after: a few cycles, 10 ms bounds it.
@@ -372,10 +372,28 @@ def stuck_drive():
           f"first drive off at {first} s, all off at {off} s ({(off - first) * 1e3:.0f} ms)")
 
 
+def braked_joints():
+    """Indices in q of the joints with a brake: the base and the CiA 402 arm
+    joints always; a QDD joint (mit, moteus, odrive) when its node says
+    `brake = true` (docs/drives.md); the others are free once the torque is off."""
+    nodes = vehicle_toml.load(VEHICLE_FILE)["nodes"]
+    out = [0, 1, 2]
+    for name, n in nodes.items():
+        kind = n.get("type", "cia402_cst")
+        if kind == "cia402_cst" or (kind in ("mit", "moteus", "odrive") and n.get("brake", False)):
+            out.append(2 + (n.get("joint", 0) or n["node_id"]))
+    return sorted(out)
+
+
 def check_brakes_hold(sim):
-    """After the safe stop the brakes hold the robot (MuJoCo's joints)."""
-    check("the brakes hold: no joint moves more than 0.05 after", sim.get("max_joint_travel_after_stop", 1.0) <= 0.05,
-          f"{sim.get('max_joint_travel_after_stop', 1.0):.4f} rad (or m)")
+    """After the safe stop the brakes hold the robot (MuJoCo's joints): every
+    joint that has one."""
+    held = braked_joints()
+    travel = sim.get("joint_travel_after_stop", [])
+    moved = max((travel[i] for i in held if i < len(travel)), default=0.0)
+    free = [i for i in range(len(travel)) if i not in held]
+    check("the brakes hold: no braked joint moves more than 0.05 after", bool(travel) and moved <= 0.05,
+          f"{moved:.4f} rad (or m) over joints {held}" + (f"; q indices {free} have no brake (free)" if free else ""))
 
 
 def check_own_watchdog_not_needed(sim):
@@ -452,16 +470,34 @@ def finish_pair(sim, rt):
     return outs
 
 
+def drive_watchdogs_s():
+    """Each drive's own watchdog (s), from the vehicle file: a CiA 402 drive's
+    SYNC-loss time (sync_timeout_ms, 200 ms by default), a QDD drive's
+    watchdog_ms (100 ms by default; docs/drives.md)."""
+    nodes = vehicle_toml.load(VEHICLE_FILE)["nodes"]
+    out = []
+    for n in nodes.values():
+        if n.get("type") in ("cia402_cst", "base_drive"):
+            out.append(n.get("sync_timeout_ms", 200) / 1000.0)
+        elif n.get("type") in ("mit", "moteus", "odrive"):
+            out.append(n.get("watchdog_ms", 100) / 1000.0)
+    return out
+
+
 def rt_killed(sig=None):
     """Issue 16: tandem-rt SIGKILLed 3 s into the reach scene on tandem-sim's
     real-time clock (the plant steps on without it). Every drive's own
-    SYNC-loss watchdog (sync_timeout_ms, 200 ms) takes its abort-connection
-    reaction (0x6007 = 1, which tandem-rt wrote at start-up): all disabled within 250 ms of the last SYNC, and the brakes
+    watchdog takes the torque off: a CiA 402 drive's SYNC-loss reaction
+    (sync_timeout_ms, 200 ms; 0x6007 = 1, which tandem-rt wrote at start-up),
+    a QDD drive's (issue 19: watchdog_ms; moteus's as tandem-rt writes it in
+    every command): all disabled within 50 ms of the longest, and the brakes
     hold: no joint moves more than 0.05 rad (or m) after. Before, all 7
     drives stayed enabled on their last torques; q2 fell 1.3 rad."""
     import signal
     import time
     sig = sig or signal.SIGKILL
+    timeouts = drive_watchdogs_s()
+    first, last_off = min(timeouts), max(timeouts)
     out, sim, rt, _ = realtime_pair("killed" if sig == signal.SIGKILL else "crashed", host_limit())
     time.sleep(3.0)
     alive = rt.poll() is None
@@ -472,18 +508,19 @@ def rt_killed(sig=None):
     r = json.load(open(os.path.join(out, "sim.json"))) if os.path.exists(os.path.join(out, "sim.json")) else {}
     last = r.get("last_sync_s", -1.0)
     check("every drive was enabled", r.get("first_enabled_s", -1.0) >= 0, f"at {r.get('first_enabled_s')} s")
-    # The simulated drives ship with 0x6007 = 0 (no reaction): only
+    # The simulated CiA 402 drives ship with 0x6007 = 0 (no reaction): only
     # tandem-rt's start-up SDO write (CanRobotBus::start) arms them.
-    check("tandem-rt armed every drive's abort-connection option (0x6007)",
+    check("every drive's own watchdog was armed (CiA 402: tandem-rt wrote 0x6007; moteus: 0x027 in its commands)",
           r.get("drives", 0) > 0 and r.get("drives_abort_armed") == r.get("drives"),
           f"{r.get('drives_abort_armed')} of {r.get('drives')}")
     check("the plant stepped on after the last SYNC", r.get("sim_time_s", 0.0) >= last + 1.0,
           f"last SYNC {last:.3f} s, plant time {r.get('sim_time_s', 0.0):.3f} s")
     fired, off = r.get("sync_watchdog_s", -1.0), r.get("all_disabled_s", -1.0)
-    check("a drive's own watchdog fired", fired >= 0 and 0.19 <= fired - last <= 0.25,
+    check(f"a drive's own watchdog fired after the shortest, {first * 1e3:.0f} ms",
+          fired >= 0 and first - 0.01 <= fired - last <= first + 0.05,
           f"{r.get('sync_watchdog_node')} at {fired:.3f} s, {(fired - last) * 1e3:.0f} ms after the last SYNC")
-    check("every drive disabled within 250 ms of the last SYNC", off >= 0 and off - last <= 0.25,
-          f"at {off:.3f} s ({(off - last) * 1e3:.0f} ms)")
+    check(f"every drive disabled within 50 ms of the longest, {last_off * 1e3:.0f} ms",
+          off >= 0 and off - last <= last_off + 0.05, f"at {off:.3f} s ({(off - last) * 1e3:.0f} ms)")
     check_brakes_hold(r)
 
 
