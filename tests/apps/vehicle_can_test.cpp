@@ -265,6 +265,22 @@ TEST(VehicleCan, QddNodesAreCheckedAgainstTheirBusAndTheJointLimits) {
   EXPECT_NE(e.find("duplicate mit id 1 on bus arm_a"), std::string::npos) << e;
   e = with("tybalt", "node_id = 1\n", "node_id = 1\nhost_id = 1\n");
   EXPECT_NE(e.find("nodes.j1.node_id: equals host_id 1"), std::string::npos) << e;
+  // An ODrive's heartbeat confirms its disable: too slow for the safe stop,
+  // or a consumer that would fire between two heartbeats.
+  e = with("balthasar", "heartbeat_ms = 10 ", "heartbeat_ms = 60 ");
+  EXPECT_NE(e.find("nodes.j3.heartbeat_ms: too slow: 60 ms"), std::string::npos) << e;
+  e = with("balthasar", "heartbeat_timeout_ms = 50", "heartbeat_timeout_ms = 15");
+  EXPECT_NE(e.find("nodes.j3.heartbeat_timeout_ms: 15 ms is less than two heartbeats"), std::string::npos)
+      << e;
+  // A classical-only controller beside FD frames: the ODrive on romeo's FD arm_b.
+  e = with("balthasar", "interface = \"sim:balthasar_arm_b\"\n",
+           "interface = \"sim:balthasar_arm_b\"\nnodes = [\"j3\", \"j4\", \"j5\", \"j6\", \"wrist_ft\"]\n");
+  EXPECT_NE(e.find("nodes.j3.type: odrive drives are classical CAN; j4 sends CAN FD frames on bus arm_b"),
+            std::string::npos)
+      << e;
+  // An 11-bit id whose low byte is a moteus servo's id is addressed to it.
+  e = with("paris", "[nodes.j5]", "[nodes.wrist_ft]\ncob_id_command = 0x105\n\n[nodes.j5]");
+  EXPECT_NE(e.find("0x105 is addressed to moteus servo 5 (j5) on bus arm_c"), std::string::npos) << e;
   // A CiA 402 key on a QDD node is refused with the node's own keys.
   e = with("tybalt", "node_id = 1\n", "node_id = 1\ncounts_per_rev = 4096\n");
   EXPECT_NE(e.find("nodes.j1.counts_per_rev: unknown key"), std::string::npos) << e;

@@ -74,7 +74,7 @@ def refusals():
     text = open(basket).read()
     bad = tempfile.mkdtemp(prefix="tandem-team-bad-")
     cases = {"coincident": ('point_m = [0.35, 0.0, 0.0]', 'point_m = [-0.35, 0.0, 0.0]', "coincident"),
-             "unknown": ('vehicle = "juliet"', 'vehicle = "tybalt"', "tybalt")}
+             "unknown": ('vehicle = "juliet"', 'vehicle = "nobody"', "nobody")}  # no config/vehicles/nobody.toml
     for label, (old, new, needle) in cases.items():
         path = os.path.join(bad, f"{label}.toml")
         assert old in text, old
