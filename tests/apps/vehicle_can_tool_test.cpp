@@ -55,6 +55,17 @@ drivers::CanFrame frame(std::uint32_t id, std::uint8_t len) {
   return f;
 }
 
+/// Waits (up to 10 s) for a `tandem-canbus dump` node to attach to `bus`:
+/// it only sees the frames sent after.
+bool dump_attached(drivers::SimBus& bus) {
+  for (const std::int64_t end = rt::monotonic_ns() + 10'000'000'000; rt::monotonic_ns() < end;) {
+    for (const auto& n : bus.stats().nodes)
+      if (n.attached && std::string(n.name).rfind("dump-", 0) == 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
 TEST(TandemCanbus, LoadPrintsPassingTable) {
   const ToolRun r = run("load config/vehicles/romeo.toml");
   EXPECT_EQ(r.status, 0) << r.out;
@@ -85,13 +96,7 @@ TEST(TandemCanbus, DumpWritesCandumpLogLines) {
   FILE* p = start("dump " + name + " --count 2 --seconds 30");
   ASSERT_NE(p, nullptr);
   // Wait for the dump node to attach before sending (it only sees later frames).
-  bool attached = false;
-  for (const std::int64_t end = rt::monotonic_ns() + 10'000'000'000; !attached && rt::monotonic_ns() < end;) {
-    for (const auto& n : bus->stats().nodes)
-      attached |= n.attached && std::string(n.name).rfind("dump-", 0) == 0;
-    if (!attached) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(attached);
+  ASSERT_TRUE(dump_attached(*bus));
   const drivers::CanFrame frames[] = {frame(0x123, 2), frame(0x080, 0)};
   std::size_t sent = 0;
   ASSERT_EQ(sender->send(frames, sent), drivers::CanStatus::kOk);
@@ -133,13 +138,7 @@ TEST(TandemCanbus, DumpWithTheVehicleFileDecodesFramesByNodeAndProtocol) {
   auto sender = bus->attach("sender");
   FILE* p = start("dump " + name + " --vehicle " + vehicle + " --count 3 --seconds 30");
   ASSERT_NE(p, nullptr);
-  bool attached = false;
-  for (const std::int64_t end = rt::monotonic_ns() + 10'000'000'000; !attached && rt::monotonic_ns() < end;) {
-    for (const auto& n : bus->stats().nodes)
-      attached |= n.attached && std::string(n.name).rfind("dump-", 0) == 0;
-    if (!attached) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(attached);
+  ASSERT_TRUE(dump_attached(*bus));
   drivers::MitCommand c;
   c.t_Nm = 1.5;
   drivers::MitReply reply;

@@ -23,11 +23,6 @@ namespace {
 using namespace tandem::drivers;
 using namespace tandem::fuzz;
 
-// A value inside the vehicle file's range [lo, hi] (vehicle/vehicle_can.cpp), `def` for NaN.
-double in_range(double v, double lo, double hi, double def) {
-  return std::isnan(v) ? def : std::fmin(std::fmax(std::fabs(v), lo), hi);
-}
-
 FtSensorConfig read_config(FuzzInput& in) {
   FtSensorConfig c;
   c.channel_bytes = (in.u8() & 1U) != 0 ? 4 : 2;  // validate_layout: 16 or 32 bits

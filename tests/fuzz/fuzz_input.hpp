@@ -3,6 +3,7 @@
 // asserts its properties with. Every read succeeds (zeros once the bytes run
 // out), so any byte string is a valid input and a harness never branches on
 // lengths that the fuzzer would then have to learn.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -51,6 +52,12 @@ class FuzzInput {
 /// A property of the code under test does not hold: report and abort, so
 /// that libFuzzer saves the input (and the replay test fails), in every
 /// build type (assert() is gone under NDEBUG).
+/// A magnitude inside [lo, hi], `def` for NaN: a configuration value the
+/// vehicle file's range would accept (vehicle/vehicle_can.cpp), from any input.
+inline double in_range(double v, double lo, double hi, double def) noexcept {
+  return std::isnan(v) ? def : std::fmin(std::fmax(std::fabs(v), lo), hi);
+}
+
 [[noreturn]] inline void property_failed(const char* what, const char* file, int line) noexcept {
   std::fprintf(stderr, "%s:%d: fuzz property violated: %s\n", file, line, what);
   std::abort();

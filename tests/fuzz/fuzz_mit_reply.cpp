@@ -30,11 +30,6 @@ constexpr std::array<std::uint32_t, 4> kIds{0x000, 0x001, 0x002, 0x003};
 constexpr double kRangeMin = 1e-3;
 constexpr double kRangeMax = 1e4;
 
-// A magnitude inside [lo, hi], `def` for NaN.
-double in_range(double v, double lo, double hi, double def) {
-  return std::isnan(v) ? def : std::fmin(std::fmax(std::fabs(v), lo), hi);
-}
-
 bool within(double x, double lo, double hi) {
   return std::isfinite(x) && x >= lo && x <= hi;
 }

@@ -27,11 +27,6 @@ namespace {
 using namespace tandem::drivers;
 using namespace tandem::fuzz;
 
-// A value in the vehicle file's range [lo, hi] (vehicle/vehicle_can.cpp), `def` for NaN.
-double in_range(double v, double lo, double hi, double def) {
-  return std::isnan(v) ? def : std::fmin(std::fmax(std::fabs(v), lo), hi);
-}
-
 QddConfig read_config(FuzzInput& in) {
   QddConfig c;
   c.protocol = static_cast<QddProtocol>(in.u8() % 3U);
